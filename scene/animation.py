@@ -1,0 +1,93 @@
+"""The one place that knows how Blender stores animation, for Blender 4.2 LTS up to 5.x.
+
+Blender 4.4 introduced layered actions: F-curves live in a channelbag per action slot, and
+``Action.fcurves`` is gone in 5.0. Everything else in the extension reads and writes F-curves
+through these functions.
+"""
+
+import bpy
+import numpy as np
+
+_LAYERED = bpy.app.version >= (4, 4, 0)
+
+
+def new_action(id_owner, name):
+    """Create an action named ``name`` and assign it to ``id_owner`` (an object).
+
+    Returns the action. On layered-action Blender a slot for ``id_owner`` is created and
+    assigned as well.
+    """
+    action = bpy.data.actions.new(name)
+    anim = id_owner.animation_data or id_owner.animation_data_create()
+    anim.action = action
+    if _LAYERED:
+        if anim.action_slot is None:
+            slot = action.slots.new(id_type=id_owner.id_type, name=id_owner.name)
+            anim.action_slot = slot
+    return action
+
+
+def _channelbag(action, id_owner, create):
+    from bpy_extras import anim_utils
+
+    anim = id_owner.animation_data
+    slot = anim.action_slot if anim is not None and anim.action == action else None
+    if slot is None:
+        slot = action.slots[0] if len(action.slots) else None
+    if slot is None:
+        return None
+    if create:
+        return anim_utils.action_ensure_channelbag_for_slot(action, slot)
+    return anim_utils.action_get_channelbag_for_slot(action, slot)
+
+
+def fcurves(action, id_owner):
+    """The F-curves that animate ``id_owner`` in ``action`` (an empty tuple if none)."""
+    if not _LAYERED:
+        return action.fcurves
+    bag = _channelbag(action, id_owner, create=False)
+    return bag.fcurves if bag is not None else ()
+
+
+def write_curve(action, id_owner, data_path, index, frames, values, *, group=None):
+    """Write one F-curve in bulk: a keyframe at each of ``frames`` with ``values``.
+
+    ``frames`` and ``values`` have shape (n,). Non-finite values are left out, so a gap in the
+    data stays a gap (no key) instead of becoming zero. Interpolation is linear, which shows
+    captured samples as they are. Returns the F-curve.
+    """
+    frames = np.asarray(frames, dtype=np.float64)
+    values = np.asarray(values, dtype=np.float64)
+    keep = np.isfinite(values)
+    if _LAYERED:
+        bag = _channelbag(action, id_owner, create=True)
+        collection = bag.fcurves
+        fcurve = collection.find(data_path, index=index)
+        if fcurve is None:
+            fcurve = collection.new(data_path, index=index)
+        if group is not None:
+            fcurve.group = bag.groups.get(group) or bag.groups.new(group)
+    else:
+        fcurve = action.fcurves.find(data_path, index=index)
+        if fcurve is None:
+            fcurve = action.fcurves.new(data_path, index=index, action_group=group or "")
+    fcurve.keyframe_points.clear()
+    count = int(keep.sum())
+    fcurve.keyframe_points.add(count)
+    co = np.empty((count, 2), dtype=np.float64)
+    co[:, 0] = frames[keep]
+    co[:, 1] = values[keep]
+    fcurve.keyframe_points.foreach_set("co", co.ravel())
+    fcurve.keyframe_points.foreach_set(
+        "interpolation", np.full(count, _LINEAR, dtype=np.int32)
+    )
+    fcurve.update()
+    return fcurve
+
+
+_LINEAR = bpy.types.Keyframe.bl_rna.properties["interpolation"].enum_items["LINEAR"].value
+
+
+def sample_curve(fcurve, frames):
+    """Evaluate an F-curve at ``frames`` (shape (n,)); returns values of shape (n,)."""
+    return np.fromiter((fcurve.evaluate(f) for f in frames), dtype=np.float64, count=len(frames))
