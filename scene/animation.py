@@ -61,16 +61,12 @@ def write_curve(action, id_owner, data_path, index, frames, values, *, group=Non
     keep = np.isfinite(values)
     if _LAYERED:
         bag = _channelbag(action, id_owner, create=True)
-        collection = bag.fcurves
-        fcurve = collection.find(data_path, index=index)
-        if fcurve is None:
-            fcurve = collection.new(data_path, index=index)
-        if group is not None:
-            fcurve.group = bag.groups.get(group) or bag.groups.new(group)
+        curves, groups = bag.fcurves, bag.groups
     else:
-        fcurve = action.fcurves.find(data_path, index=index)
-        if fcurve is None:
-            fcurve = action.fcurves.new(data_path, index=index, action_group=group or "")
+        curves, groups = action.fcurves, action.groups
+    fcurve = curves.find(data_path, index=index) or curves.new(data_path, index=index)
+    if group is not None and (fcurve.group is None or fcurve.group.name != group):
+        fcurve.group = groups.get(group) or groups.new(group)
     fcurve.keyframe_points.clear()
     count = int(keep.sum())
     fcurve.keyframe_points.add(count)

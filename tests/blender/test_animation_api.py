@@ -1,0 +1,59 @@
+"""scene.animation on the Blender it runs in: 4.2's Action.fcurves or 4.4+ slots/channelbags."""
+
+import importlib
+import sys
+from pathlib import Path
+
+import bpy
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+import batch  # noqa: E402
+
+batch.load_extension()
+animation = importlib.import_module(f"{batch.PACKAGE}.scene.animation")
+
+
+@pytest.fixture
+def dog():
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    obj = bpy.data.objects.new("Dog", None)
+    bpy.context.scene.collection.objects.link(obj)
+    return obj
+
+
+def test_written_curve_plays_back_and_keeps_gaps(dog):
+    action = animation.new_action(dog, "Walk")
+    frames = np.arange(1.0, 21.0)
+    values = 0.1 * np.sin(frames / 3.0)  # metres
+    values[[4, 5]] = np.nan  # a marker gap of two frames
+    fcurve = animation.write_curve(action, dog, "location", 2, frames, values, group="Dog")
+
+    assert dog.animation_data.action == action
+    assert len(fcurve.keyframe_points) == 18
+    assert fcurve.group.name == "Dog"
+    keyed = np.delete(frames, [4, 5])
+    np.testing.assert_allclose(
+        animation.sample_curve(fcurve, keyed), np.delete(values, [4, 5]), atol=1e-6
+    )
+    bpy.context.scene.frame_set(10)
+    assert dog.location.z == pytest.approx(values[9], abs=1e-6)
+    # Linear interpolation across the gap, not a drop to zero.
+    between = animation.sample_curve(fcurve, np.array([5.5]))[0]
+    assert between == pytest.approx((values[3] + values[6]) / 2, abs=1e-6)
+
+
+def test_rewriting_a_curve_replaces_its_keys(dog):
+    action = animation.new_action(dog, "Walk")
+    frames = np.arange(1.0, 11.0)
+    animation.write_curve(action, dog, "location", 0, frames, np.ones(10), group="Dog")
+    fcurve = animation.write_curve(
+        action, dog, "location", 0, frames[:5], np.full(5, 2.0), group="Hips"
+    )
+
+    curves = list(animation.fcurves(action, dog))
+    assert len(curves) == 1
+    assert len(fcurve.keyframe_points) == 5
+    assert fcurve.group.name == "Hips"
+    np.testing.assert_allclose(animation.sample_curve(curves[0], frames[:5]), 2.0)
