@@ -1,0 +1,117 @@
+"""Install the extension zip into this Blender and use it; writes what happened as JSON.
+
+    python -S installed_extension.py ZIP REPORT.json RUNS.json [CORPUS]
+
+Run by test_install_extension.py in a subprocess whose Blender user folders are empty
+temporary ones and whose Python sees only bpy and numpy, as in a Blender install: scipy,
+ezc3d and c3d can come only from the wheels inside the zip. RUNS.json lists the operators to
+call through the installed extension: ``[{"operator": "gait.x", "args": {...}, "adds":
+{"objects": 1}}]``; ``{corpus}`` in a string argument becomes the CORPUS folder.
+"""
+
+import importlib
+import json
+import sys
+from pathlib import Path
+
+import bpy
+
+REPO = "user_default"
+MODULE = f"bl_ext.{REPO}.gait_analogy"
+BUNDLED = ("scipy", "ezc3d", "c3d")
+
+
+def run_operator(idname, args):
+    """Call ``bpy.ops.<idname>(**args)``; returns its result set as a sorted list or the error."""
+    category, name = idname.split(".")
+    try:
+        return sorted(getattr(getattr(bpy.ops, category), name)(**args))
+    except (RuntimeError, TypeError, AttributeError) as error:
+        return [f"error: {error}"]
+
+
+def read_corpus(corpus):
+    """Read real captures with the bundled readers: marker counts, frames and a sample point."""
+    import c3d
+    import ezc3d
+
+    integer_trial = ezc3d.c3d(str(corpus / "c3d-org" / "Eb015pi.c3d"))
+    points = integer_trial["data"]["points"]  # (4, markers, frames), mm
+    with open(corpus / "c3d-org" / "Eb015sr.c3d", "rb") as handle:  # MIPS: ezc3d refuses it
+        frames = [frame[1][:, :3].tolist() for frame in c3d.Reader(handle).read_frames()]
+    return {
+        "ezc3d_points_shape": list(points.shape),
+        "ezc3d_first_point": points[:3, 0, 0].tolist(),
+        "c3d_mips_frames": len(frames),
+        "c3d_mips_first_point": frames[0][0],
+    }
+
+
+def write_and_play(package):
+    """Key a curve through the installed ``scene.animation`` and read it back at frame 3."""
+    animation = importlib.import_module(f"{package.__name__}.scene.animation")
+    import numpy as np
+    import scipy.interpolate
+
+    obj = bpy.data.objects.new("InstallCheck", None)
+    bpy.context.scene.collection.objects.link(obj)
+    action = animation.new_action(obj, "InstallCheck")
+    frames = np.arange(1.0, 6.0)
+    values = scipy.interpolate.CubicSpline([1.0, 3.0, 5.0], [0.0, 1.0, 0.0])(frames)
+    animation.write_curve(action, obj, "location", 0, frames, values)
+    bpy.context.scene.frame_set(3)
+    played = obj.location.x
+    bpy.data.objects.remove(obj)
+    bpy.data.actions.remove(action)
+    return {"written": values.tolist(), "played_at_frame_3": played}
+
+
+def main(zip_path, report_path, runs_path, corpus=None):
+    report = {
+        "blender": list(bpy.app.version),
+        "user_extensions": bpy.utils.user_resource("EXTENSIONS"),
+    }
+    report["install"] = sorted(
+        bpy.ops.extensions.package_install_files(
+            filepath=zip_path, repo=REPO, enable_on_install=True
+        )
+    )
+    report["enabled"] = MODULE in {addon.module for addon in bpy.context.preferences.addons}
+    package = sys.modules[MODULE]
+    report["package_file"] = package.__file__
+    root = Path(package.__file__).parent
+    report["installed_files"] = sorted(
+        path.relative_to(root).as_posix()
+        for path in root.rglob("*")
+        if path.is_file() and "__pycache__" not in path.parts
+    )
+    report["bundled"] = {name: importlib.import_module(name).__file__ for name in BUNDLED}
+    report["numpy"] = importlib.import_module("numpy").__file__
+    if corpus is not None:
+        report["corpus"] = read_corpus(Path(corpus))
+    report["animation"] = write_and_play(package)
+
+    classes = [
+        *importlib.import_module(f"{MODULE}.operators").classes,
+        *importlib.import_module(f"{MODULE}.panels").classes,
+    ]
+    report["registered"] = {cls.__name__: cls.is_registered for cls in classes}
+    report["runs"] = []
+    for run in json.loads(Path(runs_path).read_text()):
+        args = {
+            key: value.format(corpus=corpus) if isinstance(value, str) else value
+            for key, value in run["args"].items()
+        }
+        before = {kind: len(getattr(bpy.data, kind)) for kind in run["adds"]}
+        result = run_operator(run["operator"], args)
+        added = {kind: len(getattr(bpy.data, kind)) - count for kind, count in before.items()}
+        report["runs"].append({"operator": run["operator"], "result": result, "added": added})
+
+    bpy.ops.preferences.addon_disable(module=MODULE)
+    report["disabled"] = MODULE not in {addon.module for addon in bpy.context.preferences.addons}
+    report["registered_after_disable"] = [cls.__name__ for cls in classes if cls.is_registered]
+    Path(report_path).write_text(json.dumps(report, indent=1))
+
+
+if __name__ == "__main__":
+    main(*sys.argv[1:])

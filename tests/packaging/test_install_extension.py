@@ -1,0 +1,109 @@
+"""The linux-x64 zip installs into a fresh Blender user folder and works from there.
+
+The check runs in a subprocess (installed_extension.py) whose Blender user folders are an empty
+temporary folder, so the developer's own preferences and extensions are never read or touched,
+and whose Python sees only bpy and numpy (as in a Blender install): scipy, ezc3d and c3d must
+come from the wheels in the zip.
+"""
+
+import importlib.util
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+HERE = Path(__file__).resolve().parent
+CORPUS = HERE.parents[2] / "shared" / "c3d-corpus"
+
+# Operators called through the installed extension, in order: bl_idname, keyword arguments
+# ({corpus} = the shared C3D corpus folder) and how many datablocks of each kind the call adds.
+OPERATOR_RUNS = []
+
+
+def blender_like_path(tmp_path):
+    """A folder holding only links to this Python's bpy and numpy (and numpy's own libraries)."""
+    site = tmp_path / "site"
+    site.mkdir()
+    for name in ("bpy", "numpy"):
+        package = Path(importlib.util.find_spec(name).origin).parent
+        for entry in (package, package.with_name(f"{name}.libs")):
+            if entry.exists():
+                (site / entry.name).symlink_to(entry)
+    return site
+
+
+@pytest.fixture(scope="module")
+def installed(built_zips, tmp_path_factory):
+    """The report of installing and using the linux-x64 zip in a fresh user folder."""
+    tmp = tmp_path_factory.mktemp("install")
+    user = tmp / "user"
+    env = {key: value for key, value in os.environ.items() if not key.startswith("PYTHON")}
+    env.update(HOME=str(user), PYTHONPATH=str(blender_like_path(tmp)))
+    for kind in ("RESOURCES", "CONFIG", "SCRIPTS", "DATAFILES", "EXTENSIONS"):
+        env[f"BLENDER_USER_{kind}"] = str(user / kind.lower())
+    runs = tmp / "runs.json"
+    runs.write_text(json.dumps(OPERATOR_RUNS))
+    report = tmp / "report.json"
+    corpus = [str(CORPUS)] if CORPUS.is_dir() else []
+    result = subprocess.run(
+        [sys.executable, "-S", str(HERE / "installed_extension.py"),
+         str(built_zips["linux-x64"]), str(report), str(runs), *corpus],
+        cwd=tmp, env=env, capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert result.returncode == 0, result.stdout + result.stderr
+    return json.loads(report.read_text()) | {"user": str(user)}
+
+
+def test_installs_and_enables_in_the_empty_user_folder(installed):
+    assert installed["install"] == ["FINISHED"]
+    assert installed["enabled"]
+    extensions = Path(installed["user"]) / "extensions"
+    assert installed["user_extensions"] == str(extensions)
+    package = Path(installed["package_file"]).parent
+    assert package == extensions / "user_default" / "gait_analogy"
+    files = installed["installed_files"]
+    assert {"__init__.py", "blender_manifest.toml", "scene/animation.py"} <= set(files)
+    assert not [name for name in files if name.startswith(("tests/", "tools/"))]
+
+
+def test_bundled_wheels_are_the_ones_imported(installed):
+    site = (
+        Path(installed["user"]) / "extensions" / ".local" / "lib" / "python3.11" / "site-packages"
+    )
+    for name in ("scipy", "ezc3d", "c3d"):
+        assert Path(installed["bundled"][name]).is_relative_to(site), name
+    assert not Path(installed["numpy"]).is_relative_to(site)  # numpy stays Blender's own
+
+
+def test_installed_code_keys_animation(installed):
+    animation = installed["animation"]
+    assert animation["written"][2] == pytest.approx(1.0)  # the spline's peak at frame 3
+    assert animation["played_at_frame_3"] == pytest.approx(1.0, abs=1e-6)
+
+
+def test_bundled_readers_read_real_captures(installed):
+    if "corpus" not in installed:
+        pytest.skip(f"the shared C3D corpus is not at {CORPUS}")
+    corpus = installed["corpus"]
+    assert corpus["ezc3d_points_shape"] == [4, 26, 450]  # Eb015pi: 26 markers, 450 frames
+    assert corpus["c3d_mips_frames"] == 450  # Eb015sr, the same trial on a MIPS processor
+    # Same trial, same first marker position, within the integer file's scale (mm).
+    assert corpus["c3d_mips_first_point"] == pytest.approx(corpus["ezc3d_first_point"], abs=0.5)
+
+
+def test_operators_and_panels_register_and_unregister(installed):
+    assert all(installed["registered"].values()), installed["registered"]
+    assert installed["disabled"]
+    assert installed["registered_after_disable"] == []
+
+
+def test_operators_run_through_the_installed_extension(installed):
+    assert [run["operator"] for run in installed["runs"]] == [
+        run["operator"] for run in OPERATOR_RUNS
+    ]
+    for run, expected in zip(installed["runs"], OPERATOR_RUNS, strict=True):
+        assert run["result"] == ["FINISHED"], run
+        assert run["added"] == expected["adds"], run

@@ -1,0 +1,105 @@
+"""The manifest passes Blender's own validation, and each platform zip holds what it needs."""
+
+import subprocess
+import sys
+import tomllib
+import zipfile
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+PLATFORMS = {"linux-x64", "windows-x64", "macos-arm64", "macos-x64"}
+
+
+def validate(build_tool, path):
+    return subprocess.run(
+        [sys.executable, str(build_tool.extension_cli()), "validate", str(path)],
+        capture_output=True,
+        text=True,
+    )
+
+
+def test_manifest_passes_the_extension_cli_validate(build_tool):
+    result = validate(build_tool, ROOT)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "Success" in result.stdout
+
+
+def test_validate_rejects_a_broken_manifest(build_tool, tmp_path):
+    text = (ROOT / "blender_manifest.toml").read_text()
+    (tmp_path / "blender_manifest.toml").write_text(text.replace('"4.2.0"', '"4.2"'))
+    (tmp_path / "__init__.py").write_text("")
+    result = validate(build_tool, tmp_path)
+    assert result.returncode != 0
+    assert "blender_version_min" in result.stdout + result.stderr
+
+
+def test_manifest_fields(manifest):
+    assert manifest["id"] == "gait_analogy"
+    assert manifest["type"] == "add-on"
+    assert manifest["license"] == ["SPDX:GPL-3.0-or-later"]
+    assert manifest["blender_version_min"] == "4.2.0"
+    assert len(manifest["permissions"]["files"]) > 10  # a reason, not just a flag
+    assert set(manifest["platforms"]) == PLATFORMS
+    excluded = manifest["build"]["paths_exclude_pattern"]
+    for dev_path in ("/tests/", "/tools/", "/benchmarks/", "/.venv*/", "/wheels/", "/build/"):
+        assert dev_path in excluded
+
+
+def test_manifest_wheels_are_the_pinned_bundle_for_every_platform(build_tool, manifest):
+    pins = build_tool.bundled_pins()
+    assert set(pins) == {"scipy", "ezc3d", "c3d"}
+    wheels = [Path(entry).name for entry in manifest["wheels"]]
+    assert not [name for name in wheels if name.lower().startswith("numpy")]  # Blender's own
+    for platform in PLATFORMS:
+        fitting = [name for name in wheels if platform in build_tool.wheel_platforms(name)]
+        assert sorted(build_tool.wheel_name_version(name) for name in fitting) == sorted(
+            pins.items()
+        ), platform
+        for name in fitting:
+            python_tag = name.split("-")[-3]
+            assert python_tag in ("cp311", "py3"), name
+
+
+def test_wheel_platforms_reads_wheel_tags(build_tool):
+    assert build_tool.wheel_platforms(
+        "x-1-cp311-cp311-manylinux_2_17_x86_64.manylinux2014_x86_64.whl"
+    ) == {"linux-x64"}
+    assert build_tool.wheel_platforms("x-1-cp311-cp311-macosx_10_9_universal2.whl") == {
+        "macos-arm64",
+        "macos-x64",
+    }
+    assert build_tool.wheel_platforms("x-1-py3-none-any.whl") == PLATFORMS
+    assert build_tool.wheel_platforms("x-1-cp311-cp311-win32.whl") == set()
+
+
+@pytest.mark.parametrize("platform", sorted(PLATFORMS))
+def test_platform_zip_holds_its_wheels_and_no_development_files(
+    build_tool, manifest, built_zips, platform
+):
+    path = built_zips[platform]
+    with zipfile.ZipFile(path) as archive:
+        names = archive.namelist()
+        packed = tomllib.loads(archive.read("blender_manifest.toml").decode())
+    wheels = sorted(name for name in names if name.startswith("wheels/"))
+    expected = sorted(
+        entry.removeprefix("./")
+        for entry in manifest["wheels"]
+        if platform in build_tool.wheel_platforms(entry)
+    )
+    assert wheels == expected
+    assert packed["build"]["generated"]["platforms"] == [platform]
+    for needed in ("__init__.py", "operators/__init__.py", "panels/__init__.py", "batch.py"):
+        assert needed in names
+    assert "scene/animation.py" in names and "gait_analogy/errors.py" in names
+    development = [
+        name
+        for name in names
+        if name.split("/")[0] in ("tests", "tools", "benchmarks", "conftest.py", "Makefile")
+        or name.startswith(".")
+        or "__pycache__" in name
+    ]
+    assert development == []
+    result = validate(build_tool, path)
+    assert result.returncode == 0, result.stdout + result.stderr
