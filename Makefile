@@ -12,7 +12,8 @@ $(VENV)/installed: requirements.txt
 	$(PY) -m pip install --quiet -r requirements.txt
 	touch $@
 
-# Blender 4.2 LTS: the same pins with bpy 4.2; the Blender-side tests run on it as well.
+# Blender 4.2 LTS: the same pins with bpy 4.2; the Blender-side tests run on it as well,
+# installing the zips built with 5.0's extension CLI (the ones `make package` ships).
 VENV42 := .venv-4.2
 PY42 := $(VENV42)/bin/python
 TESTS_ON_42 = $(wildcard tests/blender tests/e2e tests/packaging)
@@ -30,7 +31,7 @@ demo: $(VENV)/installed
 test: $(VENV)/installed $(VENV42)/installed
 	$(PY) -m ruff check .
 	$(PY) -m pytest -q
-	$(PY42) -m pytest -q $(TESTS_ON_42)
+	GAIT_BUILD_PYTHON=$(abspath $(PY)) $(PY42) -m pytest -q $(TESTS_ON_42)
 
 bench: $(VENV)/installed
 	$(PY) benchmarks/analogy_core.py

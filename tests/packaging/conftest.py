@@ -1,6 +1,7 @@
 """Fixtures of the packaging tests: the build tool and the zips it builds."""
 
 import importlib.util
+import os
 import subprocess
 import sys
 import tomllib
@@ -29,10 +30,16 @@ def manifest():
 
 @pytest.fixture(scope="session")
 def built_zips(tmp_path_factory, manifest):
-    """``{platform: zip path}`` made by the build tool exactly as ``make package`` runs it."""
+    """``{platform: zip path}`` made by the build tool as ``make package`` runs it.
+
+    The build runs with ``$GAIT_BUILD_PYTHON`` if set (``make test`` sets it to the 5.0 venv's
+    Python for the 4.2 run, so 4.2 installs the very zips that ``make package`` ships), else
+    with this Python.
+    """
     out = tmp_path_factory.mktemp("build")
+    python = os.environ.get("GAIT_BUILD_PYTHON", sys.executable)
     result = subprocess.run(
-        [sys.executable, str(ROOT / "tools" / "build_extension.py"), "--out", str(out)],
+        [python, str(ROOT / "tools" / "build_extension.py"), "--out", str(out)],
         capture_output=True,
         text=True,
     )
