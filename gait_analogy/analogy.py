@@ -1,0 +1,216 @@
+"""The motion analogy A : A' :: B : B' (thesis sec. 3.4 to 3.7), per DOF and for timing.
+
+The fit (thesis eq. 3 to 6, in the consistent direction A -> A')
+-----------------------------------------------------------------
+For one DOF with time-aligned curves x = A~ and y = A'~ (frames,), find smooth a(t), b(t) with
+``y ~ a x + b`` by minimizing::
+
+    E(a, b) = ||diag(x) a + b - y||^2 + wa r^2 ||D a||^2 + wb r^2 ||D b||^2 + eps ||a - 1||^2
+
+Conventions that make the result meaningful whatever the units:
+
+- **About each subject's own posture.** x and y are taken relative to A's mean, and B' is made
+  about B's mean: ``B' = mean(B) + a (B - mean(B)) + b``. Offsetting a DOF by a constant in A,
+  A' and B then offsets B' by the same constant, which the thesis's plain form does not do
+  when a != 1.
+- **Unit-free weights.** x and y are divided by the spread s of A and A' about A's mean (their
+  RMS), so a DOF that moves 1 degree or 60, in degrees or radians, gets the same fit; b comes
+  back multiplied by s. The weights are those of curves of unit spread sampled at 60 fps: at
+  another rate the difference terms are rescaled by ``r = fps / 60`` so that a(t) and b(t) keep
+  the same smoothness in seconds. The thesis's values wa = 2e6, wb = 2 are the defaults.
+- **First differences.** D is the (frames - 1, frames) forward-difference matrix. The thesis's
+  eq. 5 uses central differences inside, whose null space holds the frame-to-frame alternating
+  sequence, so noise at the highest frequency would pass its smoothing untouched.
+- **A DOF that does not move.** The small ``eps`` pull of a towards 1 settles the fit where x
+  carries no information (a constant DOF): a = 1 and b = the offset, never NaN.
+
+The normal equations form a symmetric positive definite system with bandwidth 2 when a and b
+are interleaved, solved by banded Cholesky in O(frames) per DOF.
+
+Timing (thesis eq. 8 to 10)
+---------------------------
+The alignment curves S_A->B and S_A'->B (source times, in seconds, on B's frames) are fitted
+as one more DOF and the fit applied to B's own clock, S_B->B(t) = t. The result, B's frames
+expressed in B' time, is made strictly increasing within the slope limit, inverted, and used
+to resample B'~: B' then has A''s rhythm relative to A.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.linalg import solveh_banded
+
+from . import timewarp
+from .errors import GaitAnalogyError
+from .motion import (
+    Motion,
+    from_analysis_space,
+    reorder,
+    same_dofs,
+    to_analysis_space,
+    unwrap_rotations,
+)
+
+REFERENCE_FPS = 60.0
+_PRIOR_A = 1e-6
+_SPREAD_FLOOR = 1e-9
+
+
+@dataclass(frozen=True)
+class Weights:
+    """Smoothness weights of a(t) and b(t), unit-free (see the module docstring)."""
+
+    wa: float = 2e6
+    wb: float = 2.0
+
+    def __post_init__(self):
+        if not (self.wa >= 0 and self.wb >= 0):
+            raise GaitAnalogyError(f"weights must be non-negative; got wa={self.wa}, wb={self.wb}")
+
+
+@dataclass(frozen=True)
+class Fit:
+    """Per-DOF analogy parameters on the target's frames.
+
+    ``a`` is unitless, ``b`` in the DOF's units; both (frames, dofs). ``source_mean`` (dofs,)
+    is A's posture about which the fit was made.
+    """
+
+    a: np.ndarray
+    b: np.ndarray
+    source_mean: np.ndarray
+
+    def apply(self, target: np.ndarray) -> np.ndarray:
+        """Thesis eq. 7 about the target's own posture: (frames, dofs) -> (frames, dofs)."""
+        target_mean = target.mean(axis=0)
+        return target_mean + self.a * (target - target_mean) + self.b
+
+
+def fit(healthy: np.ndarray, affected: np.ndarray, /, *, weights: Weights = Weights(),
+        fps: float = REFERENCE_FPS) -> Fit:
+    """Fit ``affected ~ a * healthy + b`` per DOF on time-aligned curves of shape (frames, dofs).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.linspace(0, 4 * np.pi, 240)[:, None]
+    >>> f = fit(10 * np.sin(t), 5 * np.sin(t) + 3)
+    >>> round(float(f.a.mean()), 3), round(float(f.b.mean()), 3)
+    (0.5, 3.0)
+    """
+    x = np.asarray(healthy, dtype=np.float64)
+    y = np.asarray(affected, dtype=np.float64)
+    if x.shape != y.shape or x.ndim != 2:
+        raise GaitAnalogyError(
+            f"fit needs two aligned (frames, dofs) arrays; got {x.shape} and {y.shape}"
+        )
+    if x.shape[0] < 2:
+        raise GaitAnalogyError("fit needs at least 2 aligned frames")
+    if not (np.isfinite(x).all() and np.isfinite(y).all()):
+        raise GaitAnalogyError("aligned curves contain NaN or infinite values; fill gaps first")
+    mean = x.mean(axis=0)
+    xc, yc = x - mean, y - mean
+    spread = np.sqrt(0.5 * (np.mean(xc**2, axis=0) + np.mean(yc**2, axis=0)))
+    spread = np.where(spread > _SPREAD_FLOOR, spread, 1.0)
+    xn, yn = xc / spread, yc / spread
+    rate = (fps / REFERENCE_FPS) ** 2
+    a, b = _solve(xn, yn, weights.wa * rate, weights.wb * rate)
+    return Fit(a=a, b=b * spread, source_mean=mean)
+
+
+def _solve(x, y, wa, wb):
+    """Banded solve of the normal equations for all DOFs; x, y (frames, dofs) -> a, b."""
+    n, dofs = x.shape
+    # Unknowns interleaved as (a0, b0, a1, b1, ...); upper band storage, bandwidth 2.
+    second = np.ones(n)
+    second[1:-1] = 2.0  # diagonal of D^T D
+    a_out, b_out = np.empty((n, dofs)), np.empty((n, dofs))
+    for d in range(dofs):
+        xd, yd = x[:, d], y[:, d]
+        band = np.zeros((3, 2 * n))
+        band[2, 0::2] = xd**2 + wa * second + _PRIOR_A
+        band[2, 1::2] = 1.0 + wb * second
+        band[1, 1::2] = xd  # a_i -- b_i
+        band[0, 2::2] = -wa  # a_i -- a_{i+1}
+        band[0, 3::2] = -wb  # b_i -- b_{i+1}
+        rhs = np.empty(2 * n)
+        rhs[0::2] = xd * yd + _PRIOR_A
+        rhs[1::2] = yd
+        solution = solveh_banded(band, rhs, check_finite=False)
+        a_out[:, d], b_out[:, d] = solution[0::2], solution[1::2]
+    return a_out, b_out
+
+
+@dataclass(frozen=True)
+class Synthesis:
+    """The result B' with what produced it, for reports and checks.
+
+    ``healthy_alignment`` and ``affected_alignment`` map A and A' onto B's frames; ``fit`` holds
+    a(t), b(t) per DOF on B's frames; ``timing`` is B's frames expressed in B' frames
+    (frames_B,), strictly increasing, the curve S_B->B' of eq. 10 before inversion.
+    """
+
+    motion: Motion
+    healthy_alignment: timewarp.Alignment
+    affected_alignment: timewarp.Alignment
+    fit: Fit
+    timing: np.ndarray
+    warped_healthy: np.ndarray = field(repr=False)
+    warped_affected: np.ndarray = field(repr=False)
+
+
+def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
+               weights: Weights = Weights(), max_slope: int = 2) -> Synthesis:
+    """Make B' from A (healthy), A' (affected) and B (target), all with the same DOFs.
+
+    The motions are taken as they are (crop them to corresponding strides first). A and A'
+    should already be carried onto B's proportions (:func:`motion.scale_locations`). B' has
+    B's frame rate and DOF order.
+    """
+    names = same_dofs(target, healthy, affected)
+    motions = [unwrap_rotations(reorder(m, names)) for m in (healthy, affected, target)]
+    (a_motion, _), (a2_motion, _), (b_motion, travel) = map(to_analysis_space, motions)
+    scale = _feature_scale(b_motion.values)
+    b_features = b_motion.values / scale
+    healthy_alignment = timewarp.align(a_motion.values / scale, b_features, max_slope=max_slope)
+    affected_alignment = timewarp.align(a2_motion.values / scale, b_features, max_slope=max_slope)
+    warped_healthy = timewarp.warp(a_motion.values, healthy_alignment)
+    warped_affected = timewarp.warp(a2_motion.values, affected_alignment)
+    spatial = fit(warped_healthy, warped_affected, weights=weights, fps=b_motion.fps)
+    aligned_result = spatial.apply(b_motion.values)
+    timing = retime(healthy_alignment.source_time / a_motion.fps,
+                    affected_alignment.source_time / a2_motion.fps,
+                    fps=b_motion.fps, weights=weights, max_slope=max_slope)
+    frames = timewarp.invert(timing)
+    result = b_motion.with_values(timewarp.resample(aligned_result, frames))
+    return Synthesis(
+        motion=from_analysis_space(result, travel),
+        healthy_alignment=healthy_alignment,
+        affected_alignment=affected_alignment,
+        fit=spatial,
+        timing=timing,
+        warped_healthy=warped_healthy,
+        warped_affected=warped_affected,
+    )
+
+
+def retime(healthy_time: np.ndarray, affected_time: np.ndarray, /, *, fps: float,
+           weights: Weights = Weights(), max_slope: int = 2) -> np.ndarray:
+    """Timing as a DOF (thesis eq. 8, 9): B's frames expressed in B' frames, shape (frames,).
+
+    ``healthy_time`` and ``affected_time`` are S_A->B and S_A'->B: for each of B's frames, the
+    time in seconds of the corresponding frame of A and of A'. The fit of the second on the
+    first is applied to B's own clock; the curve starts at frame 0, is strictly increasing and
+    its slope stays within [1 / max_slope, max_slope].
+    """
+    clock = np.arange(healthy_time.shape[0]) / fps
+    timing_fit = fit(healthy_time[:, None], affected_time[:, None], weights=weights, fps=fps)
+    b_prime_time = timing_fit.apply(clock[:, None])[:, 0] * fps
+    curve = timewarp.limit_slope(b_prime_time, max_slope)
+    return curve - curve[0]
+
+
+def _feature_scale(values: np.ndarray) -> np.ndarray:
+    """Per-DOF scale (dofs,) that gives every moving DOF unit spread in pose distances."""
+    spread = values.std(axis=0)
+    return np.where(spread > _SPREAD_FLOOR, spread, np.inf)
