@@ -66,6 +66,47 @@ def write_and_play(package):
     return {"written": values.tolist(), "played_at_frame_3": played}
 
 
+def synthesize_with_installed_core(package):
+    """A' of a made-up Labrador carried onto a German Shepherd by the installed core.
+
+    Returns B' and the true B' frame counts and the RMS error over all rotation DOFs (deg) of
+    B' and, for scale, of B left unchanged, both against the true B'.
+    """
+    import numpy as np
+
+    core = f"{package.__name__}.gait_analogy"
+    synthetic = importlib.import_module(f"{core}.synthetic")
+    analogy = importlib.import_module(f"{core}.analogy")
+    motion = importlib.import_module(f"{core}.motion")
+    skeleton = importlib.import_module(f"{core}.skeleton")
+    labrador, shepherd = synthetic.breed("labrador"), synthetic.breed("german_shepherd")
+    condition = synthetic.condition("hip_dysplasia")
+    healthy = synthetic.walk(labrador, strides=2)
+    target = synthetic.walk(shepherd, strides=2)
+    truth = synthetic.apply_condition(target, condition)
+    factor = (
+        skeleton.canine(shepherd.proportions).size() / skeleton.canine(labrador.proportions).size()
+    )
+    result = analogy.synthesize(
+        motion.scale_locations(healthy, factor),
+        motion.scale_locations(synthetic.apply_condition(healthy, condition), factor),
+        target,
+    ).motion
+    rotations = truth.rotation_mask()
+
+    def rms(values):
+        frames = min(len(values), truth.frames)
+        error = values[:frames, rotations] - truth.values[:frames, rotations]
+        return float(np.sqrt(np.mean(error**2)))
+
+    return {
+        "frames": result.frames,
+        "true_frames": truth.frames,
+        "rms_deg": rms(result.values),
+        "rms_unchanged_deg": rms(target.values),
+    }
+
+
 def main(zip_path, report_path, runs_path, corpus=None):
     report = {
         "blender": list(bpy.app.version),
@@ -90,6 +131,7 @@ def main(zip_path, report_path, runs_path, corpus=None):
     if corpus is not None:
         report["corpus"] = read_corpus(Path(corpus))
     report["animation"] = write_and_play(package)
+    report["synthesis"] = synthesize_with_installed_core(package)
 
     classes = [
         *importlib.import_module(f"{MODULE}.operators").classes,

@@ -94,6 +94,13 @@ def test_bundled_readers_read_real_captures(installed):
     assert corpus["c3d_mips_first_point"] == pytest.approx(corpus["ezc3d_first_point"], abs=0.5)
 
 
+def test_installed_core_synthesizes_with_bundled_scipy(installed):
+    synthesis = installed["synthesis"]
+    assert synthesis["frames"] == synthesis["true_frames"]  # hip dysplasia: 10 % slower
+    assert synthesis["rms_deg"] < 3.0
+    assert synthesis["rms_deg"] < synthesis["rms_unchanged_deg"] / 4
+
+
 def test_operators_and_panels_register_and_unregister(installed):
     assert all(installed["registered"].values()), installed["registered"]
     assert installed["disabled"]
