@@ -103,3 +103,28 @@ def test_platform_zip_holds_its_wheels_and_no_development_files(
     assert development == []
     result = validate(build_tool, path)
     assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_build_refuses_a_manifest_out_of_step_with_the_pins_until_updated(tmp_path):
+    for name in ("blender_manifest.toml", "requirements.txt", "__init__.py"):
+        (tmp_path / name).write_text((ROOT / name).read_text())
+    (tmp_path / "tools").mkdir()
+    (tmp_path / "tools" / "build_extension.py").write_text(
+        (ROOT / "tools" / "build_extension.py").read_text()
+    )
+    (ROOT / "wheels").mkdir(exist_ok=True)
+    (tmp_path / "wheels").symlink_to(ROOT / "wheels")
+    manifest = tmp_path / "blender_manifest.toml"
+    text = manifest.read_text()
+    dropped = next(line for line in text.splitlines() if "scipy-" in line and "win_amd64" in line)
+    manifest.write_text(text.replace(dropped + "\n", ""))
+    script = [sys.executable, str(tmp_path / "tools" / "build_extension.py")]
+
+    refused = subprocess.run(script, capture_output=True, text=True)
+    assert refused.returncode == 1
+    assert "--update-manifest" in refused.stderr and "win_amd64" in refused.stderr
+
+    updated = subprocess.run([*script, "--update-manifest"], capture_output=True, text=True)
+    assert updated.returncode == 0, updated.stdout + updated.stderr
+    assert manifest.read_text() == text
+    assert len(list((tmp_path / "build").glob("gait_analogy-*.zip"))) == 4
