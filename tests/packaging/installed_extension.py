@@ -152,6 +152,12 @@ def main(zip_path, report_path, runs_path, corpus=None):
     bpy.ops.preferences.addon_disable(module=MODULE)
     report["disabled"] = MODULE not in {addon.module for addon in bpy.context.preferences.addons}
     report["registered_after_disable"] = [cls.__name__ for cls in classes if cls.is_registered]
+    report["uninstall"] = sorted(
+        bpy.ops.extensions.package_uninstall(
+            repo_directory=str(root.parent), repo_index=-1, pkg_id="gait_analogy"
+        )
+    )
+    report["left_after_uninstall"] = root.exists()
     Path(report_path).write_text(json.dumps(report, indent=1))
 
 

@@ -107,6 +107,11 @@ def test_operators_and_panels_register_and_unregister(installed):
     assert installed["registered_after_disable"] == []
 
 
+def test_uninstalls_without_leftovers(installed):
+    assert installed["uninstall"] == ["FINISHED"]
+    assert not installed["left_after_uninstall"]
+
+
 def test_operators_run_through_the_installed_extension(installed):
     assert [run["operator"] for run in installed["runs"]] == [
         run["operator"] for run in OPERATOR_RUNS
