@@ -75,6 +75,100 @@ def command(name, help_text):
     return decorate
 
 
+def _numbered(path, index, count):
+    """``path`` itself for a single result, else ``stem_N.ext`` for result N (from 1)."""
+    path = Path(path)
+    return path if count == 1 else path.with_name(f"{path.stem}_{index + 1}{path.suffix}")
+
+
+def load_input(path):
+    """Bring one motion file into the scene as an armature; returns the object."""
+    from gait_analogy_extension.scene import files
+
+    suffix = Path(path).suffix.lower()
+    if suffix == ".bvh":
+        return files.import_bvh(path)
+    raise BadInput(f"{path}: not a motion file this batch reads (.bvh)")
+
+
+@command("synthesize", "make B' from healthy A, affected A' and target B captures")
+def configure_synthesize(parser):
+    parser.add_argument("--healthy", action="append", required=True, metavar="FILE",
+                        help="healthy capture of the first dog (A); repeat for several")
+    parser.add_argument("--affected", action="append", required=True, metavar="FILE",
+                        help="affected capture of the same dog (A'); repeat for several")
+    parser.add_argument("--target", action="append", required=True, metavar="FILE",
+                        help="healthy capture of the second dog (B); repeat for several")
+    parser.add_argument("--standard-healthy", action="store_true",
+                        help="average several healthy captures into one standard")
+    parser.add_argument("--standard-affected", action="store_true",
+                        help="average several affected captures into one standard")
+    parser.add_argument("--out", metavar="RESULT.blend", help="save the scene with B' here")
+    parser.add_argument("--export-bvh", metavar="FILE", help="write B' as BVH (numbered if several)")
+    parser.add_argument("--wa", type=float, default=2e6, help="smoothness of a(t), unit-free")
+    parser.add_argument("--wb", type=float, default=2.0, help="smoothness of b(t), unit-free")
+    return run_synthesize
+
+
+def run_synthesize(args):
+    """Import the inputs, run the synthesis operator, write what was asked for."""
+    from gait_analogy_extension.operators.synthesize import RESULT_KEY
+    from gait_analogy_extension.scene import armature, files
+
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    load_extension_state()
+    roles = {role: [load_input(p).name for p in getattr(args, role)]
+             for role in ("healthy", "affected", "target")}
+    before = set(bpy.data.objects)
+    run_operator(bpy.ops.gait.synthesize, healthy=",".join(roles["healthy"]),
+                 affected=",".join(roles["affected"]), target=",".join(roles["target"]),
+                 standard_healthy=args.standard_healthy,
+                 standard_affected=args.standard_affected, wa=args.wa, wb=args.wb)
+    results = [obj for obj in bpy.data.objects if obj not in before and RESULT_KEY in obj]
+    for index, obj in enumerate(results):
+        motion, _ = armature.read_motion(obj)
+        line = f"B' {index + 1}: {obj.name!r} ({obj[RESULT_KEY]}), {motion.frames} frames"
+        if args.export_bvh:
+            path = _numbered(args.export_bvh, index, len(results))
+            files.export_bvh(obj, path, motion.fps, motion.frames)
+            line += f", BVH {path}"
+        print(line)
+    if args.out:
+        print(f"scene saved: {save_blend(args.out)}")
+    return results
+
+
+def load_extension_state():
+    """Re-register after a factory reset, which unregisters add-ons loaded by hand."""
+    module = sys.modules[PACKAGE]
+    if not hasattr(bpy.types, "GAIT_OT_synthesize"):
+        module.register()
+
+
+DEMO_INPUTS = ("labrador_healthy", "labrador_hip_dysplasia", "german_shepherd_healthy")
+
+
+@command("demo", "the hip dysplasia case on the bundled sample dogs")
+def configure_demo(parser):
+    parser.add_argument("--out", default="out/demo", metavar="FOLDER",
+                        help="folder for the results (default: out/demo)")
+    return run_demo
+
+
+def run_demo(args):
+    """Healthy Labrador : Labrador with hip dysplasia :: healthy German Shepherd."""
+    samples = ROOT / "samples"
+    folder = Path(args.out).resolve()
+    healthy, affected, target = (samples / f"{stem}.bvh" for stem in DEMO_INPUTS)
+    demo_args = argparse.Namespace(
+        healthy=[healthy], affected=[affected], target=[target], standard_healthy=False,
+        standard_affected=False, wa=2e6, wb=2.0, out=folder / "german_shepherd_hip_dysplasia.blend",
+        export_bvh=folder / "german_shepherd_hip_dysplasia.bvh",
+    )
+    run_synthesize(demo_args)
+    print(f"demo results are in {folder}")
+
+
 def build_parser():
     parser = argparse.ArgumentParser(prog="batch.py", description=__doc__.splitlines()[0])
     subparsers = parser.add_subparsers(dest="command", required=True)

@@ -2,14 +2,8 @@
 
 import bpy
 
-classes = ()
+from . import synthesize
 
-_register_classes, _unregister_classes = bpy.utils.register_classes_factory(classes)
+classes = (*synthesize.classes,)
 
-
-def register():
-    _register_classes()
-
-
-def unregister():
-    _unregister_classes()
+register, unregister = bpy.utils.register_classes_factory(classes)

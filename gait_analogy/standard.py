@@ -1,0 +1,44 @@
+"""A "standard" motion of one condition from several captures (thesis sec. 5.3, future work).
+
+The captures are aligned in time to the one of median length, their curves warped onto it
+and averaged, and the average played back on the mean clock: frame j of the reference is
+placed at the mean, over the captures, of the times its corresponding frames occur. The
+standard therefore has the captures' mean pose and their mean rhythm.
+"""
+
+import numpy as np
+
+from . import timewarp
+from .errors import GaitAnalogyError
+from .motion import (
+    Motion,
+    from_analysis_space,
+    reorder,
+    same_dofs,
+    to_analysis_space,
+    unwrap_rotations,
+)
+
+
+def standard(motions: list, /, *, max_slope: int = 2) -> Motion:
+    """The standard of ``motions`` (Motions with the same DOFs), at the reference's frame rate."""
+    if not motions:
+        raise GaitAnalogyError("a standard needs at least one motion")
+    names = same_dofs(*motions)
+    analysed = [to_analysis_space(unwrap_rotations(reorder(m, names))) for m in motions]
+    order = np.argsort([m.duration for m, _ in analysed])
+    reference, travel = analysed[order[len(order) // 2]]
+    spread = reference.values.std(axis=0)
+    scale = np.where(spread > 1e-9, spread, np.inf)
+    warped, clocks = [], []
+    for motion, _ in analysed:
+        alignment = timewarp.align(motion.values / scale, reference.values / scale,
+                                   max_slope=max_slope)
+        warped.append(timewarp.warp(motion.values, alignment))
+        clocks.append(alignment.source_time / motion.fps)
+    mean_values = np.mean(warped, axis=0)
+    mean_clock = np.mean(clocks, axis=0)
+    mean_clock = timewarp.limit_slope(mean_clock * reference.fps, max_slope)
+    frames = timewarp.invert(mean_clock - mean_clock[0])
+    result = reference.with_values(timewarp.resample(mean_values, frames))
+    return from_analysis_space(result, travel)

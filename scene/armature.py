@@ -1,0 +1,268 @@
+"""Armatures to and from core motions.
+
+The core describes a pose with world-aligned rest frames (as BVH does): joint j's rotation R_j
+turns its children in the frame its parent has at rest, Z-up, the dog facing +X. Blender keeps
+each pose bone's rotation in the bone's own rest frame B_j (Y along the bone). The two are
+related by ``R_j = (F B_j) basis_j (F B_j)^-1``, where F turns the armature's forward direction
+onto +X. Reading converts every bone, whatever its rotation mode, to the core's Euler angles;
+writing keys quaternions, which never flip or lock.
+"""
+
+import bpy
+import numpy as np
+from mathutils import Matrix, Vector
+from scipy.spatial.transform import Rotation
+
+from ..gait_analogy import skeleton as sk
+from ..gait_analogy.errors import GaitAnalogyError
+from ..gait_analogy.motion import Motion
+from . import animation
+
+_MIN_TRAVEL_M = 0.05
+FPS_KEY = "gait_analogy_fps"  # object property: the capture's frame rate, where it is not the scene's
+_TAIL_LENGTH_M = 0.05
+
+
+def create_armature(collection, name, skeleton, motion=None):
+    """An armature object with a bone per joint of ``skeleton``, linked into ``collection``.
+
+    With ``motion`` (a Motion of that skeleton), it gets a new action named ``name`` with the
+    motion keyed on every frame. Returns the object.
+    """
+    data = bpy.data.armatures.new(name)
+    obj = bpy.data.objects.new(name, data)
+    collection.objects.link(obj)
+    rest = skeleton.rest_positions()
+    children = {}
+    for j, parent in enumerate(skeleton.parents):
+        children.setdefault(parent, []).append(j)
+    with _edit_mode(obj):
+        bones = []
+        for j, joint in enumerate(skeleton.joints):
+            bone = data.edit_bones.new(joint)
+            bone.head = rest[j]
+            bone.tail = _tail(skeleton, rest, j, children.get(j, []))
+            if skeleton.parents[j] >= 0:
+                bone.parent = bones[skeleton.parents[j]]
+            bones.append(bone)
+    if motion is not None:
+        write_motion(obj, motion, name)
+    return obj
+
+
+def _tail(skeleton, rest, j, children):
+    joint = skeleton.joints[j]
+    if joint in skeleton.end_sites:
+        return rest[j] + skeleton.end_sites[joint]
+    for child in children:
+        if np.linalg.norm(rest[child] - rest[j]) > 1e-4:
+            return rest[child]
+    return rest[j] + np.array([0.0, 0.0, _TAIL_LENGTH_M])
+
+
+class _edit_mode:
+    """Context manager: ``obj`` active and in edit mode inside, object mode after."""
+
+    def __init__(self, obj):
+        self.obj = obj
+
+    def __enter__(self):
+        view_layer = bpy.context.view_layer
+        self.previous = view_layer.objects.active
+        if bpy.context.mode != "OBJECT":
+            bpy.ops.object.mode_set(mode="OBJECT")
+        view_layer.objects.active = self.obj
+        bpy.ops.object.mode_set(mode="EDIT")
+
+    def __exit__(self, *exc):
+        bpy.ops.object.mode_set(mode="OBJECT")
+        bpy.context.view_layer.objects.active = self.previous
+
+
+def root_bone(obj):
+    """The armature's top bone (the one without a parent; the first if several)."""
+    roots = [bone for bone in obj.data.bones if bone.parent is None]
+    if not roots:
+        raise GaitAnalogyError(f"armature {obj.name!r} has no bones")
+    return roots[0]
+
+
+def bone_rest_frames(obj, forward):
+    """Per bone name: (F B) as a 3x3 numpy array and the rest head in core coordinates."""
+    return {
+        bone.name: (forward @ np.array(bone.matrix_local.to_3x3()),
+                    forward @ np.array(bone.head_local))
+        for bone in obj.data.bones
+    }
+
+
+def _frame_range(obj, frame_start, frame_end):
+    action = obj.animation_data.action if obj.animation_data else None
+    if action is None:
+        raise GaitAnalogyError(f"armature {obj.name!r} has no action to read")
+    start, end = action.frame_range
+    start = int(round(start)) if frame_start is None else int(frame_start)
+    end = int(round(end)) if frame_end is None else int(frame_end)
+    if end <= start:
+        raise GaitAnalogyError(
+            f"armature {obj.name!r}: frame range {start}..{end} holds fewer than 2 frames"
+        )
+    return action, np.arange(start, end + 1, dtype=np.float64)
+
+
+def _channel(curves, path, size, default, frames):
+    """(frames, size) samples of a vector property, static ``default`` where not animated."""
+    out = np.tile(np.asarray(default, dtype=np.float64), (len(frames), 1))
+    for index in range(size):
+        fcurve = curves.get((path, index))
+        if fcurve is not None:
+            out[:, index] = animation.sample_curve(fcurve, frames)
+    return out
+
+
+def _basis_rotations(pose_bone, curves, frames):
+    """The pose bone's animated rotation relative to rest, as scipy Rotations (frames,)."""
+    base = f'pose.bones["{pose_bone.name}"].'
+    mode = pose_bone.rotation_mode
+    if mode == "QUATERNION":
+        wxyz = _channel(curves, base + "rotation_quaternion", 4, pose_bone.rotation_quaternion,
+                        frames)
+        return Rotation.from_quat(wxyz[:, [1, 2, 3, 0]])
+    if mode == "AXIS_ANGLE":
+        axis_angle = _channel(curves, base + "rotation_axis_angle", 4,
+                              pose_bone.rotation_axis_angle, frames)
+        axis = axis_angle[:, 1:] / np.maximum(
+            np.linalg.norm(axis_angle[:, 1:], axis=1, keepdims=True), 1e-12)
+        return Rotation.from_rotvec(axis * axis_angle[:, :1])
+    euler = _channel(curves, base + "rotation_euler", 3, pose_bone.rotation_euler, frames)
+    order = ["XYZ".index(axis) for axis in mode]
+    return Rotation.from_euler(mode.lower(), euler[:, order])
+
+
+def forward_frame(obj, root_positions):
+    """F (3x3): turns the direction of travel (or the armature's +X) onto +X about Z."""
+    travel = root_positions[-1, :2] - root_positions[0, :2]
+    heading = np.arctan2(travel[1], travel[0]) if np.hypot(*travel) >= _MIN_TRAVEL_M else 0.0
+    c, s = np.cos(-heading), np.sin(-heading)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def read_motion(obj, frame_start=None, frame_end=None):
+    """The armature's action as a core Motion, one sample per frame.
+
+    DOFs: the top bone's ``loc_x, loc_y, loc_z`` (armature space, metres, turned so the dog
+    travels along +X) and ``rot_x, rot_y, rot_z`` of every bone (degrees, world-aligned rest
+    frames, the core's Euler order). Returns ``(motion, forward)`` with F, the 3x3 turn that
+    :func:`write_motion` needs to undo it.
+    """
+    if obj is None or obj.type != "ARMATURE":
+        raise GaitAnalogyError(f"{getattr(obj, 'name', obj)!r} is not an armature")
+    action, frames = _frame_range(obj, frame_start, frame_end)
+    curves = {(fc.data_path, fc.array_index): fc for fc in animation.fcurves(action, obj)}
+    root = root_bone(obj)
+    pose_root = obj.pose.bones[root.name]
+    location = _channel(curves, f'pose.bones["{root.name}"].location', 3, pose_root.location,
+                        frames)
+    rest_root = np.array(root.matrix_local.to_3x3())
+    root_positions = np.array(root.head_local) + location @ rest_root.T
+    forward = forward_frame(obj, root_positions)
+    frames_of = bone_rest_frames(obj, forward)
+    columns = [root_positions @ forward.T]
+    names = [f"{root.name}.loc_{axis}" for axis in "xyz"]
+    for bone in obj.data.bones:
+        frame, _ = frames_of[bone.name]
+        basis = _basis_rotations(obj.pose.bones[bone.name], curves, frames)
+        rest = Rotation.from_matrix(frame)
+        columns.append(sk.euler_from_rotations(rest * basis * rest.inv()))
+        names += [f"{bone.name}.rot_{axis}" for axis in "xyz"]
+    render = bpy.context.scene.render
+    fps = float(obj.get(FPS_KEY, render.fps / render.fps_base))
+    values = np.concatenate(columns, axis=1)
+    return Motion(values, tuple(names), fps=fps, root=root.name), forward
+
+
+def write_motion(obj, motion, action_name, forward=None):
+    """Key ``motion`` (core DOFs, see :func:`read_motion`) onto ``obj`` as a new action.
+
+    Rotations are keyed as quaternions on every frame from the scene's start frame; the root's
+    location too. ``forward`` is the F that :func:`read_motion` returned (identity if None).
+    Returns the action.
+    """
+    forward = np.eye(3) if forward is None else np.asarray(forward)
+    root = root_bone(obj)
+    frames_of = bone_rest_frames(obj, forward)
+    action = animation.new_action(obj, action_name)
+    first = bpy.context.scene.frame_start
+    frames = first + np.arange(motion.frames, dtype=np.float64)
+    for bone in obj.data.bones:
+        if f"{bone.name}.rot_x" not in motion.dof_names:
+            continue
+        pose_bone = obj.pose.bones[bone.name]
+        pose_bone.rotation_mode = "QUATERNION"
+        frame, _ = frames_of[bone.name]
+        rest = Rotation.from_matrix(frame)
+        angles = np.stack([motion.curve(f"{bone.name}.rot_{a}") for a in "xyz"], axis=1)
+        quat = (rest.inv() * sk.rotations_from_euler(angles) * rest).as_quat()
+        quat = _continuous_quaternions(quat)[:, [3, 0, 1, 2]]
+        path = f'pose.bones["{bone.name}"].rotation_quaternion'
+        for index in range(4):
+            animation.write_curve(action, obj, path, index, frames, quat[:, index],
+                                  group=bone.name)
+    _, rest_head = frames_of[root.name]
+    position = np.stack([motion.curve(f"{root.name}.loc_{a}") for a in "xyz"], axis=1)
+    root_frame, _ = frames_of[root.name]
+    location = (position - rest_head) @ root_frame  # (F B)^-1 (p - head), row-wise
+    path = f'pose.bones["{root.name}"].location'
+    for index in range(3):
+        animation.write_curve(action, obj, path, index, frames, location[:, index],
+                              group=root.name)
+    return action
+
+
+def _continuous_quaternions(quat):
+    """Flip signs so consecutive quaternions (frames, 4) stay on the same hemisphere."""
+    quat = quat.copy()
+    flips = np.einsum("ij,ij->i", quat[1:], quat[:-1]) < 0
+    signs = np.concatenate([[1.0], np.where(np.cumsum(flips) % 2 == 1, -1.0, 1.0)])
+    return quat * signs[:, None]
+
+
+def joint_positions(obj, frame_start, frame_end):
+    """World positions per frame of every bone's head and tail.
+
+    Returns ``(names, heads, tails)`` with arrays of shape (frames, bones, 3) in metres. The
+    scene's current frame is restored afterwards.
+    """
+    scene = bpy.context.scene
+    current = scene.frame_current
+    names = [bone.name for bone in obj.pose.bones]
+    count = frame_end - frame_start + 1
+    heads = np.empty((count, len(names), 3))
+    tails = np.empty((count, len(names), 3))
+    world = obj.matrix_world
+    try:
+        for i, frame in enumerate(range(frame_start, frame_end + 1)):
+            scene.frame_set(frame)
+            for b, pose_bone in enumerate(obj.pose.bones):
+                heads[i, b] = world @ pose_bone.head
+                tails[i, b] = world @ pose_bone.tail
+    finally:
+        scene.frame_set(current)
+    return names, heads, tails
+
+
+def copy_armature(source, name, collection):
+    """A new armature object with a copy of ``source``'s bones and transform, no animation."""
+    data = source.data.copy()
+    data.name = name
+    obj = bpy.data.objects.new(name, data)
+    obj.matrix_world = Matrix(source.matrix_world)
+    collection.objects.link(obj)
+    bpy.context.view_layer.update()  # gives the new object its pose
+    return obj
+
+
+def rest_size(obj):
+    """Sum of the armature's bone lengths in metres (its subject's size)."""
+    scale = Vector(obj.matrix_world.to_scale())
+    return float(sum(bone.length for bone in obj.data.bones)) * float(np.mean(scale))

@@ -1,0 +1,102 @@
+"""Motion files in and out through Blender's own BVH importer and exporter."""
+
+import math
+from pathlib import Path
+
+import bpy
+from mathutils import Matrix
+
+from ..gait_analogy.errors import GaitAnalogyError
+from .armature import FPS_KEY
+
+
+def bvh_frame_rate(path):
+    """Frames per second from a BVH file's ``Frame Time:`` line."""
+    with open(path, encoding="utf-8", errors="replace") as handle:
+        for line in handle:
+            if line.strip().lower().startswith("frame time:"):
+                try:
+                    seconds = float(line.split(":", 1)[1])
+                except ValueError:
+                    break
+                if seconds > 0:
+                    return _nice_rate(1.0 / seconds)
+                break
+    raise GaitAnalogyError(f"{path}: not a BVH motion (no valid 'Frame Time:' line)")
+
+
+def _nice_rate(fps):
+    """A whole-number rate where the file's rounded frame time lands within 0.01 % of it."""
+    whole = round(fps)
+    return float(whole) if whole > 0 and abs(fps - whole) < 1e-4 * fps else fps
+
+
+def import_bvh(path):
+    """Import a BVH file with Blender's importer; returns the new armature object.
+
+    The armature keeps the file's joint names and hierarchy; its frame rate is stored on the
+    object (``gait_analogy_fps``) so motions of different rates can be combined.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise GaitAnalogyError(f"{path}: no such file")
+    fps = bvh_frame_rate(path)
+    before = set(bpy.data.objects)
+    try:
+        bpy.ops.import_anim.bvh(
+            filepath=str(path), global_scale=1.0, frame_start=1, use_fps_scale=False,
+            update_scene_fps=False, update_scene_duration=False, rotate_mode="NATIVE",
+            axis_forward="-Z", axis_up="Y",
+        )
+    except (RuntimeError, ValueError, IndexError, KeyError) as error:
+        raise GaitAnalogyError(f"{path}: not a readable BVH file ({error})") from None
+    new = [obj for obj in bpy.data.objects if obj not in before and obj.type == "ARMATURE"]
+    if not new:
+        raise GaitAnalogyError(f"{path}: the BVH file holds no skeleton")
+    obj = new[0]
+    obj[FPS_KEY] = fps
+    return obj
+
+
+def set_scene_rate(scene, fps):
+    """Set the scene's frame rate to ``fps`` (any positive rate, via fps_base)."""
+    whole = max(1, int(round(fps)))
+    scene.render.fps = whole
+    scene.render.fps_base = whole / fps
+
+
+def export_bvh(obj, path, fps, frame_count):
+    """Export an armature's action with Blender's BVH exporter, Y-up as BVH files are.
+
+    The file keeps the armature's bone names, hierarchy and animation; ``fps`` sets its frame
+    time and ``frame_count`` how many frames from the scene's start frame it holds. The
+    exporter writes armature space as it is, so a temporary copy whose rest pose is turned from
+    Blender's Z-up to Y-up is exported (the pose, stored relative to each bone's rest, turns with
+    it) and removed again; ``obj`` is not changed.
+    """
+    scene = bpy.context.scene
+    set_scene_rate(scene, fps)
+    view_layer = bpy.context.view_layer
+    copy = obj.copy()
+    copy.data = obj.data.copy()
+    scene.collection.objects.link(copy)
+    try:
+        for other in view_layer.objects:
+            other.select_set(False)
+        copy.select_set(True)
+        view_layer.objects.active = copy
+        copy.matrix_world = Matrix.Rotation(-math.pi / 2, 4, "X") @ obj.matrix_world
+        view_layer.update()
+        bpy.ops.object.transform_apply(location=False, rotation=True, scale=True)
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+        start = scene.frame_start
+        bpy.ops.export_anim.bvh(
+            filepath=str(path), check_existing=False, frame_start=start,
+            frame_end=start + frame_count - 1, global_scale=1.0, rotate_mode="NATIVE",
+            root_transform_only=True,
+        )
+    finally:
+        data = copy.data
+        bpy.data.objects.remove(copy)
+        bpy.data.armatures.remove(data)
+    return Path(path)

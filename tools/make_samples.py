@@ -1,0 +1,65 @@
+"""Write the bundled sample captures (BVH, through Blender's exporter) into ``samples/``.
+
+    python tools/make_samples.py [FOLDER]
+
+Made-up dogs from ``gait_analogy.synthetic``: three strides of a lateral-sequence walk at
+60 fps, with 0.3 degree of joint-angle noise. Fixed seeds: the files come out the same on
+every run.
+"""
+
+import sys
+from pathlib import Path
+
+import bpy
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+import batch  # noqa: E402
+
+SAMPLES = {
+    # file stem: (breed, condition or None, noise seed)
+    "labrador_healthy": ("labrador", None, 1),
+    "labrador_hip_dysplasia": ("labrador", "hip_dysplasia", 2),
+    "german_shepherd_healthy": ("german_shepherd", None, 3),
+    "golden_retriever_healthy_1": ("golden_retriever", None, 4),
+    "golden_retriever_healthy_2": ("golden_retriever", None, 5),
+    "golden_retriever_muscular_dystrophy_1": ("golden_retriever", "muscular_dystrophy", 6),
+    "golden_retriever_muscular_dystrophy_2": ("golden_retriever", "muscular_dystrophy", 7),
+    "golden_retriever_muscular_dystrophy_3": ("golden_retriever", "muscular_dystrophy", 8),
+}
+FPS = 60.0
+NOISE_DEG = 0.3
+
+
+def sample_motion(breed_name, condition_name, seed, *, noise=True):
+    """The skeleton and motion of one sample (noise-free with ``noise=False``)."""
+    from gait_analogy_extension.gait_analogy import skeleton, synthetic
+
+    dog = synthetic.breed(breed_name)
+    motion = synthetic.walk(dog, strides=3, fps=FPS)
+    if condition_name is not None:
+        motion = synthetic.apply_condition(motion, synthetic.condition(condition_name))
+    if noise:
+        motion = synthetic.add_noise(motion, degrees=NOISE_DEG, metres=0.0, seed=seed)
+    return skeleton.canine(dog.proportions), motion
+
+
+def write_bvh(path, skel, motion):
+    """Build the armature in a fresh scene and export it with Blender's BVH exporter."""
+    from gait_analogy_extension.scene import armature, files
+
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    obj = armature.create_armature(bpy.context.scene.collection, Path(path).stem, skel, motion)
+    files.export_bvh(obj, path, motion.fps, motion.frames)
+
+
+def main(folder):
+    batch.load_extension()
+    folder.mkdir(parents=True, exist_ok=True)
+    for stem, (breed_name, condition_name, seed) in SAMPLES.items():
+        write_bvh(folder / f"{stem}.bvh", *sample_motion(breed_name, condition_name, seed))
+        print(folder / f"{stem}.bvh")
+
+
+if __name__ == "__main__":
+    root = Path(__file__).resolve().parent.parent
+    main(Path(sys.argv[1]) if len(sys.argv) > 1 else root / "samples")
