@@ -104,7 +104,8 @@ def configure_synthesize(parser):
     parser.add_argument("--standard-affected", action="store_true",
                         help="average several affected captures into one standard")
     parser.add_argument("--out", metavar="RESULT.blend", help="save the scene with B' here")
-    parser.add_argument("--export-bvh", metavar="FILE", help="write B' as BVH (numbered if several)")
+    parser.add_argument("--export-bvh", metavar="FILE",
+                        help="write B' as BVH (numbered if several)")
     parser.add_argument("--wa", type=float, default=2e6, help="smoothness of a(t), unit-free")
     parser.add_argument("--wb", type=float, default=2.0, help="smoothness of b(t), unit-free")
     return run_synthesize

@@ -89,7 +89,9 @@ class GAIT_OT_synthesize(bpy.types.Operator):
         return {"FINISHED"}
 
     def _synthesize(self, context):
-        healthy = [(o, _read(o, self.healthy_range)[0]) for o in _armatures(self.healthy, "healthy")]
+        healthy = [
+            (o, _read(o, self.healthy_range)[0]) for o in _armatures(self.healthy, "healthy")
+        ]
         affected = [
             (o, _read(o, self.affected_range)[0]) for o in _armatures(self.affected, "affected")
         ]

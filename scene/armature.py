@@ -19,7 +19,7 @@ from ..gait_analogy.motion import Motion
 from . import animation
 
 _MIN_TRAVEL_M = 0.05
-FPS_KEY = "gait_analogy_fps"  # object property: the capture's frame rate, where it is not the scene's
+FPS_KEY = "gait_analogy_fps"  # object property: a capture's own frame rate, if not the scene's
 _TAIL_LENGTH_M = 0.05
 
 
