@@ -21,8 +21,9 @@ Conventions that make the result meaningful whatever the units:
 - **First differences.** D is the (frames - 1, frames) forward-difference matrix. The thesis's
   eq. 5 uses central differences inside, whose null space holds the frame-to-frame alternating
   sequence, so noise at the highest frequency would pass its smoothing untouched.
-- **A DOF that does not move.** The small ``eps`` pull of a towards 1 settles the fit where x
-  carries no information (a constant DOF): a = 1 and b = the offset, never NaN.
+- **A DOF that does not move.** Where x carries no information (A's spread under 1e-6 of the
+  pair's), a = 1 and b is the smoothed offset; elsewhere a small ``eps`` pull of a towards 1
+  keeps the system well-posed. Never NaN.
 
 The normal equations form a symmetric positive definite system with bandwidth 2 when a and b
 are interleaved, solved by banded Cholesky in O(frames) per DOF.
@@ -45,6 +46,7 @@ from .errors import GaitAnalogyError
 from .motion import (
     Motion,
     from_analysis_space,
+    pose_features,
     reorder,
     same_dofs,
     to_analysis_space,
@@ -54,6 +56,7 @@ from .motion import (
 REFERENCE_FPS = 60.0
 _PRIOR_A = 1e-6
 _SPREAD_FLOOR = 1e-9
+_STILL = 1e-6  # A's spread, relative to A and A' together, below which a DOF does not move
 
 
 @dataclass(frozen=True)
@@ -115,7 +118,19 @@ def fit(healthy: np.ndarray, affected: np.ndarray, /, *, weights: Weights = Weig
     xn, yn = xc / spread, yc / spread
     rate = (fps / REFERENCE_FPS) ** 2
     a, b = _solve(xn, yn, weights.wa * rate, weights.wb * rate)
+    still = np.sqrt(np.mean(xn**2, axis=0)) < _STILL
+    a[:, still] = 1.0
+    b[:, still] = _smooth(yn[:, still] - xn[:, still], weights.wb * rate)
     return Fit(a=a, b=b * spread, source_mean=mean)
+
+
+def _smooth(y, w):
+    """argmin_b ||b - y||^2 + w ||D b||^2 for each column of y (frames, k)."""
+    n = y.shape[0]
+    band = np.zeros((2, n))
+    band[1] = 1.0 + w * np.r_[1.0, np.full(n - 2, 2.0), 1.0]
+    band[0, 1:] = -w
+    return solveh_banded(band, y, check_finite=False) if y.shape[1] else y.copy()
 
 
 def _solve(x, y, wa, wb):
@@ -170,10 +185,10 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     names = same_dofs(target, healthy, affected)
     motions = [unwrap_rotations(reorder(m, names)) for m in (healthy, affected, target)]
     (a_motion, _), (a2_motion, _), (b_motion, travel) = map(to_analysis_space, motions)
-    scale = _feature_scale(b_motion.values)
-    b_features = b_motion.values / scale
-    healthy_alignment = timewarp.align(a_motion.values / scale, b_features, max_slope=max_slope)
-    affected_alignment = timewarp.align(a2_motion.values / scale, b_features, max_slope=max_slope)
+    b_features = pose_features(b_motion)
+    healthy_alignment = timewarp.align(pose_features(a_motion), b_features, max_slope=max_slope)
+    affected_alignment = timewarp.align(pose_features(a2_motion), b_features,
+                                        max_slope=max_slope)
     warped_healthy = timewarp.warp(a_motion.values, healthy_alignment)
     warped_affected = timewarp.warp(a2_motion.values, affected_alignment)
     spatial = fit(warped_healthy, warped_affected, weights=weights, fps=b_motion.fps)
@@ -208,9 +223,3 @@ def retime(healthy_time: np.ndarray, affected_time: np.ndarray, /, *, fps: float
     b_prime_time = timing_fit.apply(clock[:, None])[:, 0] * fps
     curve = timewarp.limit_slope(b_prime_time, max_slope)
     return curve - curve[0]
-
-
-def _feature_scale(values: np.ndarray) -> np.ndarray:
-    """Per-DOF scale (dofs,) that gives every moving DOF unit spread in pose distances."""
-    spread = values.std(axis=0)
-    return np.where(spread > _SPREAD_FLOOR, spread, np.inf)

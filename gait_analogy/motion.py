@@ -93,6 +93,19 @@ class Motion:
         return np.array([n.rsplit(".", 1)[-1] in LOCATION_CHANNELS for n in self.dof_names])
 
 
+CM_PER_M = 100.0
+
+
+def pose_features(motion: Motion) -> np.ndarray:
+    """Curves (frames, dofs) for pose distances: rotations in degrees, locations in cm.
+
+    One degree weighs as much as one centimetre (or cm/s for the root's travel in analysis
+    space), so the large limb motions that set a gait's phase dominate the distance, as they
+    do in Kovar and Gleicher's point-cloud distance.
+    """
+    return motion.values * np.where(motion.location_mask(), CM_PER_M, 1.0)
+
+
 def unwrap_rotations(motion: Motion) -> Motion:
     """Remove 360-degree jumps from every rotation channel, keeping the first frame's value."""
     values = motion.values.copy()

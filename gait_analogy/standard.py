@@ -13,6 +13,7 @@ from .errors import GaitAnalogyError
 from .motion import (
     Motion,
     from_analysis_space,
+    pose_features,
     reorder,
     same_dofs,
     to_analysis_space,
@@ -28,11 +29,10 @@ def standard(motions: list, /, *, max_slope: int = 2) -> Motion:
     analysed = [to_analysis_space(unwrap_rotations(reorder(m, names))) for m in motions]
     order = np.argsort([m.duration for m, _ in analysed])
     reference, travel = analysed[order[len(order) // 2]]
-    spread = reference.values.std(axis=0)
-    scale = np.where(spread > 1e-9, spread, np.inf)
+    reference_features = pose_features(reference)
     warped, clocks = [], []
     for motion, _ in analysed:
-        alignment = timewarp.align(motion.values / scale, reference.values / scale,
+        alignment = timewarp.align(pose_features(motion), reference_features,
                                    max_slope=max_slope)
         warped.append(timewarp.warp(motion.values, alignment))
         clocks.append(alignment.source_time / motion.fps)

@@ -24,7 +24,8 @@ from .errors import GaitAnalogyError
 from .motion import Motion, from_analysis_space, to_analysis_space
 from .timewarp import resample
 
-# Limb phase offsets (fraction of a stride) of a lateral-sequence walk: LH, LF, RH, RF.
+# When each paw touches down, as a fraction of the stride after the left hind: a lateral-sequence
+# walk, LH, LF, RH, RF.
 LATERAL_WALK = {"rear_L": 0.0, "front_L": 0.25, "rear_R": 0.5, "front_R": 0.75}
 _REACH = 0.95  # the longest a two-link limb is stretched, as a fraction of its length
 
@@ -94,7 +95,7 @@ def walk(dog: Breed, *, strides: float = 3.0, fps: float = 60.0, phase: float = 
     motion = _as_motion(skeleton, root, angles, fps)
     positions, rotations = sk.forward_kinematics(skeleton, motion)
     for limb, offset in LATERAL_WALK.items():
-        limb_phase = np.mod(stride_phase + offset, 1.0)
+        limb_phase = np.mod(stride_phase - offset, 1.0)
         _solve_limb(dog, skeleton, limb, limb_phase, t, positions, rotations, angles)
     return _as_motion(skeleton, root, angles, fps)
 
@@ -148,7 +149,7 @@ def _trunk(dog, skeleton, t, stride_phase, angles):
     angles["neck"][:, 2] = 2.0 * np.sin(w + 1.0)
     angles["head"][:, 1] = 10.0 + 2.5 * np.sin(2 * w + 2.0)
     for side, offset in (("L", LATERAL_WALK["front_L"]), ("R", LATERAL_WALK["front_R"])):
-        limb = 2 * np.pi * (stride_phase + offset)
+        limb = 2 * np.pi * (stride_phase - offset)
         angles[f"scapula_{side}"][:, 1] = -8.0 * np.cos(limb)
         angles[f"scapula_{side}"][:, 0] = 1.5 * np.sin(limb)
     return root

@@ -168,10 +168,15 @@ def warp(values: np.ndarray, alignment: Alignment) -> np.ndarray:
     """Warp source curves (n, d) onto the target's frames: returns (target_frames, d)."""
     values = np.asarray(values, dtype=np.float64)
     out = np.empty((alignment.target_frames, values.shape[1]))
-    gathered = alignment.span[:, 0] >= 0
-    lo, hi = alignment.span[gathered, 0], alignment.span[gathered, 1]
-    cumulative = np.vstack([np.zeros((1, values.shape[1])), np.cumsum(values, axis=0)])
-    out[gathered] = (cumulative[hi + 1] - cumulative[lo]) / (hi - lo + 1)[:, None]
+    lo, hi = alignment.span[:, 0], alignment.span[:, 1]
+    gathered = lo >= 0
+    copied = gathered & (lo == hi)
+    out[copied] = values[lo[copied]]
+    several = gathered & (hi > lo)
+    if several.any():
+        cumulative = np.vstack([np.zeros((1, values.shape[1])), np.cumsum(values, axis=0)])
+        count = (hi[several] - lo[several] + 1)[:, None]
+        out[several] = (cumulative[hi[several] + 1] - cumulative[lo[several]]) / count
     if not gathered.all():
         spline = CubicSpline(np.arange(values.shape[0]), values, axis=0)
         out[~gathered] = spline(alignment.source_time[~gathered])

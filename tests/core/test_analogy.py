@@ -1,0 +1,141 @@
+"""The analogy A : A' :: B : B' on motion curves: the properties the method must have."""
+
+import numpy as np
+import pytest
+
+from gait_analogy import analogy, synthetic
+from gait_analogy.motion import Motion
+from gait_analogy.timewarp import resample
+
+
+def rotation_rms(result, truth):
+    """RMS joint-angle error in degrees after bringing both to the truth's length."""
+    values = resample(result.values, np.linspace(0, result.frames - 1, truth.frames))
+    mask = truth.rotation_mask()
+    return float(np.sqrt(np.mean((values[:, mask] - truth.values[:, mask]) ** 2)))
+
+
+def test_fit_recovers_a_constant_scale_and_offset():
+    t = np.linspace(0, 6 * np.pi, 360)[:, None]
+    healthy = 20 * np.sin(t) + 5
+    fit = analogy.fit(healthy, 0.6 * (healthy - healthy.mean()) + healthy.mean() + 4.0)
+    assert np.allclose(fit.a, 0.6, atol=1e-3)
+    assert np.allclose(fit.b, 4.0, atol=1e-2)
+
+
+def test_a_constant_dof_gives_a_one_and_the_offset():
+    healthy = np.full((200, 1), 12.0)
+    affected = np.full((200, 1), 15.0)
+    fit = analogy.fit(healthy, affected)
+    assert np.all(np.isfinite(fit.a)) and np.all(np.isfinite(fit.b))
+    assert np.allclose(fit.a, 1.0, atol=1e-6)
+    assert np.allclose(fit.b, 3.0, atol=1e-6)
+    target = np.linspace(0, 10, 200)[:, None]
+    assert np.allclose(fit.apply(target), target + 3.0, atol=1e-6)
+
+
+def test_noisy_dofs_stay_finite_and_bounded():
+    rng = np.random.default_rng(0)
+    healthy = rng.normal(size=(500, 3)) * [1e-6, 1.0, 50.0]
+    affected = healthy + rng.normal(size=(500, 3))
+    fit = analogy.fit(healthy, affected)
+    result = fit.apply(rng.normal(size=(500, 3)))
+    assert np.all(np.isfinite(result))
+    assert np.abs(result).max() < 1e3
+
+
+def test_weights_are_unit_free():
+    """The same motion in degrees or radians gives the same fit (b in its own units)."""
+    t = np.linspace(0, 6 * np.pi, 300)[:, None]
+    rng = np.random.default_rng(1)
+    healthy = 30 * np.sin(t) + rng.normal(size=t.shape)
+    affected = 18 * np.sin(t + 0.2) + 7 + rng.normal(size=t.shape)
+    degrees = analogy.fit(healthy, affected)
+    radians = analogy.fit(np.radians(healthy), np.radians(affected))
+    assert np.allclose(degrees.a, radians.a, atol=1e-9)
+    assert np.allclose(np.radians(degrees.b), radians.b, atol=1e-9)
+
+
+def test_the_fit_goes_from_healthy_to_affected_and_b_equal_a_gives_a_prime(labrador):
+    affected = synthetic.apply_condition(labrador, synthetic.condition("hip_dysplasia"))
+    result = analogy.synthesize(labrador, affected, labrador).motion
+    error = rotation_rms(result, affected)
+    assert abs(result.frames - affected.frames) <= 1, (result.frames, affected.frames)
+    assert error < 0.5, f"B = A should give A': {error:.2f} degrees RMS"
+
+
+def test_no_change_gives_b_back(labrador, shepherd):
+    result = analogy.synthesize(labrador, labrador, shepherd).motion
+    assert result.frames == shepherd.frames
+    assert np.abs(result.values - shepherd.values).max() < 1e-3
+
+
+def test_offsetting_a_dof_in_a_a_prime_and_b_offsets_b_prime(labrador, golden):
+    affected = synthetic.apply_condition(labrador, synthetic.condition("muscular_dystrophy"))
+    base = analogy.synthesize(labrador, affected, golden).motion
+    column = labrador.index("shin_L.rot_y")
+
+    def shifted(motion, amount=25.0):
+        values = motion.values.copy()
+        values[:, column] += amount
+        return motion.with_values(values)
+
+    moved = analogy.synthesize(shifted(labrador), shifted(affected), shifted(golden)).motion
+    difference = moved.values[:, column] - base.values[:, column]
+    assert np.allclose(difference, 25.0, atol=1e-6)
+    others = np.delete(np.arange(base.values.shape[1]), column)
+    assert np.allclose(moved.values[:, others], base.values[:, others], atol=1e-6)
+
+
+def test_result_does_not_depend_on_where_in_the_room_b_walked(labrador, shepherd):
+    affected = synthetic.apply_condition(labrador, synthetic.condition("hip_dysplasia"))
+    base = analogy.synthesize(labrador, affected, shepherd).motion
+    values = shepherd.values.copy()
+    values[:, shepherd.index("pelvis.loc_x")] += 4.0
+    values[:, shepherd.index("pelvis.loc_y")] -= 2.5
+    moved = analogy.synthesize(labrador, affected, shepherd.with_values(values)).motion
+    shift = moved.values - base.values
+    assert np.allclose(shift[:, moved.index("pelvis.loc_x")], 4.0, atol=1e-9)
+    assert np.allclose(shift[:, moved.index("pelvis.loc_y")], -2.5, atol=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("condition", "max_degrees"), [("hip_dysplasia", 1.0), ("muscular_dystrophy", 1.6)]
+)
+def test_known_condition_is_recovered_on_another_breed(labrador, shepherd, condition, max_degrees):
+    """Labrador : affected Labrador :: German Shepherd gives the affected German Shepherd."""
+    cond = synthetic.condition(condition)
+    affected = synthetic.apply_condition(labrador, cond)
+    truth = synthetic.apply_condition(shepherd, cond)
+    result = analogy.synthesize(labrador, affected, shepherd).motion
+    error = rotation_rms(result, truth)
+    duration_error = 100 * (result.duration / truth.duration - 1)
+    assert error < max_degrees, f"{condition}: {error:.2f} degrees RMS against the true B'"
+    assert abs(duration_error) < 1.5, f"{condition}: duration off by {duration_error:+.2f} %"
+
+
+def test_a_slower_affected_dog_gives_a_longer_b_prime(labrador, golden):
+    slower = synthetic.Condition("20 % slower", duration_scale=1.2)
+    affected = synthetic.apply_condition(labrador, slower)
+    result = analogy.synthesize(labrador, affected, golden).motion
+    ratio = result.duration / golden.duration
+    assert abs(ratio - 1.2) < 0.02, f"B' is {100 * (ratio - 1):.1f} % longer than B, not 20 %"
+
+
+def test_noisy_captures_give_a_finite_result(labrador, shepherd):
+    affected = synthetic.apply_condition(labrador, synthetic.condition("hip_dysplasia"))
+    noisy = [synthetic.add_noise(m, degrees=1.0, metres=0.002, seed=s)
+             for s, m in enumerate((labrador, affected, shepherd))]
+    values = noisy[0].values.copy()
+    values[:, noisy[0].index("head.rot_x")] = 3.0  # a DOF that does not move in A
+    noisy[0] = noisy[0].with_values(values)
+    result = analogy.synthesize(*noisy).motion
+    assert np.all(np.isfinite(result.values))
+    truth = synthetic.apply_condition(shepherd, synthetic.condition("hip_dysplasia"))
+    assert rotation_rms(result, truth) < 2.5
+
+
+def test_motions_with_different_dofs_are_refused(labrador):
+    fewer = Motion(labrador.values[:, :-3], labrador.dof_names[:-3], fps=labrador.fps)
+    with pytest.raises(ValueError, match="same DOFs"):
+        analogy.synthesize(labrador, labrador, fewer)
