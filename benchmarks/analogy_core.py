@@ -1,0 +1,69 @@
+"""Benchmark of the analogy core: alignment, fit, timing and inverse for 78 DOFs.
+
+    python benchmarks/analogy_core.py [FRAMES ...]
+
+For each size (frames per motion; default 300, 1,000, 3,000 and 10,000) it makes a Labrador,
+a Labrador with hip dysplasia and a German Shepherd walking that long, padded from the
+skeleton's 72 DOFs to the thesis's 78 with six more moving curves, and prints the seconds and
+peak memory (numpy allocations, via tracemalloc) of the whole synthesis, of one alignment
+alone, and of the a(t), b(t) fit alone, so the growth with frames is visible.
+"""
+
+import sys
+import time
+import tracemalloc
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from gait_analogy import analogy, synthetic, timewarp  # noqa: E402
+from gait_analogy.motion import Motion, pose_features  # noqa: E402
+
+FPS = 60.0
+EXTRA = tuple(f"scapula_{side}.loc_{axis}" for side in "LR" for axis in "xyz")
+
+
+def dog(name, frames, condition=None):
+    """A walk of about ``frames`` frames with 78 DOFs."""
+    breed = synthetic.breed(name)
+    motion = synthetic.walk(breed, strides=frames / FPS * breed.stride_frequency, fps=FPS)
+    if condition:
+        motion = synthetic.apply_condition(motion, synthetic.condition(condition))
+    t = np.arange(motion.frames)[:, None] / FPS
+    extra = 0.01 * np.sin(2 * np.pi * breed.stride_frequency * t + np.arange(6))
+    return Motion(np.hstack([motion.values, extra]), motion.dof_names + EXTRA, fps=FPS)
+
+
+def measure(function):
+    """(result, seconds, peak MiB) of calling ``function``."""
+    tracemalloc.start()
+    start = time.perf_counter()
+    result = function()
+    seconds = time.perf_counter() - start
+    peak = tracemalloc.get_traced_memory()[1] / 2**20
+    tracemalloc.stop()
+    return result, seconds, peak
+
+
+def main(sizes):
+    print(f"{'frames':>7} {'DOFs':>5} | {'synthesis s':>11} {'MiB':>7} | "
+          f"{'align s':>8} {'MiB':>7} | {'fit s':>7} {'MiB':>6} | {'B frames':>8}")
+    for frames in sizes:
+        healthy = dog("labrador", frames)
+        affected = dog("labrador", frames, "hip_dysplasia")
+        target = dog("german_shepherd", frames)
+        result, total, total_mb = measure(lambda: analogy.synthesize(healthy, affected, target))
+        _, align_s, align_mb = measure(
+            lambda: timewarp.align(pose_features(healthy), pose_features(target))
+        )
+        warped = result.warped_healthy, result.warped_affected
+        _, fit_s, fit_mb = measure(lambda: analogy.fit(*warped, fps=FPS))
+        print(f"{target.frames:>7} {target.values.shape[1]:>5} | {total:>11.3f} {total_mb:>7.1f} | "
+              f"{align_s:>8.3f} {align_mb:>7.1f} | {fit_s:>7.3f} {fit_mb:>6.1f} | "
+              f"{result.motion.frames:>8}")
+
+
+if __name__ == "__main__":
+    main([int(a) for a in sys.argv[1:]] or [300, 1000, 3000, 10000])
