@@ -30,7 +30,7 @@ def dog(name, frames, condition=None):
     breed = synthetic.breed(name)
     motion = synthetic.walk(breed, strides=frames / FPS * breed.stride_frequency, fps=FPS)
     if condition:
-        motion = synthetic.apply_condition(motion, synthetic.condition(condition))
+        motion = synthetic.apply_condition(motion, synthetic.condition(condition), breed)
     t = np.arange(motion.frames)[:, None] / FPS
     extra = 0.01 * np.sin(2 * np.pi * breed.stride_frequency * t + np.arange(6))
     return Motion(np.hstack([motion.values, extra]), motion.dof_names + EXTRA, fps=FPS)

@@ -316,16 +316,29 @@ def condition(name: str) -> Condition:
         raise GaitAnalogyError(f"unknown condition {name!r}; known: {known}") from None
 
 
-def apply_condition(motion: Motion, cond: Condition) -> Motion:
-    """The motion with ``cond`` applied: the changed DOFs, then a uniform change of duration."""
+def relative_size(dog: Breed) -> float:
+    """The dog's skeleton size relative to the default (Labrador) proportions."""
+    return sk.canine(dog.proportions).size() / sk.canine(sk.Proportions()).size()
+
+
+def apply_condition(motion: Motion, cond: Condition, dog: Breed | None = None) -> Motion:
+    """The motion with ``cond`` applied: the changed DOFs, then a uniform change of duration.
+
+    Offsets of location DOFs (metres, m/s) are given for a dog of the default proportions and
+    scale with ``dog``'s :func:`relative_size`, as the analogy's subject normalization scales
+    translations: a condition shortens a big dog's stride by more centimetres.
+    """
     analysed, travel = to_analysis_space(motion)
     values = analysed.values.copy()
+    size = 1.0 if dog is None else relative_size(dog)
+    is_location = motion.location_mask()
     for change in cond.changes:
         columns = [i for i, n in enumerate(motion.dof_names) if fnmatch(n, change.pattern)]
         if not columns:
             raise GaitAnalogyError(f"condition {cond.name!r}: no DOF matches {change.pattern!r}")
+        offset = change.offset * np.where(is_location[columns], size, 1.0)
         mean = values[:, columns].mean(axis=0)
-        values[:, columns] = mean + change.scale * (values[:, columns] - mean) + change.offset
+        values[:, columns] = mean + change.scale * (values[:, columns] - mean) + offset
     frames = int(round(motion.frames * cond.duration_scale))
     times = np.arange(frames) * (motion.frames - 1) / max(frames - 1, 1)
     stretched = analysed.with_values(resample(values, times))

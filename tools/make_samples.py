@@ -37,7 +37,7 @@ def sample_motion(breed_name, condition_name, seed, *, noise=True):
     dog = synthetic.breed(breed_name)
     motion = synthetic.walk(dog, strides=3, fps=FPS)
     if condition_name is not None:
-        motion = synthetic.apply_condition(motion, synthetic.condition(condition_name))
+        motion = synthetic.apply_condition(motion, synthetic.condition(condition_name), dog)
     if noise:
         motion = synthetic.add_noise(motion, degrees=NOISE_DEG, metres=0.0, seed=seed)
     return skeleton.canine(dog.proportions), motion

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from gait_analogy import analogy, synthetic
-from gait_analogy.motion import Motion
+from gait_analogy.motion import Motion, scale_locations
 from gait_analogy.timewarp import resample
 
 
@@ -105,9 +105,12 @@ def test_result_does_not_depend_on_where_in_the_room_b_walked(labrador, shepherd
 def test_known_condition_is_recovered_on_another_breed(labrador, shepherd, condition, max_degrees):
     """Labrador : affected Labrador :: German Shepherd gives the affected German Shepherd."""
     cond = synthetic.condition(condition)
-    affected = synthetic.apply_condition(labrador, cond)
-    truth = synthetic.apply_condition(shepherd, cond)
-    result = analogy.synthesize(labrador, affected, shepherd).motion
+    lab, gsd = synthetic.breed("labrador"), synthetic.breed("german_shepherd")
+    size = synthetic.relative_size(gsd) / synthetic.relative_size(lab)
+    affected = synthetic.apply_condition(labrador, cond, lab)
+    truth = synthetic.apply_condition(shepherd, cond, gsd)
+    healthy, affected = (scale_locations(m, size) for m in (labrador, affected))
+    result = analogy.synthesize(healthy, affected, shepherd).motion
     error = rotation_rms(result, truth)
     duration_error = 100 * (result.duration / truth.duration - 1)
     assert error < max_degrees, f"{condition}: {error:.2f} degrees RMS against the true B'"

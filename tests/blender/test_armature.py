@@ -1,0 +1,51 @@
+"""Armatures to and from core motions, and BVH through Blender's own importer and exporter."""
+
+import numpy as np
+
+from gait_analogy_extension.gait_analogy import skeleton, synthetic
+from gait_analogy_extension.scene import armature, files
+
+
+def lab():
+    dog = synthetic.breed("labrador")
+    return skeleton.canine(dog.proportions), synthetic.walk(dog, strides=2)
+
+
+def test_an_armature_plays_the_motion_it_was_built_from(scene):
+    skel, motion = lab()
+    obj = armature.create_armature(scene.collection, "Lab", skel, motion)
+    names, heads, _ = armature.joint_positions(obj, 1, motion.frames)
+    positions, _ = skeleton.forward_kinematics(skel, motion)
+    expected = positions[:, [skel.index(n) for n in names]]
+    assert np.abs(heads - expected).max() < 1e-5
+    back, _ = armature.read_motion(obj)
+    order = [back.index(n) for n in motion.dof_names]
+    assert np.abs(back.values[:, order] - motion.values).max() < 0.5  # degrees, metres
+
+
+def test_bvh_round_trip_keeps_names_hierarchy_rate_and_motion(scene, tmp_path):
+    skel, motion = lab()
+    obj = armature.create_armature(scene.collection, "Lab", skel, motion)
+    path = files.export_bvh(obj, tmp_path / "lab.bvh", 60.0, motion.frames)
+    text = path.read_text()
+    assert "ROOT pelvis" in text and "Frame Time: 0.016667" in text
+    imported = files.import_bvh(path)
+    assert [b.name for b in imported.data.bones] == [b.name for b in obj.data.bones]
+    assert all((b.parent and b.parent.name) == (obj.data.bones[b.name].parent and
+                                                 obj.data.bones[b.name].parent.name)
+               for b in imported.data.bones)
+    assert imported[armature.FPS_KEY] == 60.0
+    _, original, _ = armature.joint_positions(obj, 1, motion.frames)
+    _, again, _ = armature.joint_positions(imported, 1, motion.frames)
+    assert np.abs(original - again).max() * 100 < 0.01  # cm
+
+
+def test_a_file_that_is_not_bvh_is_refused_by_name(scene, tmp_path):
+    bad = tmp_path / "notes.bvh"
+    bad.write_text("HIERARCHY\nthis is not a skeleton\n")
+    try:
+        files.import_bvh(bad)
+    except ValueError as error:
+        assert "notes.bvh" in str(error)
+    else:
+        raise AssertionError("a broken BVH file was accepted")

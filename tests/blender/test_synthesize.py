@@ -1,0 +1,92 @@
+"""The synthesis operator on armatures: new results, untouched inputs, clear refusals."""
+
+import bpy
+import numpy as np
+import pytest
+
+from gait_analogy_extension.gait_analogy import skeleton, synthetic
+from gait_analogy_extension.operators.synthesize import RESULT_KEY, GAIT_OT_synthesize
+from gait_analogy_extension.scene import animation, armature
+
+
+def dog(scene, name, breed_name, condition=None, seed=0):
+    breed = synthetic.breed(breed_name)
+    motion = synthetic.walk(breed, strides=2)
+    if condition:
+        motion = synthetic.apply_condition(motion, synthetic.condition(condition), breed)
+    motion = synthetic.add_noise(motion, degrees=0.2, metres=0.0, seed=seed)
+    return armature.create_armature(scene.collection, name, skeleton.canine(breed.proportions),
+                                    motion)
+
+
+def snapshot(obj):
+    """Everything of an input an analogy must leave alone."""
+    action = obj.animation_data.action
+    keys = {}
+    for fcurve in animation.fcurves(action, obj):
+        co = np.empty(2 * len(fcurve.keyframe_points))
+        fcurve.keyframe_points.foreach_get("co", co)
+        keys[(fcurve.data_path, fcurve.array_index)] = co
+    bones = {b.name: tuple(b.head_local) + tuple(b.tail_local) for b in obj.data.bones}
+    return obj.name, action.name, tuple(obj.matrix_world.col[3]), bones, keys
+
+
+def same(a, b):
+    return a[:4] == b[:4] and a[4].keys() == b[4].keys() and all(
+        np.array_equal(a[4][k], b[4][k]) for k in a[4]
+    )
+
+
+def test_b_prime_is_a_new_armature_and_the_inputs_stay_as_they_were(scene):
+    inputs = [dog(scene, "Lab", "labrador", seed=1),
+              dog(scene, "Lab HD", "labrador", "hip_dysplasia", seed=2),
+              dog(scene, "GSD", "german_shepherd", seed=3)]
+    before = [snapshot(o) for o in inputs]
+    result = bpy.ops.gait.synthesize(healthy="Lab", affected="Lab HD", target="GSD")
+    assert result == {"FINISHED"}
+    made = [o for o in bpy.data.objects if RESULT_KEY in o]
+    assert [o.name for o in made] == ["GSD as Lab HD"]
+    b_prime = made[0]
+    assert b_prime.animation_data.action.name not in {s[1] for s in before}
+    assert [b.name for b in b_prime.data.bones] == [b.name for b in inputs[2].data.bones]
+    assert all(same(s, snapshot(o)) for s, o in zip(before, inputs, strict=True))
+    motion, _ = armature.read_motion(b_prime)
+    target, _ = armature.read_motion(inputs[2])
+    ratio = motion.frames / target.frames
+    assert abs(ratio - 1.10) < 0.03, f"hip dysplasia walks 10 % slower; B' is {ratio:.3f} x B"
+    assert "UNDO" in GAIT_OT_synthesize.bl_options
+
+
+def test_every_combination_and_a_standard(scene):
+    for i in (1, 2):
+        dog(scene, f"Golden {i}", "golden_retriever", seed=i)
+    for i in (1, 2, 3):
+        dog(scene, f"Golden MD {i}", "golden_retriever", "muscular_dystrophy", seed=10 + i)
+    dog(scene, "Lab", "labrador", seed=20)
+    bpy.ops.gait.synthesize(healthy="Golden 1, Golden 2",
+                            affected="Golden MD 1, Golden MD 2, Golden MD 3", target="Lab")
+    assert len([o for o in bpy.data.objects if RESULT_KEY in o]) == 6
+    for obj in [o for o in bpy.data.objects if RESULT_KEY in o]:
+        bpy.data.objects.remove(obj)
+    bpy.ops.gait.synthesize(healthy="Golden 1, Golden 2",
+                            affected="Golden MD 1, Golden MD 2, Golden MD 3", target="Lab",
+                            standard_affected=True)
+    made = [o for o in bpy.data.objects if RESULT_KEY in o]
+    assert len(made) == 2
+    assert "standard(Golden MD 1+Golden MD 2+Golden MD 3)" in made[0][RESULT_KEY]
+
+
+def test_armatures_with_other_bones_are_refused_by_name(scene):
+    dog(scene, "Lab", "labrador")
+    dog(scene, "Lab HD", "labrador", "hip_dysplasia")
+    target = dog(scene, "GSD", "german_shepherd")
+    target.data.bones["head"].name = "skull"
+    with pytest.raises(RuntimeError, match="'GSD' and 'Lab' do not share their bones"):
+        bpy.ops.gait.synthesize(healthy="Lab", affected="Lab HD", target="GSD")
+    assert not [o for o in bpy.data.objects if RESULT_KEY in o]
+
+
+def test_missing_inputs_are_named(scene):
+    dog(scene, "Lab", "labrador")
+    with pytest.raises(RuntimeError, match="affected 'Nobody' is not an armature"):
+        bpy.ops.gait.synthesize(healthy="Lab", affected="Nobody", target="Lab")

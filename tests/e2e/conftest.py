@@ -1,0 +1,21 @@
+"""End-to-end tests: batch.py in a subprocess, exactly as users call it."""
+
+import subprocess
+import sys
+
+import pytest
+
+import batch
+
+batch.load_extension()  # to read results back in this process
+
+SAMPLES = batch.ROOT / "samples"
+
+
+@pytest.fixture
+def run_batch():
+    def run(*args, timeout=300):
+        return subprocess.run([sys.executable, str(batch.ROOT / "batch.py"), *map(str, args)],
+                              capture_output=True, text=True, timeout=timeout)
+
+    return run

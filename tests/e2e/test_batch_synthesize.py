@@ -1,0 +1,100 @@
+"""batch.py synthesize on the bundled sample dogs, checked against the known B'."""
+
+import bpy
+import numpy as np
+import pytest
+
+from gait_analogy_extension.gait_analogy import skeleton, synthetic
+from gait_analogy_extension.gait_analogy.timewarp import resample
+from gait_analogy_extension.scene import armature, files
+from tests.e2e.conftest import SAMPLES
+
+
+def true_positions(breed_name, condition_name):
+    """Joint positions (frames, joints, 3) of the noise-free affected dog, and joint names."""
+    breed = synthetic.breed(breed_name)
+    skel = skeleton.canine(breed.proportions)
+    motion = synthetic.walk(breed, strides=3)
+    motion = synthetic.apply_condition(motion, synthetic.condition(condition_name), breed)
+    positions, _ = skeleton.forward_kinematics(skel, motion)
+    return positions, skel.joints
+
+
+def position_error_cm(bvh_path, truth, joints):
+    """RMS joint-position error in cm, and the duration ratio, of a B' BVH against the truth."""
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    obj = files.import_bvh(bvh_path)
+    motion, _ = armature.read_motion(obj)
+    names, heads, _ = armature.joint_positions(obj, 1, motion.frames)
+    heads = heads[:, [names.index(j) for j in joints]]
+    flat = heads.reshape(motion.frames, -1)
+    same_length = resample(flat, np.linspace(0, motion.frames - 1, truth.shape[0]))
+    error = same_length.reshape(truth.shape) - truth
+    return 100 * float(np.sqrt(np.mean(np.sum(error**2, axis=2)))), motion.frames / truth.shape[0]
+
+
+@pytest.mark.parametrize(
+    ("healthy", "affected", "target", "breed_name", "condition", "max_cm"),
+    [
+        ("labrador_healthy", "labrador_hip_dysplasia", "german_shepherd_healthy",
+         "german_shepherd", "hip_dysplasia", 2.0),
+        ("golden_retriever_healthy_1", "golden_retriever_muscular_dystrophy_1",
+         "german_shepherd_healthy", "german_shepherd", "muscular_dystrophy", 2.0),
+    ],
+)
+def test_synthesized_dog_matches_the_known_affected_dog(run_batch, tmp_path, healthy, affected,
+                                                        target, breed_name, condition, max_cm):
+    inputs = [SAMPLES / f"{name}.bvh" for name in (healthy, affected, target)]
+    before = [p.read_bytes() for p in inputs]
+    out = tmp_path / "b_prime.bvh"
+    done = run_batch("synthesize", "--healthy", inputs[0], "--affected", inputs[1],
+                     "--target", inputs[2], "--export-bvh", out, "--out", tmp_path / "r.blend")
+    assert done.returncode == 0, done.stderr
+    assert out.is_file() and (tmp_path / "r.blend").is_file()
+    assert [p.read_bytes() for p in inputs] == before, "input files must not change"
+    truth, joints = true_positions(breed_name, condition)
+    error, ratio = position_error_cm(out, truth, joints)
+    assert error < max_cm, f"{condition}: B' is {error:.2f} cm RMS from the true affected dog"
+    assert abs(ratio - 1) < 0.02, f"{condition}: B' duration off by {100 * (ratio - 1):+.1f} %"
+
+
+def test_several_inputs_give_numbered_results(run_batch, tmp_path):
+    healthy = [SAMPLES / f"golden_retriever_healthy_{i}.bvh" for i in (1, 2)]
+    affected = [SAMPLES / f"golden_retriever_muscular_dystrophy_{i}.bvh" for i in (1, 2, 3)]
+    args = ["synthesize", "--target", SAMPLES / "labrador_healthy.bvh",
+            "--export-bvh", tmp_path / "lab_md.bvh"]
+    for path in healthy:
+        args += ["--healthy", path]
+    for path in affected:
+        args += ["--affected", path]
+    done = run_batch(*args)
+    assert done.returncode == 0, done.stderr
+    assert sorted(p.name for p in tmp_path.glob("*.bvh")) == [f"lab_md_{i}.bvh" for i in range(1, 7)]
+
+
+def test_bad_input_exits_non_zero_with_one_clear_line(run_batch, tmp_path):
+    not_motion = tmp_path / "readme.bvh"
+    not_motion.write_text("just some words\n")
+    lab = SAMPLES / "labrador_healthy.bvh"
+    cases = {
+        "no such file": ("synthesize", "--healthy", tmp_path / "missing.bvh",
+                         "--affected", lab, "--target", lab),
+        "readme.bvh": ("synthesize", "--healthy", not_motion, "--affected", lab,
+                       "--target", lab),
+        "not a motion file": ("synthesize", "--healthy", tmp_path / "x.txt",
+                              "--affected", lab, "--target", lab),
+    }
+    (tmp_path / "x.txt").write_text("x")
+    for expected, args in cases.items():
+        done = run_batch(*args)
+        assert done.returncode != 0
+        lines = [line for line in done.stderr.splitlines() if line.startswith("gait-analogy")]
+        assert len(lines) == 1 and expected in lines[0], done.stderr
+
+
+def test_demo_leaves_its_results_in_the_folder_it_names(run_batch, tmp_path):
+    done = run_batch("demo", "--out", tmp_path / "demo")
+    assert done.returncode == 0, done.stderr
+    assert f"demo results are in {tmp_path / 'demo'}" in done.stdout
+    names = {p.name for p in (tmp_path / "demo").iterdir()}
+    assert {"german_shepherd_hip_dysplasia.blend", "german_shepherd_hip_dysplasia.bvh"} <= names
