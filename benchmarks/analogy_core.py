@@ -12,6 +12,7 @@ alone, and of the a(t), b(t) fit alone, so the growth with frames is visible.
 import sys
 import time
 import tracemalloc
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -54,12 +55,13 @@ def main(sizes):
         healthy = dog("labrador", frames)
         affected = dog("labrador", frames, "hip_dysplasia")
         target = dog("german_shepherd", frames)
-        result, total, total_mb = measure(lambda: analogy.synthesize(healthy, affected, target))
+        result, total, total_mb = measure(partial(analogy.synthesize, healthy, affected, target))
         _, align_s, align_mb = measure(
-            lambda: timewarp.align(pose_features(healthy), pose_features(target))
+            partial(timewarp.align, pose_features(healthy), pose_features(target))
         )
-        warped = result.warped_healthy, result.warped_affected
-        _, fit_s, fit_mb = measure(lambda: analogy.fit(*warped, fps=FPS))
+        _, fit_s, fit_mb = measure(
+            partial(analogy.fit, result.warped_healthy, result.warped_affected, fps=FPS)
+        )
         print(f"{target.frames:>7} {target.values.shape[1]:>5} | {total:>11.3f} {total_mb:>7.1f} | "
               f"{align_s:>8.3f} {align_mb:>7.1f} | {fit_s:>7.3f} {fit_mb:>6.1f} | "
               f"{result.motion.frames:>8}")

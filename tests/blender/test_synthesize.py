@@ -3,7 +3,6 @@
 import bpy
 import numpy as np
 import pytest
-
 from gait_analogy_extension.gait_analogy import skeleton, synthetic
 from gait_analogy_extension.operators.synthesize import RESULT_KEY, GAIT_OT_synthesize
 from gait_analogy_extension.scene import animation, armature

@@ -3,10 +3,10 @@
 import bpy
 import numpy as np
 import pytest
-
 from gait_analogy_extension.gait_analogy import skeleton, synthetic
 from gait_analogy_extension.gait_analogy.timewarp import resample
 from gait_analogy_extension.scene import armature, files
+
 from tests.e2e.conftest import SAMPLES
 
 
@@ -69,7 +69,8 @@ def test_several_inputs_give_numbered_results(run_batch, tmp_path):
         args += ["--affected", path]
     done = run_batch(*args)
     assert done.returncode == 0, done.stderr
-    assert sorted(p.name for p in tmp_path.glob("*.bvh")) == [f"lab_md_{i}.bvh" for i in range(1, 7)]
+    made = sorted(p.name for p in tmp_path.glob("*.bvh"))
+    assert made == [f"lab_md_{i}.bvh" for i in range(1, 7)]
 
 
 def test_bad_input_exits_non_zero_with_one_clear_line(run_batch, tmp_path):
