@@ -24,7 +24,8 @@ from .errors import GaitAnalogyError
 from .motion import Motion, from_analysis_space, to_analysis_space
 from .timewarp import resample
 
-# Limb phase offsets (fraction of a stride) of a lateral-sequence walk: LH, LF, RH, RF.
+# When each paw touches down, as a fraction of the stride after the left hind: a lateral-sequence
+# walk, LH, LF, RH, RF.
 LATERAL_WALK = {"rear_L": 0.0, "front_L": 0.25, "rear_R": 0.5, "front_R": 0.75}
 _REACH = 0.95  # the longest a two-link limb is stretched, as a fraction of its length
 
@@ -94,7 +95,7 @@ def walk(dog: Breed, *, strides: float = 3.0, fps: float = 60.0, phase: float = 
     motion = _as_motion(skeleton, root, angles, fps)
     positions, rotations = sk.forward_kinematics(skeleton, motion)
     for limb, offset in LATERAL_WALK.items():
-        limb_phase = np.mod(stride_phase + offset, 1.0)
+        limb_phase = np.mod(stride_phase - offset, 1.0)
         _solve_limb(dog, skeleton, limb, limb_phase, t, positions, rotations, angles)
     return _as_motion(skeleton, root, angles, fps)
 
@@ -148,7 +149,7 @@ def _trunk(dog, skeleton, t, stride_phase, angles):
     angles["neck"][:, 2] = 2.0 * np.sin(w + 1.0)
     angles["head"][:, 1] = 10.0 + 2.5 * np.sin(2 * w + 2.0)
     for side, offset in (("L", LATERAL_WALK["front_L"]), ("R", LATERAL_WALK["front_R"])):
-        limb = 2 * np.pi * (stride_phase + offset)
+        limb = 2 * np.pi * (stride_phase - offset)
         angles[f"scapula_{side}"][:, 1] = -8.0 * np.cos(limb)
         angles[f"scapula_{side}"][:, 0] = 1.5 * np.sin(limb)
     return root
@@ -315,16 +316,29 @@ def condition(name: str) -> Condition:
         raise GaitAnalogyError(f"unknown condition {name!r}; known: {known}") from None
 
 
-def apply_condition(motion: Motion, cond: Condition) -> Motion:
-    """The motion with ``cond`` applied: the changed DOFs, then a uniform change of duration."""
+def relative_size(dog: Breed) -> float:
+    """The dog's skeleton size relative to the default (Labrador) proportions."""
+    return sk.canine(dog.proportions).size() / sk.canine(sk.Proportions()).size()
+
+
+def apply_condition(motion: Motion, cond: Condition, dog: Breed | None = None) -> Motion:
+    """The motion with ``cond`` applied: the changed DOFs, then a uniform change of duration.
+
+    Offsets of location DOFs (metres, m/s) are given for a dog of the default proportions and
+    scale with ``dog``'s :func:`relative_size`, as the analogy's subject normalization scales
+    translations: a condition shortens a big dog's stride by more centimetres.
+    """
     analysed, travel = to_analysis_space(motion)
     values = analysed.values.copy()
+    size = 1.0 if dog is None else relative_size(dog)
+    is_location = motion.location_mask()
     for change in cond.changes:
         columns = [i for i, n in enumerate(motion.dof_names) if fnmatch(n, change.pattern)]
         if not columns:
             raise GaitAnalogyError(f"condition {cond.name!r}: no DOF matches {change.pattern!r}")
+        offset = change.offset * np.where(is_location[columns], size, 1.0)
         mean = values[:, columns].mean(axis=0)
-        values[:, columns] = mean + change.scale * (values[:, columns] - mean) + change.offset
+        values[:, columns] = mean + change.scale * (values[:, columns] - mean) + offset
     frames = int(round(motion.frames * cond.duration_scale))
     times = np.arange(frames) * (motion.frames - 1) / max(frames - 1, 1)
     stretched = analysed.with_values(resample(values, times))
