@@ -12,6 +12,7 @@ Exit status 0 on success; on bad input one line on stderr and a non-zero status.
 """
 
 import argparse
+import atexit
 import importlib.util
 import sys
 from pathlib import Path
@@ -34,7 +35,19 @@ def load_extension():
     sys.modules[PACKAGE] = module
     spec.loader.exec_module(module)
     module.register()
+    atexit.register(_unregister_at_exit)
     return module
+
+
+def _registered():
+    return hasattr(bpy.types, "GAIT_OT_synthesize")
+
+
+def _unregister_at_exit():
+    """Unregister before Python ends: the bpy 4.2 module crashes (SIGSEGV) on exit while
+    classes defined in Python are still registered."""
+    if _registered():
+        sys.modules[PACKAGE].unregister()
 
 
 class BadInput(Exception):
@@ -142,7 +155,7 @@ def run_synthesize(args):
 def load_extension_state():
     """Re-register after a factory reset, which unregisters add-ons loaded by hand."""
     module = sys.modules[PACKAGE]
-    if not hasattr(bpy.types, "GAIT_OT_synthesize"):
+    if not _registered():
         module.register()
 
 
