@@ -6,7 +6,8 @@ Run by test_install_extension.py in a subprocess whose Blender user folders are 
 temporary ones and whose Python sees only bpy and numpy, as in a Blender install: scipy,
 ezc3d and c3d can come only from the wheels inside the zip. RUNS.json lists the operators to
 call through the installed extension: ``[{"operator": "gait.x", "args": {...}, "adds":
-{"objects": 1}}]``; ``{corpus}`` in a string argument becomes the CORPUS folder.
+{"objects": 1}}]``; in a string argument ``{corpus}`` becomes the CORPUS folder and
+``{samples}`` the installed extension's sample captures.
 """
 
 import importlib
@@ -66,45 +67,12 @@ def write_and_play(package):
     return {"written": values.tolist(), "played_at_frame_3": played}
 
 
-def synthesize_with_installed_core(package):
-    """A' of a made-up Labrador carried onto a German Shepherd by the installed core.
-
-    Returns B' and the true B' frame counts and the RMS error over all rotation DOFs (deg) of
-    B' and, for scale, of B left unchanged, both against the true B'.
-    """
-    import numpy as np
-
-    core = f"{package.__name__}.gait_analogy"
-    synthetic = importlib.import_module(f"{core}.synthetic")
-    analogy = importlib.import_module(f"{core}.analogy")
-    motion = importlib.import_module(f"{core}.motion")
-    skeleton = importlib.import_module(f"{core}.skeleton")
-    labrador, shepherd = synthetic.breed("labrador"), synthetic.breed("german_shepherd")
-    condition = synthetic.condition("hip_dysplasia")
-    healthy = synthetic.walk(labrador, strides=2)
-    target = synthetic.walk(shepherd, strides=2)
-    truth = synthetic.apply_condition(target, condition)
-    factor = (
-        skeleton.canine(shepherd.proportions).size() / skeleton.canine(labrador.proportions).size()
-    )
-    result = analogy.synthesize(
-        motion.scale_locations(healthy, factor),
-        motion.scale_locations(synthetic.apply_condition(healthy, condition), factor),
-        target,
-    ).motion
-    rotations = truth.rotation_mask()
-
-    def rms(values):
-        frames = min(len(values), truth.frames)
-        error = values[:frames, rotations] - truth.values[:frames, rotations]
-        return float(np.sqrt(np.mean(error**2)))
-
-    return {
-        "frames": result.frames,
-        "true_frames": truth.frames,
-        "rms_deg": rms(result.values),
-        "rms_unchanged_deg": rms(target.values),
-    }
+def active_animation():
+    """Name of the active object and the number of frames of its action (0 if none)."""
+    obj = bpy.context.view_layer.objects.active
+    action = obj.animation_data.action if obj is not None and obj.animation_data else None
+    start, end = action.frame_range if action is not None else (1, 0)
+    return {"active": obj.name if obj is not None else None, "frames": round(end - start) + 1}
 
 
 def main(zip_path, report_path, runs_path, corpus=None):
@@ -131,7 +99,6 @@ def main(zip_path, report_path, runs_path, corpus=None):
     if corpus is not None:
         report["corpus"] = read_corpus(Path(corpus))
     report["animation"] = write_and_play(package)
-    report["synthesis"] = synthesize_with_installed_core(package)
 
     classes = [
         *importlib.import_module(f"{MODULE}.operators").classes,
@@ -139,15 +106,17 @@ def main(zip_path, report_path, runs_path, corpus=None):
     ]
     report["registered"] = {cls.__name__: cls.is_registered for cls in classes}
     report["runs"] = []
+    folders = {"corpus": corpus, "samples": root / "samples"}
     for run in json.loads(Path(runs_path).read_text()):
         args = {
-            key: value.format(corpus=corpus) if isinstance(value, str) else value
+            key: value.format(**folders) if isinstance(value, str) else value
             for key, value in run["args"].items()
         }
         before = {kind: len(getattr(bpy.data, kind)) for kind in run["adds"]}
         result = run_operator(run["operator"], args)
         added = {kind: len(getattr(bpy.data, kind)) - count for kind, count in before.items()}
         report["runs"].append({"operator": run["operator"], "result": result, "added": added})
+        report["runs"][-1].update(active_animation())
 
     bpy.ops.preferences.addon_disable(module=MODULE)
     report["disabled"] = MODULE not in {addon.module for addon in bpy.context.preferences.addons}

@@ -19,8 +19,19 @@ HERE = Path(__file__).resolve().parent
 CORPUS = HERE.parents[2] / "shared" / "c3d-corpus"
 
 # Operators called through the installed extension, in order: bl_idname, keyword arguments
-# ({corpus} = the shared C3D corpus folder) and how many datablocks of each kind the call adds.
-OPERATOR_RUNS = []
+# ({samples} = the installed extension's sample captures, {corpus} = the shared C3D corpus) and
+# how many datablocks of each kind the call adds. The hip dysplasia case of `make demo`.
+CASE = ("labrador_healthy", "labrador_hip_dysplasia", "german_shepherd_healthy")
+ARMATURE = {"objects": 1, "armatures": 1, "actions": 1}
+OPERATOR_RUNS = [
+    *(
+        {"operator": "import_anim.bvh", "adds": ARMATURE,
+         "args": {"filepath": f"{{samples}}/{stem}.bvh", "update_scene_fps": True}}
+        for stem in CASE
+    ),
+    {"operator": "gait.synthesize", "adds": ARMATURE,
+     "args": {"healthy": CASE[0], "affected": CASE[1], "target": CASE[2]}},
+]  # fmt: skip
 
 
 def blender_like_path(tmp_path):
@@ -94,13 +105,6 @@ def test_bundled_readers_read_real_captures(installed):
     assert corpus["c3d_mips_first_point"] == pytest.approx(corpus["ezc3d_first_point"], abs=0.5)
 
 
-def test_installed_core_synthesizes_with_bundled_scipy(installed):
-    synthesis = installed["synthesis"]
-    assert synthesis["frames"] == synthesis["true_frames"]  # hip dysplasia: 10 % slower
-    assert synthesis["rms_deg"] < 3.0
-    assert synthesis["rms_deg"] < synthesis["rms_unchanged_deg"] / 4
-
-
 def test_operators_and_panels_register_and_unregister(installed):
     assert all(installed["registered"].values()), installed["registered"]
     assert installed["disabled"]
@@ -119,3 +123,10 @@ def test_operators_run_through_the_installed_extension(installed):
     for run, expected in zip(installed["runs"], OPERATOR_RUNS, strict=True):
         assert run["result"] == ["FINISHED"], run
         assert run["added"] == expected["adds"], run
+
+
+def test_synthesis_from_the_bundled_samples_takes_the_condition_timing(installed):
+    target, result = installed["runs"][2], installed["runs"][3]
+    assert result["active"] == "german_shepherd_healthy as labrador_hip_dysplasia"
+    # Hip dysplasia walks 10 % slower: B' lasts about 1.1 times as long as B.
+    assert result["frames"] / target["frames"] == pytest.approx(1.10, abs=0.03)

@@ -93,6 +93,8 @@ def test_platform_zip_holds_its_wheels_and_no_development_files(
     for needed in ("__init__.py", "operators/__init__.py", "panels/__init__.py", "batch.py"):
         assert needed in names
     assert "scene/animation.py" in names and "gait_analogy/errors.py" in names
+    samples = sorted(path.relative_to(ROOT).as_posix() for path in ROOT.glob("samples/*.bvh"))
+    assert samples and set(samples) <= set(names)  # the sample dogs ship with the extension
     development = [
         name
         for name in names
