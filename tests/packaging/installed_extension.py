@@ -1,6 +1,7 @@
 """Install the extension zip into this Blender and use it; writes what happened as JSON.
 
-    python -S installed_extension.py ZIP REPORT.json RUNS.json [CORPUS]
+    python -S installed_extension.py install ZIP REPORT.json RUNS.json [CORPUS]
+    python -S installed_extension.py uninstall REPORT.json
 
 Run by test_install_extension.py in a subprocess whose Blender user folders are empty
 temporary ones and whose Python sees only bpy and numpy, as in a Blender install: scipy,
@@ -75,7 +76,8 @@ def active_animation():
     return {"active": obj.name if obj is not None else None, "frames": round(end - start) + 1}
 
 
-def main(zip_path, report_path, runs_path, corpus=None):
+def install(zip_path, report_path, runs_path, corpus=None):
+    """Install and enable the zip, use it, disable it and enable it again."""
     report = {
         "blender": list(bpy.app.version),
         "user_extensions": bpy.utils.user_resource("EXTENSIONS"),
@@ -121,14 +123,27 @@ def main(zip_path, report_path, runs_path, corpus=None):
     bpy.ops.preferences.addon_disable(module=MODULE)
     report["disabled"] = MODULE not in {addon.module for addon in bpy.context.preferences.addons}
     report["registered_after_disable"] = [cls.__name__ for cls in classes if cls.is_registered]
-    report["uninstall"] = sorted(
-        bpy.ops.extensions.package_uninstall(
-            repo_directory=str(root.parent), repo_index=-1, pkg_id="gait_analogy"
-        )
+    # Enabled again, as a user leaves it: Blender keeps the wheels of enabled extensions only.
+    bpy.ops.preferences.addon_enable(module=MODULE)
+    report["registered_again"] = all(cls.is_registered for cls in classes)
+    Path(report_path).write_text(json.dumps(report, indent=1))
+
+
+def uninstall(report_path):
+    """Uninstall the extension installed by :func:`install` in an earlier process."""
+    extensions = Path(bpy.utils.user_resource("EXTENSIONS"))
+    root = extensions / REPO / "gait_analogy"
+    result = bpy.ops.extensions.package_uninstall(
+        repo_directory=str(root.parent), repo_index=-1, pkg_id="gait_analogy"
     )
-    report["left_after_uninstall"] = root.exists()
+    site = extensions / ".local" / "lib" / "python3.11" / "site-packages"
+    report = {
+        "uninstall": sorted(result),
+        "left": root.exists(),
+        "wheels_left": sorted(path.name for path in site.glob("*")) if site.exists() else [],
+    }
     Path(report_path).write_text(json.dumps(report, indent=1))
 
 
 if __name__ == "__main__":
-    main(*sys.argv[1:])
+    {"install": install, "uninstall": uninstall}[sys.argv[1]](*sys.argv[2:])

@@ -1,9 +1,10 @@
 """The linux-x64 zip installs into a fresh Blender user folder and works from there.
 
-The check runs in a subprocess (installed_extension.py) whose Blender user folders are an empty
-temporary folder, so the developer's own preferences and extensions are never read or touched,
-and whose Python sees only bpy and numpy (as in a Blender install): scipy, ezc3d and c3d must
-come from the wheels in the zip.
+Three Blender sessions (subprocesses) share one empty temporary user folder, so the developer's
+own preferences and extensions are never read or touched, and their Python sees only bpy and
+numpy (as in a Blender install): scipy, ezc3d and c3d must come from the wheels in the zip.
+The first installs the zip and uses it (installed_extension.py install), the second runs the
+installed batch.py, the third uninstalls.
 """
 
 import importlib.util
@@ -17,6 +18,7 @@ import pytest
 
 HERE = Path(__file__).resolve().parent
 CORPUS = HERE.parents[2] / "shared" / "c3d-corpus"
+BUNDLED = ("scipy", "ezc3d", "c3d")
 
 # Operators called through the installed extension, in order: bl_idname, keyword arguments
 # ({samples} = the installed extension's sample captures, {corpus} = the shared C3D corpus) and
@@ -48,24 +50,35 @@ def blender_like_path(tmp_path):
 
 @pytest.fixture(scope="module")
 def installed(built_zips, tmp_path_factory):
-    """The report of installing and using the linux-x64 zip in a fresh user folder."""
+    """What happened, in three Blender sessions on one fresh user folder: install the
+    linux-x64 zip and use it; run the installed batch.py demo; uninstall."""
     tmp = tmp_path_factory.mktemp("install")
     user = tmp / "user"
     env = {key: value for key, value in os.environ.items() if not key.startswith("PYTHON")}
     env.update(HOME=str(user), PYTHONPATH=str(blender_like_path(tmp)))
     for kind in ("RESOURCES", "CONFIG", "SCRIPTS", "DATAFILES", "EXTENSIONS"):
         env[f"BLENDER_USER_{kind}"] = str(user / kind.lower())
+
+    def blender(*args):
+        result = subprocess.run(
+            [sys.executable, "-S", *map(str, args)],
+            cwd=tmp, env=env, capture_output=True, text=True, timeout=300,
+        )  # fmt: skip
+        assert result.returncode == 0, result.stdout + result.stderr
+        return result
+
     runs = tmp / "runs.json"
     runs.write_text(json.dumps(OPERATOR_RUNS))
-    report = tmp / "report.json"
-    corpus = [str(CORPUS)] if CORPUS.is_dir() else []
-    result = subprocess.run(
-        [sys.executable, "-S", str(HERE / "installed_extension.py"),
-         str(built_zips["linux-x64"]), str(report), str(runs), *corpus],
-        cwd=tmp, env=env, capture_output=True, text=True, timeout=300,
-    )  # fmt: skip
-    assert result.returncode == 0, result.stdout + result.stderr
-    return json.loads(report.read_text()) | {"user": str(user)}
+    corpus = [CORPUS] if CORPUS.is_dir() else []
+    check = HERE / "installed_extension.py"
+    blender(check, "install", built_zips["linux-x64"], tmp / "report.json", runs, *corpus)
+    report = json.loads((tmp / "report.json").read_text())
+    batch = Path(report["package_file"]).with_name("batch.py")
+    report["demo"] = blender(batch, "demo", "--out", tmp / "demo").stdout
+    report["demo_files"] = sorted(path.name for path in (tmp / "demo").iterdir())
+    blender(check, "uninstall", tmp / "uninstall.json")
+    report["uninstalled"] = json.loads((tmp / "uninstall.json").read_text())
+    return report | {"user": str(user)}
 
 
 def test_installs_and_enables_in_the_empty_user_folder(installed):
@@ -84,7 +97,7 @@ def test_bundled_wheels_are_the_ones_imported(installed):
     site = (
         Path(installed["user"]) / "extensions" / ".local" / "lib" / "python3.11" / "site-packages"
     )
-    for name in ("scipy", "ezc3d", "c3d"):
+    for name in BUNDLED:
         assert Path(installed["bundled"][name]).is_relative_to(site), name
     assert not Path(installed["numpy"]).is_relative_to(site)  # numpy stays Blender's own
 
@@ -109,11 +122,26 @@ def test_operators_and_panels_register_and_unregister(installed):
     assert all(installed["registered"].values()), installed["registered"]
     assert installed["disabled"]
     assert installed["registered_after_disable"] == []
+    assert installed["registered_again"]
+
+
+def test_installed_batch_runs_the_demo_with_the_bundled_wheels(installed):
+    # A new session on the same user folder, the extension not enabled (as with
+    # --factory-startup): batch.py loads it from its own folder; scipy and ezc3d come from the
+    # extensions' site-packages.
+    # The same B' as the in-session gait.synthesize run on the same samples.
+    assert f"{installed['runs'][3]['frames']} frames" in installed["demo"]
+    assert installed["demo_files"] == [
+        "german_shepherd_hip_dysplasia.blend",
+        "german_shepherd_hip_dysplasia.bvh",
+    ]
 
 
 def test_uninstalls_without_leftovers(installed):
-    assert installed["uninstall"] == ["FINISHED"]
-    assert not installed["left_after_uninstall"]
+    uninstalled = installed["uninstalled"]
+    assert uninstalled["uninstall"] == ["FINISHED"]
+    assert not uninstalled["left"]
+    assert not [name for name in uninstalled["wheels_left"] if name.startswith(BUNDLED)]
 
 
 def test_operators_run_through_the_installed_extension(installed):
