@@ -2,8 +2,8 @@
 
 import bpy
 
-from . import synthesize
+from . import roles, synthesize
 
-classes = (*synthesize.classes,)
+classes = (*roles.classes, *synthesize.classes)
 
 register, unregister = bpy.utils.register_classes_factory(classes)

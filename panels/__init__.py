@@ -2,6 +2,8 @@
 
 import bpy
 
-classes = ()
+from . import gait_panel
+
+classes = (*gait_panel.classes,)
 
 register, unregister = bpy.utils.register_classes_factory(classes)
