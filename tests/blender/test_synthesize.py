@@ -89,3 +89,19 @@ def test_missing_inputs_are_named(scene):
     dog(scene, "Lab", "labrador")
     with pytest.raises(RuntimeError, match="affected 'Nobody' is not an armature"):
         bpy.ops.gait.synthesize(healthy="Lab", affected="Nobody", target="Lab")
+
+
+def test_frame_ranges_choose_the_frames_that_correspond(scene):
+    dog(scene, "Lab", "labrador", seed=1)
+    dog(scene, "Lab HD", "labrador", "hip_dysplasia", seed=2)
+    target = dog(scene, "GSD", "german_shepherd", seed=3)
+    stride = round(60 / synthetic.breed("german_shepherd").stride_frequency)
+    lab_stride = round(60 / synthetic.breed("labrador").stride_frequency)
+    bpy.ops.gait.synthesize(healthy="Lab", affected="Lab HD", target="GSD",
+                            healthy_range=(1, lab_stride),
+                            affected_range=(1, round(1.1 * lab_stride)),
+                            target_range=(1, stride))
+    made = next(o for o in bpy.data.objects if RESULT_KEY in o)
+    motion, _ = armature.read_motion(made)
+    assert target.animation_data.action.frame_range[1] > 2 * stride
+    assert abs(motion.frames / stride - 1.10) < 0.05, motion.frames
