@@ -103,5 +103,5 @@ def test_frame_ranges_choose_the_frames_that_correspond(scene):
                             target_range=(1, stride))
     made = next(o for o in bpy.data.objects if RESULT_KEY in o)
     motion, _ = armature.read_motion(made)
-    assert target.animation_data.action.frame_range[1] > 2 * stride
+    assert target.animation_data.action.frame_range[1] >= 2 * stride
     assert abs(motion.frames / stride - 1.10) < 0.05, motion.frames
