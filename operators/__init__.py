@@ -2,8 +2,8 @@
 
 import bpy
 
-from . import roles, synthesize
+from . import export_bvh, roles, synthesize
 
-classes = (*roles.classes, *synthesize.classes)
+classes = (*roles.classes, *synthesize.classes, *export_bvh.classes)
 
 register, unregister = bpy.utils.register_classes_factory(classes)

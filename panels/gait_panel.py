@@ -44,6 +44,7 @@ class VIEW3D_PT_gait_analogy(bpy.types.Panel):
         op.wa, op.wb = settings.wa, settings.wb
         if not row.enabled:
             layout.label(text="Choose at least one armature for A, A' and B", icon="INFO")
+        layout.operator("gait.export_bvh", icon="EXPORT")
 
 
 classes = (VIEW3D_PT_gait_analogy,)

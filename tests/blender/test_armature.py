@@ -48,3 +48,16 @@ def test_a_file_that_is_not_bvh_is_refused_by_name(scene, tmp_path):
         assert "notes.bvh" in str(error)
     else:
         raise AssertionError("a broken BVH file was accepted")
+
+
+def test_the_export_operator_writes_the_active_armature(scene, tmp_path):
+    import bpy
+
+    skel, motion = lab()
+    obj = armature.create_armature(scene.collection, "Lab", skel, motion)
+    bpy.context.view_layer.objects.active = obj
+    path = tmp_path / "out.bvh"
+    assert bpy.ops.gait.export_bvh(filepath=str(path)) == {"FINISHED"}
+    assert f"Frames: {motion.frames}" in path.read_text()
+    bpy.context.view_layer.objects.active = None
+    assert not bpy.ops.gait.export_bvh.poll()
