@@ -1,0 +1,234 @@
+"""The C3D readers, run in a child process so that a file that kills a reader cannot kill Blender.
+
+Run by path, ``python -P c3d_child.py BACKEND SOURCE TARGET`` (``-P`` keeps this folder, with
+its ``c3d.py``, off ``sys.path`` so that ``import c3d`` finds the package): reads the C3D file
+SOURCE and writes TARGET, an ``.npz`` archive holding
+
+- ``points``: (frames, markers, 3) float64 coordinates in the file's units, NaN at gaps (a
+  negative residual word or a non-finite coordinate);
+- ``meta``: JSON text with ``header`` (the raw header: processor, frame numbers, rate, header
+  events, frames the data section has room for), ``parameters`` (the groups the importer uses,
+  ``{GROUP: {NAME: [values in file order]}}``) and ``reader`` (the backend that read it).
+
+BACKEND is ``ezc3d``, ``c3d`` (the pure-Python ``c3d`` package for parameters, numpy for the
+data section) or ``auto`` (ezc3d, then the ``c3d`` package when ezc3d refuses the file or drops
+frames past its 65,535-frame limit). Exit status 0 on success; 3 with a one-line reason on
+stderr when no backend can read the file. Only numpy and the backend are imported, never the
+rest of ``gait_analogy``, so that the script runs by path in any Python that has them.
+"""
+
+import json
+import struct
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+EXIT_UNREADABLE = 3
+EZC3D_MAX_FRAMES = 65535
+PROCESSORS = {84: "intel", 85: "dec", 86: "mips"}
+# Groups the importer reads; the rest (analog channels, force plates) are not transferred.
+GROUPS = ("POINT", "TRIAL", "EVENT", "SUBJECTS", "SUBJECT", "PROCESSING", "MANUFACTURER")
+
+
+class Unreadable(Exception):
+    """The file cannot be read by this backend; the message says why."""
+
+
+def _dec_float(raw):
+    """Decode 4-byte DEC (VAX F) floats held in ``raw`` bytes; returns float32 values."""
+    data = np.frombuffer(raw, dtype=np.uint8).reshape(-1, 4)
+    swapped = np.ascontiguousarray(data[:, [2, 3, 0, 1]]).view("<f4").ravel()
+    return swapped / np.float32(4.0)
+
+
+def _floats(raw, processor):
+    if processor == "dec":
+        return _dec_float(raw)
+    return np.frombuffer(raw, dtype=">f4" if processor == "mips" else "<f4")
+
+
+def read_header(path):
+    """The raw 512-byte header of ``path`` as a dict, with the processor of the parameter section.
+
+    Frame numbers are as stored (1-based); ``data_frames`` is the number of whole frames the
+    bytes after the data block's start can hold (points and analog samples).
+    """
+    with open(path, "rb") as handle:
+        head = handle.read(512)
+        if len(head) < 512 or head[1] != 0x50:
+            raise Unreadable("it does not start with a C3D header (byte 2 must be 0x50)")
+        parameter_block = head[0]
+        if parameter_block < 2:
+            raise Unreadable(f"the header points to parameter block {parameter_block}")
+        handle.seek((parameter_block - 1) * 512)
+        section = handle.read(4)
+        handle.seek(0, 2)
+        size = handle.tell()
+    if len(section) < 4 or section[3] not in PROCESSORS:
+        raise Unreadable("the parameter section does not name an Intel, DEC or MIPS processor")
+    processor = PROCESSORS[section[3]]
+    order = ">" if processor == "mips" else "<"
+    words = struct.unpack(order + "HHHHHHHHHHHH", head[:24])
+    point_count, analog_count, first, last = words[1], words[2], words[3], words[4]
+    scale = float(_floats(head[12:16], processor)[0])
+    data_block = words[8]
+    rate = float(_floats(head[20:24], processor)[0])
+    event_count = min(struct.unpack(order + "H", head[300:302])[0], 18)
+    times = _floats(head[304:304 + 4 * event_count], processor)
+    flags = head[376:376 + event_count]
+    events = [
+        (head[396 + 4 * i: 400 + 4 * i].decode("latin-1").strip(" \x00"), float(times[i]))
+        for i in range(event_count)
+        if flags[i] and np.isfinite(times[i])
+    ]
+    word = 4 if scale < 0 else 2
+    frame_bytes = (4 * point_count + analog_count) * word
+    data_bytes = size - (max(data_block, 1) - 1) * 512
+    return {
+        "processor": processor,
+        "point_count": point_count,
+        "analog_count": analog_count,
+        "first_frame": first,
+        "last_frame": last,
+        "scale": scale,
+        "data_block": data_block,
+        "rate": rate,
+        "events": events,
+        "data_frames": max(data_bytes, 0) // frame_bytes if frame_bytes else 0,
+    }
+
+
+def _clean(text):
+    return str(text).rstrip(" \x00")
+
+
+def read_ezc3d(path):
+    """Points (frames, markers, 3) and parameters read by ezc3d."""
+    import ezc3d
+
+    try:
+        capture = ezc3d.c3d(str(path), extract_forceplat_data=False)
+    except Exception as error:  # ezc3d raises RuntimeError, ValueError, OSError, ...
+        raise Unreadable(f"ezc3d: {error}") from None
+    data = capture["data"]
+    points = np.asarray(data["points"], dtype=np.float64)[:3].transpose(2, 1, 0).copy()
+    residuals = np.asarray(data["meta_points"]["residuals"])[0].T
+    points[residuals < 0] = np.nan
+    parameters = {}
+    for group_name in capture["parameters"]:
+        if group_name.upper() not in GROUPS:
+            continue
+        group = parameters.setdefault(group_name.upper(), {})
+        for name, parameter in capture["parameters"][group_name].items():
+            if name.startswith("__"):
+                continue
+            value = parameter["value"]
+            if isinstance(value, np.ndarray):
+                group[name.upper()] = value.ravel(order="F").tolist()
+            else:
+                group[name.upper()] = [_clean(v) for v in value]
+    return points, parameters
+
+
+def _c3d_values(parameter):
+    size = parameter.bytes_per_element
+    if size == -1:
+        return [_clean(v) for v in np.ravel(parameter.string_array)]
+    if 0 in parameter.dimensions:
+        return []
+    if size == 4:
+        return parameter.float_array.ravel().tolist() if parameter.dimensions else [
+            float(parameter.float_value)]
+    dtype = parameter._dtypes.int8 if size == 1 else parameter._dtypes.int16
+    return np.frombuffer(parameter.bytes, dtype=dtype).astype(np.int64).tolist()
+
+
+def read_c3d_package(path, header):
+    """Points (frames, markers, 3) and parameters: the ``c3d`` package parses the header and
+    parameters, numpy decodes the data section in one pass (any length, Intel, DEC or MIPS)."""
+    import c3d
+
+    with open(path, "rb") as handle, warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            reader = c3d.Reader(handle)
+            markers = reader.point_used
+            scale = float(reader.point_scale)
+            analog_words = reader.analog_used * reader.analog_per_frame
+            declared = reader.last_frame - reader.first_frame + 1
+            parameters = {}
+            for group_name, group in reader.group_items():
+                if not isinstance(group_name, str) or group_name.upper() not in GROUPS:
+                    continue
+                target = parameters.setdefault(group_name.upper(), {})
+                for name, parameter in group.param_items():
+                    target[name.upper()] = _c3d_values(parameter)
+        except Exception as error:  # the package asserts, raises struct.error, ValueError, ...
+            raise Unreadable(f"c3d package: {error}") from None
+        word = 4 if scale < 0 else 2
+        frame_words = 4 * markers + analog_words
+        start = (reader.header.data_block - 1) * 512
+        handle.seek(0, 2)
+        room = max(handle.tell() - start, 0) // (frame_words * word) if frame_words else 0
+        frames = max(min(declared, room), 0)
+        handle.seek(start)
+        raw = handle.read(frames * frame_words * word)
+    processor = header["processor"]
+    if word == 4:
+        table = _floats(raw, processor).reshape(frames, frame_words)[:, : 4 * markers]
+        table = table.reshape(frames, markers, 4)
+        with np.errstate(invalid="ignore"):
+            invalid = ~np.isfinite(table[..., 3]) | (table[..., 3] <= -1)
+        points = table[..., :3].astype(np.float64)
+    else:
+        dtype = ">i2" if processor == "mips" else "<i2"
+        table = np.frombuffer(raw, dtype=dtype).reshape(frames, frame_words)[:, : 4 * markers]
+        table = table.reshape(frames, markers, 4)
+        invalid = table[..., 3] < 0
+        points = table[..., :3].astype(np.float64) * abs(scale)
+    points[invalid] = np.nan
+    points[~np.isfinite(points).all(axis=2)] = np.nan
+    return points, parameters
+
+
+def read(path, backend):
+    """Read ``path`` with ``backend``; returns (points, meta) as written to the archive."""
+    header = read_header(path)
+    if backend in ("ezc3d", "auto"):
+        try:
+            points, parameters = read_ezc3d(path)
+            reader = "ezc3d"
+            if len(points) >= EZC3D_MAX_FRAMES and header["data_frames"] > len(points):
+                raise Unreadable(f"ezc3d reads at most {EZC3D_MAX_FRAMES} frames")
+        except Unreadable as ezc3d_error:
+            if backend == "ezc3d":
+                raise
+            try:
+                points, parameters = read_c3d_package(path, header)
+            except Unreadable as c3d_error:
+                raise Unreadable(f"{ezc3d_error}; {c3d_error}") from None
+            reader = "c3d"
+    elif backend == "c3d":
+        points, parameters = read_c3d_package(path, header)
+        reader = "c3d"
+    else:
+        raise Unreadable(f"unknown backend {backend!r}")
+    return points, {"header": header, "parameters": parameters, "reader": reader}
+
+
+def main(argv):
+    backend, source, target = argv
+    try:
+        points, meta = read(Path(source), backend)
+    except (Unreadable, OSError, MemoryError) as error:
+        print(str(error).replace("\n", " "), file=sys.stderr)
+        return EXIT_UNREADABLE
+    with open(target, "wb") as handle:
+        np.savez(handle, points=points, meta=np.array(json.dumps(meta)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
