@@ -75,6 +75,26 @@ def command(name, help_text):
     return decorate
 
 
+@command("import", "Import the markers of a C3D file as animated empties and save a .blend")
+def configure_import(parser):
+    parser.add_argument("file", type=Path, help="the .c3d file")
+    parser.add_argument("--out", type=Path, required=True, help="the .blend file to write")
+    parser.add_argument("--scale", type=float, default=1.0, help="scene units per metre")
+    parser.add_argument("--up-axis", default="AUTO",
+                        choices=["AUTO", "+Z", "+Y", "+X", "-Z", "-Y", "-X"],
+                        help="the file's axis that becomes Blender's Z (AUTO: POINT:Y_SCREEN)")
+    parser.add_argument("--frame-rate", default="KEEP", choices=["KEEP", "SET"],
+                        help="KEEP the scene's rate (keys at the capture's times) or SET it "
+                        "to the capture's")
+
+    def run(args):
+        run_operator(bpy.ops.gait.import_c3d, filepath=str(args.file.resolve()),
+                     scale=args.scale, up_axis=args.up_axis, frame_rate=args.frame_rate)
+        print(f"gait-analogy: wrote {save_blend(args.out)}")
+
+    return run
+
+
 def build_parser():
     parser = argparse.ArgumentParser(prog="batch.py", description=__doc__.splitlines()[0])
     subparsers = parser.add_subparsers(dest="command", required=True)

@@ -88,6 +88,7 @@ def read_header(path):
     data_bytes = size - (max(data_block, 1) - 1) * 512
     return {
         "processor": processor,
+        "parameter_block": parameter_block,
         "point_count": point_count,
         "analog_count": analog_count,
         "first_frame": first,
@@ -98,6 +99,67 @@ def read_header(path):
         "events": events,
         "data_frames": max(data_bytes, 0) // frame_bytes if frame_bytes else 0,
     }
+
+
+def check_parameter_section(path, header):
+    """Walk the parameter section and raise Unreadable where an entry does not fit in the file.
+
+    ezc3d trusts a parameter's dimensions: a corrupted one makes it allocate gigabytes (12 GB
+    and 13 s for c3d.org's bad_parameter_section.c3d) before it gives up. Checked here first,
+    a corrupt section costs nothing. An entry may run past the section's declared block count
+    (Dance.c3d's does) but not past the data section or the end of the file.
+    """
+    order = ">" if header["processor"] == "mips" else "<"
+    first = (header["parameter_block"] - 1) * 512
+    with open(path, "rb") as handle:
+        handle.seek(first)
+        blocks = handle.read(4)[2]
+        ends = [512 * blocks]
+        if header["data_block"] > header["parameter_block"]:
+            ends.append((header["data_block"] - header["parameter_block"]) * 512)
+        handle.seek(first)
+        section = handle.read(max(ends))
+    position = 4
+    while position + 4 <= len(section):
+        where = f"the parameter section is corrupt at byte {first + position}"
+        length, group = struct.unpack("bb", section[position: position + 2])
+        if length == 0 or group == 0:
+            return
+        name_end = position + 2 + abs(length)
+        if name_end + 2 > len(section):
+            raise Unreadable(f"{where}: a name runs past the section")
+        step, = struct.unpack(order + "h", section[name_end: name_end + 2])
+        body = name_end + 2
+        if group > 0:
+            if body + 2 > len(section):
+                raise Unreadable(f"{where}: a parameter runs past the section")
+            kind, ndims = struct.unpack("bB", section[body: body + 2])
+            if kind not in (-1, 1, 2, 4) or ndims > 7:
+                raise Unreadable(f"{where}: a parameter has type {kind} and {ndims} dimensions")
+            dims = section[body + 2: body + 2 + ndims]
+            size = abs(kind) * int(np.prod([int(d) for d in dims], dtype=np.int64))
+            if body + 2 + ndims + size > len(section):
+                raise Unreadable(f"{where}: a parameter declares {size} bytes, more than the "
+                                 "section holds")
+        if step == 0:
+            return
+        if step < 2:
+            raise Unreadable(f"{where}: an entry points backwards")
+        position = body + step - 2
+
+
+def _limit_memory(size):
+    """Cap this process's address space (where the OS allows) so that a corrupted count
+    cannot make a reader take the machine's memory: 4 GiB or 64 times the file, if more."""
+    try:
+        import resource
+    except ImportError:  # Windows
+        return
+    limit = max(4 << 30, 64 * size)
+    try:
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+    except (ValueError, OSError):  # a lower hard limit, or macOS, which does not enforce it
+        return
 
 
 def _clean(text):
@@ -196,6 +258,7 @@ def read_c3d_package(path, header):
 def read(path, backend):
     """Read ``path`` with ``backend``; returns (points, meta) as written to the archive."""
     header = read_header(path)
+    check_parameter_section(path, header)
     if backend in ("ezc3d", "auto"):
         try:
             points, parameters = read_ezc3d(path)
@@ -221,6 +284,7 @@ def read(path, backend):
 def main(argv):
     backend, source, target = argv
     try:
+        _limit_memory(Path(source).stat().st_size)
         points, meta = read(Path(source), backend)
     except (Unreadable, OSError, MemoryError) as error:
         print(str(error).replace("\n", " "), file=sys.stderr)

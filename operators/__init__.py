@@ -2,14 +2,18 @@
 
 import bpy
 
-classes = ()
+from . import import_c3d
+
+classes = (*import_c3d.classes,)
 
 _register_classes, _unregister_classes = bpy.utils.register_classes_factory(classes)
 
 
 def register():
     _register_classes()
+    import_c3d.register_menu()
 
 
 def unregister():
+    import_c3d.unregister_menu()
     _unregister_classes()

@@ -11,17 +11,20 @@ import numpy as np
 _LAYERED = bpy.app.version >= (4, 4, 0)
 
 
-def new_action(id_owner, name):
+def new_action(id_owner, name, *, share=None):
     """Create an action named ``name`` and assign it to ``id_owner`` (an object).
 
     Returns the action. On layered-action Blender a slot for ``id_owner`` is created and
-    assigned as well.
+    assigned as well. With ``share`` (an action from an earlier call), layered-action Blender
+    gives ``id_owner`` its own slot in that action and returns it; Blender 4.2, whose actions
+    hold one set of curves for all their users, creates a new action instead.
     """
-    action = bpy.data.actions.new(name)
+    shared = share is not None and _LAYERED
+    action = share if shared else bpy.data.actions.new(name)
     anim = id_owner.animation_data or id_owner.animation_data_create()
     anim.action = action
     if _LAYERED:
-        if anim.action_slot is None:
+        if shared or anim.action_slot is None:
             slot = action.slots.new(id_type=id_owner.id_type, name=id_owner.name)
             anim.action_slot = slot
     return action
@@ -49,12 +52,14 @@ def fcurves(action, id_owner):
     return bag.fcurves if bag is not None else ()
 
 
-def write_curve(action, id_owner, data_path, index, frames, values, *, group=None):
+def write_curve(action, id_owner, data_path, index, frames, values, *, group=None,
+                interpolation="LINEAR"):
     """Write one F-curve in bulk: a keyframe at each of ``frames`` with ``values``.
 
     ``frames`` and ``values`` have shape (n,). Non-finite values are left out, so a gap in the
-    data stays a gap (no key) instead of becoming zero. Interpolation is linear, which shows
-    captured samples as they are. Returns the F-curve.
+    data stays a gap (no key) instead of becoming zero. Interpolation is linear by default,
+    which shows captured samples as they are; "CONSTANT" holds each value until the next key
+    (for on/off channels). Returns the F-curve.
     """
     frames = np.asarray(frames, dtype=np.float64)
     values = np.asarray(values, dtype=np.float64)
@@ -79,13 +84,16 @@ def write_curve(action, id_owner, data_path, index, frames, values, *, group=Non
     co[:, 1] = values[keep]
     fcurve.keyframe_points.foreach_set("co", co.ravel())
     fcurve.keyframe_points.foreach_set(
-        "interpolation", np.full(count, _LINEAR, dtype=np.int32)
+        "interpolation", np.full(count, _INTERPOLATION[interpolation], dtype=np.int32)
     )
     fcurve.update()
     return fcurve
 
 
-_LINEAR = bpy.types.Keyframe.bl_rna.properties["interpolation"].enum_items["LINEAR"].value
+_INTERPOLATION = {
+    item.identifier: item.value
+    for item in bpy.types.Keyframe.bl_rna.properties["interpolation"].enum_items
+}
 
 
 def sample_curve(fcurve, frames):

@@ -1,0 +1,177 @@
+"""File > Import > Motion capture markers (.c3d), and drag and drop of .c3d files.
+
+``gait.import_c3d`` reads each file with :func:`gait_analogy.c3d.read_c3d` (in a child
+process, so a corrupted file gives an error, never a crash) and builds one collection per
+file with one animated empty per marker (:mod:`scene.markers`); events become timeline
+markers. Warnings about a file (frames declared and found, markers never seen, missing units)
+are reported, not hidden.
+"""
+
+from pathlib import Path
+
+import bpy
+import numpy as np
+from bpy.props import BoolProperty, CollectionProperty, EnumProperty, FloatProperty, StringProperty
+from bpy_extras.io_utils import ImportHelper
+
+from ..gait_analogy import GaitAnalogyError
+from ..gait_analogy.c3d import read_c3d, up_axis_rotation
+from ..scene import markers
+
+UP_AXES = (
+    ("AUTO", "From File", "Use POINT:Y_SCREEN, the axis the capture software shows upward "
+     "(Z up when the file does not say)"),
+    ("+Z", "Z Up", "The file's Z axis points up"),
+    ("+Y", "Y Up", "The file's Y axis points up"),
+    ("+X", "X Up", "The file's X axis points up"),
+    ("-Z", "-Z Up", "The file's -Z axis points up"),
+    ("-Y", "-Y Up", "The file's -Y axis points up"),
+    ("-X", "-X Up", "The file's -X axis points up"),
+)
+
+
+class GAIT_OT_import_c3d(bpy.types.Operator, ImportHelper):
+    """Import the markers of C3D motion capture files as animated empties"""
+
+    bl_idname = "gait.import_c3d"
+    bl_label = "Import C3D Markers"
+    bl_options = {"REGISTER", "UNDO", "PRESET"}
+
+    filename_ext = ".c3d"
+    filter_glob: StringProperty(default="*.c3d", options={"HIDDEN"})
+    files: CollectionProperty(type=bpy.types.OperatorFileListElement,
+                              options={"HIDDEN", "SKIP_SAVE"})
+    directory: StringProperty(subtype="DIR_PATH", options={"HIDDEN", "SKIP_SAVE"})
+
+    scale: FloatProperty(
+        name="Scale", description="Scene units per metre of capture", default=1.0,
+        min=1e-6, soft_min=0.001, soft_max=1000.0,
+    )
+    up_axis: EnumProperty(name="Up Axis", items=UP_AXES, default="AUTO",
+                          description="The file's axis that becomes Blender's Z")
+    frame_rate: EnumProperty(
+        name="Frame Rate",
+        items=(
+            ("KEEP", "Keep Scene Rate", "Keep the scene's frame rate and place keys at the "
+             "scene frames of the capture's times (sub-frame keys when the rates differ)"),
+            ("SET", "Set Scene Rate", "Set the scene's frame rate to the capture's (the first "
+             "file's when several are imported), one key per scene frame"),
+        ),
+        default="KEEP",
+    )
+    frame_start: EnumProperty(
+        name="Start",
+        items=(
+            ("CAPTURE", "Capture Frames", "Keep the capture's own timing: capture frame n at "
+             "(n - 1) / rate seconds, scene frame 1 at 0 s"),
+            ("SCENE", "Scene Start", "Shift the capture so its first frame is the scene's "
+             "start frame"),
+        ),
+        default="CAPTURE",
+    )
+    set_frame_range: BoolProperty(
+        name="Set Frame Range", default=True,
+        description="Set the scene's start and end frames to the imported capture",
+    )
+
+    @classmethod
+    def poll(cls, context):
+        if context.scene is None:
+            cls.poll_message_set("There is no scene to import into.")
+            return False
+        return True
+
+    def invoke(self, context, event):
+        if self.filepath or self.files:  # dropped on the window: ask for the options only
+            return self.invoke_popup(context)
+        return ImportHelper.invoke(self, context, event)
+
+    def paths(self):
+        if self.files and self.directory:
+            return [Path(self.directory) / item.name for item in self.files if item.name]
+        return [Path(self.filepath)]
+
+    def execute(self, context):
+        scene = context.scene
+        paths = self.paths()
+        wm = context.window_manager
+        try:
+            captures = []
+            for path in paths:
+                captures.append(read_c3d(
+                    path, report=lambda text, name=path.name: self.report(
+                        {"WARNING"}, f"{name}: {text}")))
+            if self.frame_rate == "SET" and captures:
+                rate = captures[0].rate
+                scene.render.fps = max(int(round(rate)), 1)
+                scene.render.fps_base = scene.render.fps / rate
+            fps = scene.render.fps / scene.render.fps_base
+            total = sum(len(c.labels) for c in captures)
+            spans, done = [], 0
+            wm.progress_begin(0, max(total, 1))
+            try:
+                for capture in captures:
+                    spans.append(self.build(scene, capture, fps,
+                                            lambda n, base=done: wm.progress_update(base + n)))
+                    done += len(capture.labels)
+            finally:
+                wm.progress_end()
+        except GaitAnalogyError as error:
+            self.report({"ERROR"}, str(error))
+            return {"CANCELLED"}
+        spans = [s for s in spans if s is not None]
+        if self.set_frame_range and spans:
+            scene.frame_start = int(np.floor(min(s[0] for s in spans)))
+            scene.frame_end = max(int(np.ceil(max(s[1] for s in spans))), scene.frame_start)
+        for capture in captures:
+            self.report({"INFO"}, f"{Path(capture.source).name}: {len(capture.labels)} markers, "
+                        f"{capture.frame_count} frames at {capture.rate:g} Hz, "
+                        f"{len(capture.events)} events")
+        return {"FINISHED"}
+
+    def build(self, scene, capture, fps, progress):
+        """Build one file's collection and events; returns its (first, last) scene frame."""
+        up = (capture.up_axis or "+Z") if self.up_axis == "AUTO" else self.up_axis
+        start = scene.frame_start if self.frame_start == "SCENE" else None
+        frames = markers.scene_frames(capture, fps, start=start)
+        markers.build_markers(scene, capture, Path(capture.source).stem, frames=frames,
+                              rotation=up_axis_rotation(up), scale=self.scale,
+                              progress=progress)
+        markers.add_events(scene, capture,
+                           lambda t: markers.time_to_frame(capture, t, fps, start=start))
+        return (frames[0], frames[-1]) if len(frames) else None
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        for name in ("scale", "up_axis", "frame_rate", "frame_start", "set_frame_range"):
+            layout.prop(self, name)
+
+
+class GAIT_FH_import_c3d(bpy.types.FileHandler):
+    """Drag and drop of .c3d files onto the 3D Viewport or the Outliner."""
+
+    bl_idname = "GAIT_FH_import_c3d"
+    bl_label = "C3D motion capture markers"
+    bl_import_operator = GAIT_OT_import_c3d.bl_idname
+    bl_file_extensions = ".c3d"
+
+    @classmethod
+    def poll_drop(cls, context):
+        return context.area is not None and context.area.type in {"VIEW_3D", "OUTLINER"}
+
+
+def menu_import(self, context):
+    self.layout.operator(GAIT_OT_import_c3d.bl_idname, text="Motion capture markers (.c3d)")
+
+
+def register_menu():
+    bpy.types.TOPBAR_MT_file_import.append(menu_import)
+
+
+def unregister_menu():
+    bpy.types.TOPBAR_MT_file_import.remove(menu_import)
+
+
+classes = (GAIT_OT_import_c3d, GAIT_FH_import_c3d)
