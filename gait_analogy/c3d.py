@@ -159,7 +159,7 @@ def _run_child(path, backend, timeout):
                 name = signal.Signals(-done.returncode).name
             except ValueError:
                 name = f"signal {-done.returncode}"
-            raise _ReaderKilled(f"the {backend} reader was killed by {name}")
+            raise _ReaderKilled(f"the reader process was killed by {name}")
         if done.returncode != 0:
             lines = done.stderr.strip().splitlines()
             reason = lines[-1] if lines else f"exit status {done.returncode}"
@@ -317,9 +317,9 @@ def _declared_frames(parameters, header):
     return counts[0], (int(frames) % 65536 if frames is not None else None)
 
 
-def _capture(path, points, meta):
+def _capture(path, points, meta, notes):
     header, parameters = meta["header"], meta["parameters"]
-    warnings = []
+    warnings = list(notes)
     frames, markers = points.shape[:2]
     rate = _number(parameters, "POINT", "RATE") or header["rate"]
     if not (np.isfinite(rate) and rate > 0):
@@ -387,6 +387,7 @@ def read_c3d(path, *, report=None, backend="auto", timeout=None):
         raise GaitAnalogyError(f"{path}: no such file.")
     if timeout is None:
         timeout = 60.0 + path.stat().st_size / 1e6
+    notes = []
     try:
         points, meta = _run_child(path, backend, timeout)
     except _ReaderKilled as killed:
@@ -396,7 +397,9 @@ def read_c3d(path, *, report=None, backend="auto", timeout=None):
             points, meta = _run_child(path, "c3d", timeout)
         except _ReaderKilled as again:
             raise GaitAnalogyError(f"{path}: {killed}, and {again}.") from None
-    capture = _capture(path, points, meta)
+        notes.append(f"ezc3d crashed on this file ({killed}); the c3d package read it, but "
+                     "the file is probably corrupted.")
+    capture = _capture(path, points, meta, notes)
     if report is not None:
         for sentence in capture.warnings:
             report(sentence)

@@ -1,0 +1,177 @@
+"""gait.import_c3d with the bpy module, on real corpus files and on files written here."""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+bpy = pytest.importorskip("bpy")
+
+ROOT = Path(__file__).resolve().parents[2]
+CORPUS = ROOT.parent / "shared" / "c3d-corpus"
+needs_corpus = pytest.mark.skipif(not CORPUS.is_dir(), reason=f"the C3D corpus is not at {CORPUS}")
+sys.path.insert(0, str(ROOT))
+import batch  # noqa: E402
+
+
+@pytest.fixture()
+def ext():
+    """The registered extension in an empty factory scene."""
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    module = batch.load_extension()
+    if not hasattr(bpy.types, "GAIT_OT_import_c3d"):  # factory settings unregister add-ons
+        module.register()
+    return sys.modules["gait_analogy_extension"]
+
+
+def curves(ext, obj):
+    action = obj.animation_data.action
+    return {(f.data_path, f.array_index): f for f in ext.scene.animation.fcurves(action, obj)}
+
+
+def key_frames(fcurve):
+    co = np.empty(2 * len(fcurve.keyframe_points))
+    fcurve.keyframe_points.foreach_get("co", co)
+    return co.reshape(-1, 2)
+
+
+@needs_corpus
+def test_eb015pi_markers_as_empties_with_gaps(ext):
+    path = CORPUS / "c3d-org" / "Eb015pi.c3d"
+    capture = ext.gait_analogy.c3d.read_c3d(path)
+    scene = bpy.context.scene
+    assert bpy.ops.gait.import_c3d(filepath=str(path), frame_rate="SET") == {"FINISHED"}
+    assert scene.render.fps == 50 and scene.render.fps_base == 1.0
+    collection = bpy.data.collections["Eb015pi"]
+    assert [o.name for o in collection.objects] == list(capture.labels)
+    assert all(o.type == "EMPTY" for o in collection.objects)
+    if bpy.app.version >= (4, 4, 0):  # one action, a slot per empty
+        assert len(bpy.data.actions) == 1 and len(bpy.data.actions[0].slots) == 26
+    gapped = 0
+    for index, obj in enumerate(collection.objects):
+        seen = capture.valid[:, index]
+        fcurves = curves(ext, obj)
+        keys = key_frames(fcurves[("location", 2)])
+        assert len(keys) == seen.sum()  # one key per seen frame, none at a gap
+        np.testing.assert_allclose(keys[:, 0], 1 + np.flatnonzero(seen))
+        np.testing.assert_allclose(keys[:, 1], capture.positions[seen, index, 2], atol=1e-6)
+        if not seen.all():
+            gapped += 1
+            hide = fcurves[("hide_viewport", 0)]
+            assert {k.interpolation for k in hide.keyframe_points} == {"CONSTANT"}
+            gap = 1 + int(np.flatnonzero(~seen)[0])
+            back = 1 + int(np.flatnonzero(seen)[0])
+            assert hide.evaluate(gap) == 1.0 and hide.evaluate(back) == 0.0
+            scene.frame_set(gap)
+            assert obj.hide_viewport and obj.hide_render
+            scene.frame_set(back)
+            assert not obj.hide_viewport
+    assert gapped == 10
+    assert (scene.frame_start, scene.frame_end) == (1, 450)
+    assert [(m.name, m.frame) for m in scene.timeline_markers][:3] == [
+        ("RIC", 137), ("RHS", 271), ("RTO", 367)]  # 1 + seconds * 50
+
+
+@needs_corpus
+def test_keep_scene_rate_places_keys_at_capture_times(ext):
+    scene = bpy.context.scene
+    scene.render.fps = 24
+    bpy.ops.gait.import_c3d(filepath=str(CORPUS / "c3d-org" / "Eb015pr.c3d"))
+    assert scene.render.fps == 24
+    keys = key_frames(curves(ext, bpy.data.objects["RFT1"])[("location", 0)])
+    np.testing.assert_allclose(keys[:, 0], 1 + np.arange(450) * 24 / 50)
+    assert (scene.frame_start, scene.frame_end) == (1, 217)
+    assert scene.timeline_markers["RIC"].frame == round(1 + 2.72 * 24)
+
+
+@needs_corpus
+def test_y_up_file_and_scale(ext):
+    path = CORPUS / "ezc3d-testfiles" / "BTS.c3d"
+    capture = ext.gait_analogy.c3d.read_c3d(path)
+    bpy.ops.gait.import_c3d(filepath=str(path), frame_rate="SET", scale=10.0)
+    index = int(np.argmax(capture.valid.sum(axis=0)))  # the marker seen most
+    seen = capture.valid[:, index]
+    fcurves = curves(ext, bpy.data.objects[capture.labels[index]])
+    z = key_frames(fcurves[("location", 2)])[:, 1]
+    y = key_frames(fcurves[("location", 1)])[:, 1]
+    np.testing.assert_allclose(z, 10 * capture.positions[seen, index, 1], atol=1e-5)  # Y up
+    np.testing.assert_allclose(y, -10 * capture.positions[seen, index, 2], atol=1e-5)
+    assert "r should" in bpy.data.objects
+
+
+@needs_corpus
+def test_vicon_labels_and_subjects(ext):
+    bpy.ops.gait.import_c3d(filepath=str(CORPUS / "ezc3d-testfiles" / "Vicon.c3d"))
+    collection = bpy.data.collections["Vicon"]
+    assert len(collection.objects) == 51
+    assert collection.objects["ASISr"]["c3d_label"] == "Daphnee:ASISr"
+
+
+@needs_corpus
+def test_capture_frame_numbers_or_scene_start(ext):
+    path = str(CORPUS / "ezc3d-testfiles" / "FP_Type3.c3d")
+    scene = bpy.context.scene
+    bpy.ops.gait.import_c3d(filepath=path, frame_rate="SET")
+    keys = key_frames(curves(ext, bpy.data.objects["LPSIS"])[("location", 0)])
+    assert list(keys[:, 0]) == [1166.0, 1167.0] and scene.frame_start == 1166
+    bpy.ops.gait.import_c3d(filepath=path, frame_rate="SET", frame_start="SCENE")
+    keys = key_frames(curves(ext, bpy.data.objects["LPSIS.001"])[("location", 0)])
+    assert list(keys[:, 0]) == [1166.0, 1167.0]  # the scene now starts at 1166
+    scene.frame_start = 10
+    bpy.ops.gait.import_c3d(filepath=path, frame_rate="SET", frame_start="SCENE")
+    keys = key_frames(curves(ext, bpy.data.objects["LPSIS.002"])[("location", 0)])
+    assert list(keys[:, 0]) == [10.0, 11.0]
+
+
+@needs_corpus
+def test_markers_never_seen_are_hidden_empties_without_keys(ext):
+    bpy.ops.gait.import_c3d(filepath=str(CORPUS / "c3d-org" / "basketball.c3d"))
+    objects = bpy.data.collections["basketball"].objects
+    assert len(objects) == 22 and all(o.hide_viewport and o.animation_data is None
+                                      for o in objects)
+    assert len(bpy.data.actions) == 0
+
+
+@needs_corpus
+def test_a_bad_file_is_an_error_and_changes_nothing(ext):
+    path = CORPUS / "c3d-org" / "bad_parameter_section.c3d"
+    with pytest.raises(RuntimeError, match="bad_parameter_section.c3d: not a readable C3D"):
+        bpy.ops.gait.import_c3d(filepath=str(path))
+    assert len(bpy.data.collections) == 0 and len(bpy.data.objects) == 0
+
+
+def test_events_become_timeline_markers(ext, tmp_path):
+    c3d = ext.gait_analogy.c3d
+    path = tmp_path / "trot.c3d"
+    positions = np.random.default_rng(1).uniform(0, 1, (200, 2, 3))
+    events = [c3d.Event("Foot Strike", "Left", 0.5), c3d.Event("Foot Off", "Right", 1.25)]
+    c3d.write_c3d(path, ["A", "B"], positions, 100.0, events=events)
+    bpy.context.scene.render.fps = 25
+    bpy.ops.gait.import_c3d(filepath=str(path))
+    markers = bpy.context.scene.timeline_markers
+    assert [(m.name, m.frame) for m in markers] == [("Left Foot Strike", 14),
+                                                     ("Right Foot Off", 32)]
+
+
+def test_several_files_at_once_and_undo(ext, tmp_path):
+    c3d = ext.gait_analogy.c3d
+    for name in ("one", "two"):
+        c3d.write_c3d(tmp_path / f"{name}.c3d", ["A", "B", "C"], np.zeros((10, 3, 3)), 100.0)
+    bpy.ops.ed.undo_push(message="before import")
+    bpy.ops.gait.import_c3d(directory=str(tmp_path), files=[{"name": "one.c3d"},
+                                                             {"name": "two.c3d"}])
+    assert sorted(c.name for c in bpy.data.collections) == ["one", "two"]
+    assert len(bpy.data.objects) == 6
+    assert "UNDO" in bpy.types.GAIT_OT_import_c3d.bl_options
+    bpy.ops.ed.undo_push(message="import")  # what the window manager does after an UNDO operator
+    bpy.ops.ed.undo()
+    assert len(bpy.data.collections) == 0 and len(bpy.data.objects) == 0
+
+
+def test_menu_entry_and_file_handler(ext):
+    handler = bpy.types.FileHandler.bl_rna_get_subclass_py("GAIT_FH_import_c3d")
+    assert handler.bl_import_operator == "gait.import_c3d"
+    assert handler.bl_file_extensions == ".c3d"
+    draw_functions = bpy.types.TOPBAR_MT_file_import._dyn_ui_initialize()
+    assert ext.operators.import_c3d.menu_import in draw_functions
