@@ -2,9 +2,9 @@
 
 import bpy
 
-from . import import_c3d
+from . import import_c3d, synthesize
 
-classes = (*import_c3d.classes,)
+classes = (*synthesize.classes, *import_c3d.classes)
 
 _register_classes, _unregister_classes = bpy.utils.register_classes_factory(classes)
 
