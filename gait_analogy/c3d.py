@@ -2,9 +2,11 @@
 
 Reading happens in a child process (``c3d_child.py``, run with the host's own Python), so that
 a corrupted file that makes a C++ reader die with a signal gives a :class:`GaitAnalogyError`
-here instead of taking Blender down. ezc3d reads first; the pure-Python ``c3d`` package (with
-numpy for the data section) reads what ezc3d refuses (MIPS files, float ``ANALOG:OFFSET``) or
-cannot hold (more than 65,535 frames). Both give the same :class:`MarkerCapture`.
+here instead of taking Blender down. The pure-Python ``c3d`` package (with numpy for the data
+section) reads first: it is 3 to 4 times faster than ezc3d on long captures, has no 65,535-frame
+limit and reads MIPS files and float ``ANALOG:OFFSET``, which ezc3d 1.7.2 refuses; ezc3d reads
+what the ``c3d`` package refuses (it insists that header and parameters agree). Both give the
+same :class:`MarkerCapture` for the same file.
 
 >>> capture = read_c3d("walk.c3d")                              # doctest: +SKIP
 >>> capture.positions.shape, capture.rate                        # doctest: +SKIP
@@ -135,7 +137,8 @@ def up_axis_rotation(up):
 
 
 def _run_child(path, backend, timeout):
-    """Run the reader child on ``path``; returns (points, meta) or raises GaitAnalogyError."""
+    """Run the reader child on ``path``; returns (points, meta) or raises GaitAnalogyError
+    (also when the child is killed by a signal or runs past ``timeout`` seconds)."""
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join(p for p in sys.path if p)
     with tempfile.TemporaryDirectory(prefix="gait-c3d-") as folder:
@@ -159,7 +162,10 @@ def _run_child(path, backend, timeout):
                 name = signal.Signals(-done.returncode).name
             except ValueError:
                 name = f"signal {-done.returncode}"
-            raise _ReaderKilled(f"the reader process was killed by {name}")
+            tried = done.stderr.strip().splitlines()
+            after = f" after {'; '.join(tried)}" if tried else ""
+            raise GaitAnalogyError(f"{path}: the reader process was killed by {name}{after}; "
+                                   "the file is probably corrupted.")
         if done.returncode != 0:
             lines = done.stderr.strip().splitlines()
             reason = lines[-1] if lines else f"exit status {done.returncode}"
@@ -168,10 +174,6 @@ def _run_child(path, backend, timeout):
             raise GaitAnalogyError(f"{path}: the C3D reader failed: {reason}.")
         with np.load(target, allow_pickle=False) as archive:
             return archive["points"], json.loads(str(archive["meta"]))
-
-
-class _ReaderKilled(Exception):
-    """The reader child died from a signal."""
 
 
 def _values(parameters, group, name):
@@ -317,9 +319,9 @@ def _declared_frames(parameters, header):
     return counts[0], (int(frames) % 65536 if frames is not None else None)
 
 
-def _capture(path, points, meta, notes):
+def _capture(path, points, meta):
     header, parameters = meta["header"], meta["parameters"]
-    warnings = list(notes)
+    warnings = []
     frames, markers = points.shape[:2]
     rate = _number(parameters, "POINT", "RATE") or header["rate"]
     if not (np.isfinite(rate) and rate > 0):
@@ -370,7 +372,7 @@ def read_c3d(path, *, report=None, backend="auto", timeout=None):
     ----------
     path : the .c3d file.
     report : called with each warning sentence (for example an operator's report), optional.
-    backend : "auto" (ezc3d, then the ``c3d`` package), "ezc3d" or "c3d".
+    backend : "auto" (the ``c3d`` package, then ezc3d), "c3d" or "ezc3d".
     timeout : seconds before the reader is stopped; default 60 s plus 1 s per MB.
 
     Returns
@@ -387,19 +389,8 @@ def read_c3d(path, *, report=None, backend="auto", timeout=None):
         raise GaitAnalogyError(f"{path}: no such file.")
     if timeout is None:
         timeout = 60.0 + path.stat().st_size / 1e6
-    notes = []
-    try:
-        points, meta = _run_child(path, backend, timeout)
-    except _ReaderKilled as killed:
-        if backend != "auto":
-            raise GaitAnalogyError(f"{path}: {killed}; the file is probably corrupted.") from None
-        try:
-            points, meta = _run_child(path, "c3d", timeout)
-        except _ReaderKilled as again:
-            raise GaitAnalogyError(f"{path}: {killed}, and {again}.") from None
-        notes.append(f"ezc3d crashed on this file ({killed}); the c3d package read it, but "
-                     "the file is probably corrupted.")
-    capture = _capture(path, points, meta, notes)
+    points, meta = _run_child(path, backend, timeout)
+    capture = _capture(path, points, meta)
     if report is not None:
         for sentence in capture.warnings:
             report(sentence)

@@ -10,11 +10,15 @@ SOURCE and writes TARGET, an ``.npz`` archive holding
   events, frames the data section has room for), ``parameters`` (the groups the importer uses,
   ``{GROUP: {NAME: [values in file order]}}``) and ``reader`` (the backend that read it).
 
-BACKEND is ``ezc3d``, ``c3d`` (the pure-Python ``c3d`` package for parameters, numpy for the
-data section) or ``auto`` (ezc3d, then the ``c3d`` package when ezc3d refuses the file or drops
-frames past its 65,535-frame limit). Exit status 0 on success; 3 with a one-line reason on
-stderr when no backend can read the file. Only numpy and the backend are imported, never the
-rest of ``gait_analogy``, so that the script runs by path in any Python that has them.
+BACKEND is ``c3d`` (the pure-Python ``c3d`` package for parameters, numpy for the data
+section), ``ezc3d`` or ``auto`` (``c3d``, then ezc3d for a file the ``c3d`` package refuses,
+such as one whose header and parameters disagree). The ``c3d`` path goes first because it is
+3 to 4 times faster than ezc3d on long captures, has no 65,535-frame limit (ezc3d 1.7.2 stops
+there) and reads Intel, DEC and MIPS files. Exit status 0 on success; 3 with a one-line reason
+on stderr when no backend can read the file; each refusal is printed to stderr as it happens,
+so that the parent can tell what was tried if ezc3d then dies. Only numpy and the backend are
+imported, never the rest of ``gait_analogy``, so that the script runs by path in any Python
+that has them.
 """
 
 import json
@@ -255,30 +259,30 @@ def read_c3d_package(path, header):
     return points, parameters
 
 
+ORDER = {"auto": ("c3d", "ezc3d"), "c3d": ("c3d",), "ezc3d": ("ezc3d",)}
+
+
 def read(path, backend):
     """Read ``path`` with ``backend``; returns (points, meta) as written to the archive."""
+    if backend not in ORDER:
+        raise Unreadable(f"unknown backend {backend!r}")
     header = read_header(path)
     check_parameter_section(path, header)
-    if backend in ("ezc3d", "auto"):
+    reasons = []
+    for name in ORDER[backend]:
         try:
-            points, parameters = read_ezc3d(path)
-            reader = "ezc3d"
-            if len(points) >= EZC3D_MAX_FRAMES and header["data_frames"] > len(points):
-                raise Unreadable(f"ezc3d reads at most {EZC3D_MAX_FRAMES} frames")
-        except Unreadable as ezc3d_error:
-            if backend == "ezc3d":
-                raise
-            try:
+            if name == "c3d":
                 points, parameters = read_c3d_package(path, header)
-            except Unreadable as c3d_error:
-                raise Unreadable(f"{ezc3d_error}; {c3d_error}") from None
-            reader = "c3d"
-    elif backend == "c3d":
-        points, parameters = read_c3d_package(path, header)
-        reader = "c3d"
-    else:
-        raise Unreadable(f"unknown backend {backend!r}")
-    return points, {"header": header, "parameters": parameters, "reader": reader}
+            else:
+                points, parameters = read_ezc3d(path)
+                if len(points) >= EZC3D_MAX_FRAMES and header["data_frames"] > len(points):
+                    raise Unreadable(f"ezc3d: it reads at most {EZC3D_MAX_FRAMES} frames")
+        except Unreadable as error:
+            reasons.append(str(error))
+            print(error, file=sys.stderr, flush=True)
+            continue
+        return points, {"header": header, "parameters": parameters, "reader": name}
+    raise Unreadable("; ".join(reasons))
 
 
 def main(argv):

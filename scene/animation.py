@@ -79,13 +79,13 @@ def write_curve(action, id_owner, data_path, index, frames, values, *, group=Non
     fcurve.keyframe_points.clear()
     count = int(keep.sum())
     fcurve.keyframe_points.add(count)
-    co = np.empty((count, 2), dtype=np.float64)
+    # float32 is what keyframes store, and foreach_set copies it without a per-item conversion
+    co = np.empty((count, 2), dtype=np.float32)
     co[:, 0] = frames[keep]
     co[:, 1] = values[keep]
     fcurve.keyframe_points.foreach_set("co", co.ravel())
-    fcurve.keyframe_points.foreach_set(
-        "interpolation", np.full(count, _INTERPOLATION[interpolation], dtype=np.int32)
-    )
+    # an enum takes a list faster than a numpy array (3x, measured on 5.0)
+    fcurve.keyframe_points.foreach_set("interpolation", [_INTERPOLATION[interpolation]] * count)
     fcurve.update()
     return fcurve
 

@@ -39,7 +39,7 @@ def test_eb015pi_imports_with_gaps_as_gaps():
     capture = read("Eb015pi")
     assert capture.positions.shape == (450, 26, 3)
     assert capture.rate == 50.0 and capture.first_frame == 1 and capture.units == "mm"
-    assert capture.reader == "ezc3d"
+    assert capture.reader == "c3d"
     gaps = ~capture.valid
     assert int(gaps.any(axis=0).sum()) == 10  # 10 markers with gaps
     assert np.isnan(capture.positions[gaps]).all()
@@ -193,7 +193,8 @@ def test_captures_longer_than_65535_frames_keep_every_frame(tmp_path):
     write_c3d(path, ["A", "B"], positions, 200.0)
     capture = read_c3d(path)
     assert capture.frame_count == 70_000 and capture.warnings == ()
-    assert capture.reader == "c3d"  # ezc3d 1.7.2 stops at 65,535 frames
+    with pytest.raises(GaitAnalogyError, match="at most 65535 frames"):
+        read_c3d(path, backend="ezc3d")
     np.testing.assert_allclose(capture.positions[-5:], positions[-5:], atol=1e-7)
 
 

@@ -64,6 +64,7 @@ def test_every_mutated_file_gives_a_capture_or_a_clear_error(tmp_path):
         if isinstance(result, GaitAnalogyError):
             assert str(path) in str(result), result
             outcome["error"] += 1
+            outcome["reader killed by a signal"] += "killed by" in str(result)
             continue
         assert isinstance(result, MarkerCapture), result
         frames, markers, _ = result.positions.shape
@@ -72,7 +73,6 @@ def test_every_mutated_file_gives_a_capture_or_a_clear_error(tmp_path):
         finite = np.isfinite(result.positions)
         assert (finite.all(axis=2) | ~finite.any(axis=2)).all()  # a gap loses all 3 axes
         outcome[result.reader] += 1
-        outcome["ezc3d crashed"] += any("crashed" in w for w in result.warnings)
     print(f"{COPIES} mutated files: {dict(outcome)}")
     assert outcome["ezc3d"] + outcome["c3d"] + outcome["error"] == COPIES
     # the mutations reach both readers and the error path
