@@ -106,7 +106,11 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, nargs="+", default=[10, 100, 1000])
     parser.add_argument("--measure", nargs=2, metavar=("KIND", "PATH"), help=argparse.SUPPRESS)
+    parser.add_argument("--write", nargs=2, metavar=("SECONDS", "PATH"), help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.write:
+        write_file(Path(args.write[1]), float(args.write[0]))
+        return
     if args.measure:
         print(json.dumps(measure(args.measure[0], Path(args.measure[1]))))
         return
@@ -117,7 +121,9 @@ def main():
     with tempfile.TemporaryDirectory(prefix="gait-bench-") as folder:
         for seconds in args.seconds:
             path = Path(folder) / f"capture_{seconds:g}s.c3d"
-            write_file(path, seconds)
+            # written in a child: a process's peak memory passes on to the processes it starts
+            subprocess.run([sys.executable, __file__, "--write", f"{seconds}", str(path)],
+                           check=True)
             ezc3d_alone = run("ezc3d", path)
             read = run("read", path)
             scene = run("scene", path)

@@ -336,7 +336,7 @@ def _capture(path, points, meta):
     units, factor = _units(parameters, warnings)
     labels = _labels(parameters, markers, warnings)
     labels, subjects = _split_prefixes(labels, parameters, warnings)
-    positions = points * factor
+    positions = points.astype(np.float64) * factor
     valid = np.isfinite(positions).all(axis=2)
     positions[~valid] = np.nan
     if markers and frames and not valid.any():

@@ -4,8 +4,9 @@ Run by path, ``python -P c3d_child.py BACKEND SOURCE TARGET`` (``-P`` keeps this
 its ``c3d.py``, off ``sys.path`` so that ``import c3d`` finds the package): reads the C3D file
 SOURCE and writes TARGET, an ``.npz`` archive holding
 
-- ``points``: (frames, markers, 3) float64 coordinates in the file's units, NaN at gaps (a
-  negative residual word or a non-finite coordinate);
+- ``points``: (frames, markers, 3) float32 coordinates in the file's units, NaN at gaps (a
+  negative residual word or a non-finite coordinate). float32 loses nothing: float storage is
+  float32, and integer storage has 16 bits times POINT:SCALE;
 - ``meta``: JSON text with ``header`` (the raw header: processor, frame numbers, rate, header
   events, frames the data section has room for), ``parameters`` (the groups the importer uses,
   ``{GROUP: {NAME: [values in file order]}}``) and ``reader`` (the backend that read it).
@@ -294,7 +295,7 @@ def main(argv):
         print(str(error).replace("\n", " "), file=sys.stderr)
         return EXIT_UNREADABLE
     with open(target, "wb") as handle:
-        np.savez(handle, points=points, meta=np.array(json.dumps(meta)))
+        np.savez(handle, points=points.astype(np.float32), meta=np.array(json.dumps(meta)))
     return 0
 
 
