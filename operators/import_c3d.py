@@ -82,9 +82,9 @@ class GAIT_OT_import_c3d(bpy.types.Operator, ImportHelper):
         return True
 
     def invoke(self, context, event):
-        if self.filepath or self.files:  # dropped on the window: ask for the options only
-            return self.invoke_popup(context)
-        return ImportHelper.invoke(self, context, event)
+        # dropped files come with the file path set: ask for the options only; from the menu,
+        # the file browser opens
+        return self.invoke_popup(context)
 
     def paths(self):
         if self.files and self.directory:

@@ -259,23 +259,26 @@ def test_missing_file(tmp_path):
         read_c3d(tmp_path / "absent.c3d")
 
 
-def test_a_reader_killed_by_a_signal_is_an_error(tmp_path, monkeypatch):
-    script = tmp_path / "crash.py"
-    script.write_text("import os, signal\nos.kill(os.getpid(), signal.SIGSEGV)\n")
+def with_fake_reader(tmp_path, monkeypatch, code):
+    """A small good C3D file, and the reader child replaced by a script running ``code``."""
+    script = tmp_path / "reader.py"
+    script.write_text(code)
     monkeypatch.setattr(c3d, "CHILD", script)
     path = tmp_path / "walk.c3d"
     write_c3d(path, ["A"], np.zeros((3, 1, 3)), 100.0)
+    return path
+
+
+def test_a_reader_killed_by_a_signal_is_an_error(tmp_path, monkeypatch):
+    path = with_fake_reader(tmp_path, monkeypatch,
+                            "import os, signal\nos.kill(os.getpid(), signal.SIGSEGV)\n")
     with pytest.raises(GaitAnalogyError, match="killed by SIGSEGV") as error:
         read_c3d(path)
     assert str(path) in str(error.value)
 
 
 def test_a_reader_that_hangs_is_stopped(tmp_path, monkeypatch):
-    script = tmp_path / "hang.py"
-    script.write_text("import time\ntime.sleep(30)\n")
-    monkeypatch.setattr(c3d, "CHILD", script)
-    path = tmp_path / "walk.c3d"
-    write_c3d(path, ["A"], np.zeros((3, 1, 3)), 100.0)
+    path = with_fake_reader(tmp_path, monkeypatch, "import time\ntime.sleep(30)\n")
     with pytest.raises(GaitAnalogyError, match="longer than 1 s"):
         read_c3d(path, timeout=1.0)
 
