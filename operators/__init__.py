@@ -2,8 +2,18 @@
 
 import bpy
 
-from . import export_bvh, roles, synthesize
+from . import export_bvh, import_c3d, roles, synthesize
 
-classes = (*roles.classes, *synthesize.classes, *export_bvh.classes)
+classes = (*roles.classes, *synthesize.classes, *export_bvh.classes, *import_c3d.classes)
 
-register, unregister = bpy.utils.register_classes_factory(classes)
+_register_classes, _unregister_classes = bpy.utils.register_classes_factory(classes)
+
+
+def register():
+    _register_classes()
+    import_c3d.register_menu()
+
+
+def unregister():
+    import_c3d.unregister_menu()
+    _unregister_classes()
