@@ -2,8 +2,9 @@
 
 A walk is generated from where the paws must be: each paw stays planted on the ground for the
 stance part of its stride (the duty factor) and swings forward in an arc for the rest, with the
-phase offsets of a lateral-sequence walk (left hind, left fore, right hind, right fore, a
-quarter stride apart). Metatarsus, metacarpus and paw angles follow the stride; hip, stifle,
+phase offsets of a footfall pattern (by default a lateral-sequence walk: left hind, left fore,
+right hind, right fore, a quarter stride apart; ``FOOTFALLS`` holds trot, pace, diagonal-sequence
+walk and gallops). Metatarsus, metacarpus and paw angles follow the stride; hip, stifle,
 shoulder and elbow come from two-link inverse kinematics (stifle bending forward, elbow
 backward); the spine bends and rolls, the head bobs, the root bobs twice a stride.
 
@@ -24,8 +25,18 @@ from .errors import GaitAnalogyError
 from .motion import Motion, from_analysis_space, to_analysis_space
 from .timewarp import resample
 
-# Limb phase offsets (fraction of a stride) of a lateral-sequence walk: LH, LF, RH, RF.
+# Footfall patterns: the stride phase (fraction of a stride after the left hind touchdown) at
+# which each paw touches down. A lateral-sequence walk: LH, LF, RH, RF a quarter stride apart.
 LATERAL_WALK = {"rear_L": 0.0, "front_L": 0.25, "rear_R": 0.5, "front_R": 0.75}
+FOOTFALLS = {
+    "lateral_walk": LATERAL_WALK,
+    "diagonal_walk": {"rear_L": 0.0, "front_R": 0.25, "rear_R": 0.5, "front_L": 0.75},
+    "trot": {"rear_L": 0.0, "front_R": 0.0, "rear_R": 0.5, "front_L": 0.5},
+    "pace": {"rear_L": 0.0, "front_L": 0.0, "rear_R": 0.5, "front_R": 0.5},
+    # Asymmetric: hind pair, then fore pair; transverse LH RH LF RF, rotary LH RH RF LF.
+    "transverse_gallop": {"rear_L": 0.0, "rear_R": 0.1, "front_L": 0.5, "front_R": 0.6},
+    "rotary_gallop": {"rear_L": 0.0, "rear_R": 0.1, "front_R": 0.5, "front_L": 0.6},
+}
 _REACH = 0.95  # the longest a two-link limb is stretched, as a fraction of its length
 
 
@@ -77,12 +88,22 @@ def breed(name: str) -> Breed:
         raise GaitAnalogyError(f"unknown breed {name!r}; known: {', '.join(BREEDS)}") from None
 
 
-def walk(dog: Breed, *, strides: float = 3.0, fps: float = 60.0, phase: float = 0.0) -> Motion:
-    """A lateral-sequence walk of ``strides`` strides starting at stride ``phase`` (0..1).
+def walk(
+    dog: Breed,
+    *,
+    strides: float = 3.0,
+    fps: float = 60.0,
+    phase: float = 0.0,
+    footfall: dict | str = LATERAL_WALK,
+) -> Motion:
+    """A gait of ``strides`` strides starting at stride ``phase`` (0..1).
 
-    Phase 0 is the left hind paw's touchdown. Returns a Motion with the DOFs of
+    Phase 0 is the left hind paw's touchdown. ``footfall`` gives each limb's touchdown phase
+    (keys ``rear_L``, ``front_L``, ``rear_R``, ``front_R``) or names one of ``FOOTFALLS``; the
+    default is a lateral-sequence walk. Returns a Motion with the DOFs of
     ``skeleton.canine(dog.proportions)`` at ``fps``.
     """
+    footfall = _footfall(footfall)
     skeleton = sk.canine(dog.proportions)
     frames = int(round(strides / dog.stride_frequency * fps))
     if frames < 2:
@@ -90,13 +111,27 @@ def walk(dog: Breed, *, strides: float = 3.0, fps: float = 60.0, phase: float = 
     t = np.arange(frames) / fps
     stride_phase = phase + dog.stride_frequency * t
     angles = {joint: np.zeros((frames, 3)) for joint in skeleton.joints}
-    root = _trunk(dog, skeleton, t, stride_phase, angles)
+    root = _trunk(dog, skeleton, t, stride_phase, angles, footfall)
     motion = _as_motion(skeleton, root, angles, fps)
     positions, rotations = sk.forward_kinematics(skeleton, motion)
-    for limb, offset in LATERAL_WALK.items():
-        limb_phase = np.mod(stride_phase + offset, 1.0)
+    for limb, offset in footfall.items():
+        limb_phase = np.mod(stride_phase - offset, 1.0)
         _solve_limb(dog, skeleton, limb, limb_phase, t, positions, rotations, angles)
     return _as_motion(skeleton, root, angles, fps)
+
+
+def _footfall(footfall):
+    if isinstance(footfall, str):
+        if footfall not in FOOTFALLS:
+            known = ", ".join(FOOTFALLS)
+            raise GaitAnalogyError(f"unknown footfall pattern {footfall!r}; known: {known}")
+        footfall = FOOTFALLS[footfall]
+    if set(footfall) != set(LATERAL_WALK):
+        raise GaitAnalogyError(
+            f"a footfall pattern needs a phase for each of {', '.join(LATERAL_WALK)}; "
+            f"got {', '.join(footfall) or 'none'}"
+        )
+    return {limb: float(footfall[limb]) for limb in LATERAL_WALK}
 
 
 def _as_motion(skeleton, root, angles, fps):
@@ -115,7 +150,7 @@ def _hip_height(dog: Breed) -> float:
     return hock_height + np.sqrt(max(reach**2 - horizontal**2, (0.5 * reach) ** 2)) * 0.97
 
 
-def _trunk(dog, skeleton, t, stride_phase, angles):
+def _trunk(dog, skeleton, t, stride_phase, angles, footfall):
     """Root position (frames, 3) and spine, head and scapula angles (written into ``angles``)."""
     w = 2 * np.pi * stride_phase
     p = dog.proportions
@@ -147,8 +182,8 @@ def _trunk(dog, skeleton, t, stride_phase, angles):
     angles["neck"][:, 1] = -pitch + dog.head_carriage_deg + 3.0 * np.sin(2 * w + 1.5)
     angles["neck"][:, 2] = 2.0 * np.sin(w + 1.0)
     angles["head"][:, 1] = 10.0 + 2.5 * np.sin(2 * w + 2.0)
-    for side, offset in (("L", LATERAL_WALK["front_L"]), ("R", LATERAL_WALK["front_R"])):
-        limb = 2 * np.pi * (stride_phase + offset)
+    for side in sk.SIDES:
+        limb = 2 * np.pi * (stride_phase - footfall[f"front_{side}"])
         angles[f"scapula_{side}"][:, 1] = -8.0 * np.cos(limb)
         angles[f"scapula_{side}"][:, 0] = 1.5 * np.sin(limb)
     return root
