@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.ndimage import gaussian_filter1d
 
+from . import skeleton as sk
 from .errors import GaitAnalogyError
 from .motion import Motion
 
@@ -71,6 +72,14 @@ class Footfalls:
         return [(int(a), int(b)) for a, b in zip(edges[::2], edges[1::2], strict=True)]
 
 
+def paw_tips(skeleton: sk.Skeleton, motion: Motion, paws: tuple = sk.PAWS) -> np.ndarray:
+    """World positions (frames, 4, 3) in metres of the end sites of ``paws`` (LH, LF, RH, RF
+    joints; by default the canine skeleton's), by forward kinematics."""
+    positions, rotations = sk.forward_kinematics(skeleton, motion)
+    ends = sk.end_positions(skeleton, positions, rotations)
+    return np.stack([ends[paw] for paw in paws], axis=1)
+
+
 def find_footfalls(
     paw_tips: np.ndarray, fps: float, *, size: float | None = None, min_duration: float = 0.04
 ) -> Footfalls:
@@ -110,7 +119,7 @@ def find_footfalls(
     tips = _checked_tips(paw_tips, fps)
     frames = tips.shape[0]
     sigma = _SMOOTH_S * fps
-    smooth = gaussian_filter1d(tips, sigma, axis=0, mode="nearest") if sigma >= 0.5 else tips
+    smooth = _smooth(tips, sigma)
     if size is None:
         size = _body_length(smooth)
     if not size > 0:
@@ -118,7 +127,12 @@ def find_footfalls(
     duration = (frames - 1) / fps
     speed = float(np.linalg.norm(smooth[-1, :, :2].mean(0) - smooth[0, :, :2].mean(0)) / duration)
     horizontal = np.linalg.norm(np.gradient(smooth[:, :, :2], axis=0) * fps, axis=2)
-    noise = _smoothed_noise(tips, smooth, sigma)
+    noise = _raw_noise(tips, smooth, sigma)
+    # The stance ends are placed on lightly smoothed tips: heavy smoothing drags a fast paw's
+    # approach into its planted frames.
+    fine_sigma = 0.75 * sigma
+    fine = _smooth(tips, fine_sigma)
+    noise *= _gain(fine_sigma)
     ground = np.percentile(smooth[:, :, 2], 5, axis=0)
     min_frames = max(2, int(round(min_duration * fps)))
     contact = np.zeros((frames, 4), dtype=bool)
@@ -135,8 +149,8 @@ def find_footfalls(
             max(0.4 * size + 0.5 * speed, slow + 0.5 * (fast - slow)),
         )
         coarse = _hysteresis(height, horizontal[:, p], *thresholds)
-        tolerance = max(0.015 * size, 4.0 * noise[p])
-        refined = _refine(coarse, smooth[:, p], horizontal[:, p], tolerance, min_frames)
+        tolerance = max(0.015 * size, 6.0 * noise[p])
+        refined = _refine(coarse, fine[:, p], horizontal[:, p], tolerance, min_frames)
         contact[:, p] = _drop_short(~_drop_short(~refined, min_frames), min_frames)
     return Footfalls(contact, float(fps))
 
@@ -166,20 +180,34 @@ def _checked_tips(paw_tips, fps):
     return tips
 
 
-def _smoothed_noise(tips, smooth, sigma):
-    """Standard deviation (m, per axis) of the white noise left in the smoothed tips, (4,).
+def _smooth(tips, sigma):
+    """Gaussian smoothing over frames (sigma in frames; none under half a frame)."""
+    return gaussian_filter1d(tips, sigma, axis=0, mode="nearest") if sigma >= 0.5 else tips
 
-    Estimated from the residual ``tips - smooth`` (the median length of a 3-D Gaussian vector
-    is 1.54 sigma) and the filter's weights: white noise of deviation s leaves s * |d - w| in
-    the residual and s * |w| in the smoothed curve (d: the unit impulse, w: the kernel).
+
+def _raw_noise(tips, smooth, sigma):
+    """Standard deviation (m, per axis) of white noise on the tips, (4,).
+
+    From the residual ``tips - smooth`` (the median length of a 3-D Gaussian vector is 1.54
+    sigma; white noise of deviation s leaves s * |d - w| in the residual, d the unit impulse
+    and w the filter's kernel).
     """
+    residual = np.median(np.linalg.norm(tips - smooth, axis=2), axis=0) / 1.54
     if sigma < 0.5:
-        return np.median(np.linalg.norm(tips - smooth, axis=2), axis=0) / 1.54
-    impulse = np.zeros(int(8 * sigma) * 2 + 1)
+        return residual
+    impulse = _impulse(sigma)
+    return residual / np.linalg.norm(impulse - gaussian_filter1d(impulse, sigma))
+
+
+def _impulse(sigma):
+    impulse = np.zeros(int(8 * max(sigma, 1.0)) * 2 + 1)
     impulse[impulse.size // 2] = 1.0
-    kernel = gaussian_filter1d(impulse, sigma)
-    ratio = np.linalg.norm(kernel) / np.linalg.norm(impulse - kernel)
-    return ratio * np.median(np.linalg.norm(tips - smooth, axis=2), axis=0) / 1.54
+    return impulse
+
+
+def _gain(sigma):
+    """By how much a Gaussian filter of ``sigma`` frames scales white noise's deviation."""
+    return float(np.linalg.norm(gaussian_filter1d(_impulse(sigma), sigma))) if sigma >= 0.5 else 1.0
 
 
 def _body_length(tips):
@@ -373,7 +401,9 @@ def parse_paws(text: str) -> dict:
         )
     paws = {label.strip().upper(): bone.strip() for label, bone in pairs}
     if set(paws) != set(PAW_LABELS) or len(pairs) != 4:
-        raise GaitAnalogyError(f"name each of LH, LF, RH, RF once; got {text!r}")
+        raise GaitAnalogyError(
+            f"name each paw once, as LH=bone,LF=bone,RH=bone,RF=bone; got {text!r}"
+        )
     return paws
 
 
@@ -613,25 +643,31 @@ def _cut(phase, name, begin, span, target_name, repeat, notes):
         a, b = frame(start), min(frame(start + span) + 1, phase.size)
         notes.append(f"{name}: frames {a}-{b - 1}, the same {span:.2f} strides.")
         return [(a, b)]
-    whole = int(np.floor(held))
-    if whole < 1 or not repeat:
+    if held < 1 or not repeat:
         raise GaitAnalogyError(
             f"{name} holds {max(held, 0):.2f} strides from {begin:.0%} of a stride, where "
             f"{target_name} starts, but {target_name} spans {span:.2f}; "
             + ("a whole stride is needed to repeat; use a longer capture or "
-               if whole < 1 else "allow repeating whole strides, or ")
+               if held < 1 else "allow repeating whole strides, or ")
             + f"choose a shorter range of {target_name}"
         )
-    loop = (frame(start), frame(start + whole))
-    cuts, left = [], span
-    while left > whole:
-        cuts.append(loop)
-        left -= whole
-    cuts.append((loop[0], frame(start + left) + 1))
+    # Take as much as there is, then go back by whole strides (to the earliest frame of the
+    # same phase) and go on from there, until the target's strides are covered.
+    end, left, pieces = phase[-1] + slack, span, []
+    position = start
+    while True:
+        length = min(left, end - position)
+        pieces.append((position, position + length))
+        left -= length
+        if left <= 1e-9:
+            break
+        position += length - np.floor(position + length - start)
+    cuts = [(frame(a), frame(b)) for a, b in pieces]
+    cuts[-1] = (cuts[-1][0], min(cuts[-1][1] + 1, phase.size))
+    listed = ", ".join(f"{a}-{b - 1}" for a, b in cuts)
     notes.append(
         f"{name} holds only {held:.2f} of {target_name}'s {span:.2f} strides from that phase: "
-        f"its {whole} whole stride{'s' if whole > 1 else ''} from frame {loop[0]} "
-        f"{'are' if whole > 1 else 'is'} repeated ({len(cuts)} pieces) to cover them."
+        f"whole strides are repeated to cover them (frames {listed})."
     )
     return cuts
 

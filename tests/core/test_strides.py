@@ -1,0 +1,268 @@
+"""Footfalls, paws, footfall patterns, stride phase and range matching on the synthetic dogs."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from gait_analogy import skeleton as sk
+from gait_analogy import strides as st
+from gait_analogy import synthetic as sy
+from gait_analogy.errors import GaitAnalogyError
+
+LAB = sy.breed("labrador")
+GALLOPER = replace(LAB, speed=3.0, stride_frequency=2.2, duty_factor=0.35)
+
+
+def tips(dog, **walk):
+    return st.paw_tips(sk.canine(dog.proportions), sy.walk(dog, **walk))
+
+
+def expected_touchdowns(dog, phase, offset, frames, fps):
+    """Frames where a paw with touchdown phase ``offset`` lands, in a walk from ``phase``."""
+    k = np.arange(-1, 10)
+    times = (k + offset - phase) / dog.stride_frequency * fps
+    return times[(times >= 1) & (times < frames)]
+
+
+@pytest.mark.parametrize("phase", [0.0, 0.3, 0.77])
+def test_touchdowns_and_duty_factor_of_a_walk_at_any_phase(phase):
+    fps = 60.0
+    paws = tips(LAB, strides=3.2, fps=fps, phase=phase)
+    footfalls = st.find_footfalls(paws, fps)
+    for label, limb in zip(st.PAW_LABELS, ("rear_L", "front_L", "rear_R", "front_R"),
+                           strict=True):
+        expected = expected_touchdowns(LAB, phase, sy.LATERAL_WALK[limb], len(paws), fps)
+        found = footfalls.touchdowns(label)
+        assert found.shape == expected.shape, label
+        assert np.abs(found - expected).max() <= 1.0, label
+        stance = footfalls.contact[found[0]: found[-1], st.PAW_LABELS.index(label)].mean()
+        assert stance == pytest.approx(LAB.duty_factor, abs=0.03), label
+
+
+def test_noise_and_gaps_do_not_move_the_footfalls():
+    fps = 100.0
+    clean = st.find_footfalls(tips(LAB, strides=3, fps=fps, phase=0.4), fps)
+    motion = sy.add_noise(sy.walk(LAB, strides=3, fps=fps, phase=0.4), degrees=0.3, metres=0.0)
+    noisy = st.paw_tips(sk.canine(LAB.proportions), motion)
+    rng = np.random.default_rng(5)
+    noisy += rng.normal(scale=0.003, size=noisy.shape)
+    noisy[rng.uniform(size=len(noisy)) < 0.05, 1] = np.nan  # left fore marker lost 5 %
+    found = st.find_footfalls(noisy, fps)
+    for label in st.PAW_LABELS:
+        for a, b in ((clean.touchdowns(label), found.touchdowns(label)),
+                     (clean.liftoffs(label), found.liftoffs(label))):
+            assert a.shape == b.shape
+            assert np.abs(a - b).max() / fps <= 0.04  # seconds
+
+
+def test_a_paw_with_too_little_data_is_refused():
+    paws = tips(LAB, strides=2)
+    paws[: len(paws) * 2 // 3, 2] = np.nan
+    with pytest.raises(GaitAnalogyError, match="right hind paw"):
+        st.find_footfalls(paws, 60.0)
+
+
+def test_a_carried_limb_never_lands():
+    paws = tips(LAB, strides=2)
+    paws[:, 1, 2] += 0.1  # left fore held 10 cm up
+    footfalls = st.find_footfalls(paws, 60.0)
+    assert not footfalls.contact[:, 1].any()
+    assert footfalls.contact[:, 0].mean() > 0.5
+    with pytest.raises(GaitAnalogyError, match="left fore"):
+        st.footfall_pattern(footfalls)
+
+
+@pytest.mark.parametrize(
+    ("footfall", "dog", "name", "order"),
+    [
+        ("lateral_walk", LAB, "lateral-sequence walk", ("LH", "LF", "RH", "RF")),
+        ("diagonal_walk", LAB, "diagonal-sequence walk", ("LH", "RF", "RH", "LF")),
+        ("trot", LAB, "trot", None),
+        ("pace", LAB, "pace", None),
+        ("lateral_walk", replace(LAB, duty_factor=0.4, speed=1.6, stride_frequency=1.6),
+         "amble", ("LH", "LF", "RH", "RF")),
+        ("transverse_gallop", GALLOPER, "transverse gallop", ("LH", "RH", "LF", "RF")),
+        ("rotary_gallop", GALLOPER, "rotary gallop", ("LH", "RH", "RF", "LF")),
+    ],
+)
+def test_footfall_patterns_are_named(footfall, dog, name, order):
+    fps = 60.0
+    motion = sy.add_noise(sy.walk(dog, strides=3, fps=fps, phase=0.6, footfall=footfall),
+                          degrees=0.3, metres=0.0)
+    pattern = st.footfall_pattern(st.find_footfalls(st.paw_tips(sk.canine(dog.proportions),
+                                                                motion), fps))
+    assert pattern.name == name
+    if order:
+        assert pattern.order == order
+    for limb, label in zip(("front_L", "rear_R", "front_R"), ("LF", "RH", "RF"), strict=True):
+        true_lag = sy._footfall(footfall)[limb]
+        assert st._circular(pattern.lags[label] - true_lag) < 0.05
+    assert pattern.duty_factor == pytest.approx(dog.duty_factor, abs=0.04)
+    assert pattern.stride_period == pytest.approx(1 / dog.stride_frequency, rel=0.03)
+
+
+@pytest.mark.parametrize(
+    ("name", "condition"),
+    [("labrador", "hip_dysplasia"), ("golden_retriever", "muscular_dystrophy")],
+)
+def test_affected_walks_stay_lateral_walks_compatible_with_healthy_ones(name, condition):
+    dog = sy.breed(name)
+    healthy = sy.walk(dog, strides=3, phase=0.2)
+    affected = sy.add_noise(sy.apply_condition(healthy, sy.condition(condition)),
+                            degrees=0.3, metres=0.0)
+    skeleton = sk.canine(dog.proportions)
+    patterns = [st.footfall_pattern(st.find_footfalls(st.paw_tips(skeleton, m), m.fps))
+                for m in (healthy, affected)]
+    assert [p.name for p in patterns] == ["lateral-sequence walk"] * 2
+    st.check_compatible(*patterns, "A", "A'")
+    expected = sy.condition(condition).duration_scale / dog.stride_frequency
+    assert patterns[1].stride_period == pytest.approx(expected, rel=0.03)
+
+
+def pattern_of(footfall, dog=LAB):
+    return st.footfall_pattern(st.find_footfalls(tips(dog, strides=3, footfall=footfall), 60.0))
+
+
+def test_incompatible_patterns_are_refused_naming_both():
+    walk, gallop, trot = pattern_of("lateral_walk"), pattern_of("transverse_gallop", GALLOPER), (
+        pattern_of("trot"))
+    with pytest.raises(GaitAnalogyError, match="lateral-sequence walk.*transverse gallop"):
+        st.check_compatible(walk, gallop, "A", "B")
+    with pytest.raises(GaitAnalogyError, match="B is a trot"):
+        st.check_compatible(walk, trot, "A", "B")
+    with pytest.raises(GaitAnalogyError, match="rotary gallop"):
+        st.check_compatible(gallop, pattern_of("rotary_gallop", GALLOPER))
+    st.check_compatible(walk, pattern_of("lateral_walk", sy.breed("german_shepherd")))
+
+
+def canine_points(dog, motion, heading_deg=0.0):
+    """Joint and end-site names, parents and world positions, turned about Z by heading."""
+    skeleton = sk.canine(dog.proportions)
+    positions, rotations = sk.forward_kinematics(skeleton, motion)
+    ends = sk.end_positions(skeleton, positions, rotations)
+    names = list(skeleton.joints) + [f"{j}.tip" for j in ends]
+    parents = list(skeleton.parents) + [skeleton.index(j) for j in ends]
+    points = np.concatenate([positions, np.stack(list(ends.values()), axis=1)], axis=1)
+    a = np.radians(heading_deg)
+    turn = np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1]])
+    return names, parents, points @ turn.T
+
+
+@pytest.mark.parametrize("heading", [0.0, 90.0, 200.0])
+def test_paws_of_an_armature_are_found_and_named(heading):
+    names, parents, points = canine_points(LAB, sy.walk(LAB, strides=2), heading)
+    paws = st.find_paws(names, parents, points)
+    assert {label: names[j] for label, j in paws.items()} == {
+        "LH": "rear_paw_L.tip", "LF": "front_paw_L.tip",
+        "RH": "rear_paw_R.tip", "RF": "front_paw_R.tip",
+    }
+
+
+def test_paws_on_a_treadmill_and_with_toes():
+    names, parents, points = canine_points(LAB, sy.walk(LAB, strides=2), 30.0)
+    points = points - points[:, :1] * np.array([1.0, 1.0, 0.0])  # root held in place
+    for paw in ("rear_paw_L", "front_paw_R"):  # two toes on two paws
+        for k, shift in enumerate((0.015, -0.02)):
+            names.append(f"{paw}.toe{k}")
+            parents.append(names.index(paw))
+            tip = points[:, names.index(f"{paw}.tip")]
+            points = np.concatenate([points, (tip + [0.0, shift, 0.004])[:, None]], axis=1)
+    paws = st.find_paws(names, parents, points)
+    assert names[paws["LH"]].startswith("rear_paw_L.")
+    assert names[paws["RF"]].startswith("front_paw_R.")
+    assert names[paws["LF"]] == "front_paw_L.tip"
+    assert names[paws["RH"]] == "rear_paw_R.tip"
+
+
+def test_paws_named_by_the_user():
+    names, parents, points = canine_points(LAB, sy.walk(LAB, strides=1))
+    override = st.parse_paws("LH=rear_paw_L, LF=front_paw_L, RH=rear_paw_R, RF=front_paw_R")
+    paws = st.find_paws(names, parents, points, override=override)
+    assert [names[paws[label]] for label in st.PAW_LABELS] == list(sk.PAWS)
+    with pytest.raises(GaitAnalogyError, match="no bone named 'hoof'"):
+        st.find_paws(names, parents, points, override={**override, "LH": "hoof"})
+    with pytest.raises(GaitAnalogyError, match="LH=bone"):
+        st.parse_paws("LH=a,LF=b")
+
+
+def test_too_few_chain_ends_is_a_clear_error():
+    points = np.zeros((10, 3, 3))
+    points[:, 1, 0], points[:, 2, 0] = 0.3, -0.3
+    with pytest.raises(GaitAnalogyError, match="only 2 separate chain ends"):
+        st.find_paws(["root", "a", "b"], [-1, 0, 0], points)
+
+
+def test_limb_chains_of_the_canine_skeleton():
+    skeleton = sk.canine()
+    paws = {label: skeleton.index(j) for label, j in zip(st.PAW_LABELS, sk.PAWS, strict=True)}
+    chains = st.limb_chains(skeleton.parents, paws)
+    assert [skeleton.joints[j] for j in chains["LH"]] == [
+        "thigh_L", "shin_L", "hock_L", "rear_paw_L"]
+    assert [skeleton.joints[j] for j in chains["RF"]] == [
+        "scapula_R", "upper_arm_R", "forearm_R", "metacarpus_R", "front_paw_R"]
+
+
+@pytest.mark.parametrize("phase", [0.0, 0.45, 0.9])
+def test_stride_phase_counts_strides_from_the_left_hind_touchdown(phase):
+    fps = 60.0
+    footfalls = st.find_footfalls(tips(LAB, strides=2.5, fps=fps, phase=phase), fps)
+    stride_phase = st.stride_phase(footfalls)
+    touchdowns = footfalls.touchdowns("LH")
+    np.testing.assert_allclose(stride_phase[touchdowns], np.arange(touchdowns.size))
+    assert st._circular(stride_phase[0] - phase) < 0.02
+    assert stride_phase[-1] - stride_phase[0] == pytest.approx(
+        (footfalls.frames - 1) / fps * LAB.stride_frequency, abs=0.03)
+    assert np.all(np.diff(stride_phase) > 0)
+
+
+def phase_of(dog, **walk):
+    motion = sy.walk(dog, **walk)
+    skeleton = sk.canine(dog.proportions)
+    return motion, st.stride_phase(st.find_footfalls(st.paw_tips(skeleton, motion), motion.fps))
+
+
+def test_sources_are_cut_to_the_phases_where_the_target_starts_and_ends():
+    _, target = phase_of(sy.breed("german_shepherd"), strides=2.6, phase=0.3)
+    _, a = phase_of(LAB, strides=4.0, phase=0.65)
+    _, a2 = phase_of(replace(LAB, stride_frequency=0.8), strides=3.5, phase=0.1)
+    b_range, segments, notes = st.match_ranges(target, {"A": a, "A'": a2})
+    assert b_range == (0, len(target))
+    span = target[-1] - target[0]
+    for name, phase in (("A", a), ("A'", a2)):
+        [(start, stop)] = segments[name]
+        assert st._circular(phase[start] - target[0]) < 0.02
+        assert phase[stop - 1] - phase[start] == pytest.approx(span, abs=0.02)
+    assert any("2.60 strides" in note for note in notes)
+
+
+def test_a_short_source_repeats_whole_strides_or_is_refused():
+    _, target = phase_of(LAB, strides=3.0, phase=0.5)
+    motion, short = phase_of(LAB, strides=2.2, phase=0.2)
+    _, segments, notes = st.match_ranges(target, {"A": short})
+    pieces = segments["A"]
+    assert len(pieces) >= 2
+    assert st._circular(short[pieces[0][0]] - target[0]) < 0.02
+    for (_, stop), (start, _) in zip(pieces, pieces[1:], strict=False):
+        assert st._circular(short[stop] - short[start]) < 0.02  # each join keeps the phase
+    frames = np.concatenate([np.arange(a, b) for a, b in pieces])
+    assert len(frames) == pytest.approx(len(target), abs=2)
+    assert any("repeated" in note for note in notes)
+    joined = st.take(motion, pieces)
+    assert joined.frames == len(frames)
+    step = np.diff(joined.curve("pelvis.loc_x"))
+    assert step.max() < 2 * step.mean()  # travel continues across the join
+    with pytest.raises(GaitAnalogyError, match="A holds 1.[0-9]+ strides .* B spans 2.9"):
+        st.match_ranges(target, {"A": short}, repeat=False)
+
+
+def test_a_target_range_chosen_by_the_user():
+    _, target = phase_of(LAB, strides=3.0)
+    _, a = phase_of(LAB, strides=3.0, phase=0.5)
+    b_range, segments, _ = st.match_ranges(target, {"A": a}, target_range=(30, 120))
+    assert b_range == (30, 120)
+    [(start, stop)] = segments["A"]
+    assert st._circular(a[start] - target[30]) < 0.02
+    assert stop - start == pytest.approx(90, abs=1)
+    with pytest.raises(GaitAnalogyError, match="frame range 120..30"):
+        st.match_ranges(target, {"A": a}, target_range=(120, 30))
