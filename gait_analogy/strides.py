@@ -149,7 +149,7 @@ def find_footfalls(
             max(0.4 * size + 0.5 * speed, slow + 0.5 * (fast - slow)),
         )
         coarse = _hysteresis(height, horizontal[:, p], *thresholds)
-        tolerance = max(0.015 * size, 6.0 * noise[p])
+        tolerance = max(0.015 * size, 4.5 * noise[p])
         refined = _refine(coarse, fine[:, p], horizontal[:, p], tolerance, min_frames)
         contact[:, p] = _drop_short(~_drop_short(~refined, min_frames), min_frames)
     return Footfalls(contact, float(fps))
@@ -264,9 +264,12 @@ def _refine(coarse, position, speed, tolerance, min_frames):
         last = stop - third + int(np.argmin(speed[stop - third: stop]))
         drift = np.linalg.norm(position[last] - position[first]) / max(last - first, 1)
         window = (position[floor:ceiling], np.arange(floor, ceiling), tolerance, drift)
-        before = _away(window, position[first], first, min_frames)[: first - floor][::-1]
+        # The plant: the median over a few frames from the slowest one inwards (less noisy).
+        plant = np.median(position[first: min(first + min_frames, stop)], axis=0)
+        before = _away(window, plant, first, min_frames)[: first - floor][::-1]
         touchdown = first - (int(np.argmax(before)) if before.any() else before.size)
-        after = _away(window, position[last], last, min_frames)[last - floor + 1:]
+        plant = np.median(position[max(last + 1 - min_frames, start): last + 1], axis=0)
+        after = _away(window, plant, last, min_frames)[last - floor + 1:]
         liftoff = last + 1 + (int(np.argmax(after)) if after.any() else after.size)
         refined[touchdown:liftoff] = True
         floor = liftoff
