@@ -44,7 +44,8 @@ def gait_figures(
     -------
     dict with ``speed_m_s`` (body travel between the first and last left hind touchdown, or
     over the whole motion), ``stride_length_m`` (distance a paw travels from one touchdown to
-    its next, mean over all paws' strides), ``stride_period_s``, ``cadence_strides_per_min``,
+    its next) and ``stride_period_s``, medians over all paws' strides (one odd stride does
+    not move them), ``cadence_strides_per_min``,
     ``pattern`` (a sentence, or None when it cannot be told), and ``paws``: per paw label
     ``strides``, ``stride_length_m``, ``stride_period_s``, ``stance_duty_factor`` (stance time
     over stride time) and ``swing_duty_factor`` (1 - stance).
@@ -73,7 +74,7 @@ def gait_figures(
             "stance_duty_factor": None if stance is None else float(stance),
             "swing_duty_factor": None if stance is None else float(1.0 - stance),
         }
-    period = _mean(periods)
+    period = _median(periods)
     try:
         pattern = st.footfall_pattern(footfalls).describe()
     except GaitAnalogyError:
@@ -82,7 +83,7 @@ def gait_figures(
         "frames": int(tips.shape[0]),
         "duration_s": float(tips.shape[0] / fps),
         "speed_m_s": _speed(centre, footfalls.touchdowns("LH"), fps),
-        "stride_length_m": _mean(lengths),
+        "stride_length_m": _median(lengths),
         "stride_period_s": period,
         "cadence_strides_per_min": None if period is None else 60.0 / period,
         "pattern": pattern,
@@ -94,6 +95,10 @@ def _mean(values):
     values = np.asarray(values, dtype=np.float64)
     values = values[np.isfinite(values)]
     return float(values.mean()) if values.size else None
+
+
+def _median(values):
+    return float(np.median(values)) if len(values) else None
 
 
 def _speed(centre, touchdowns, fps):

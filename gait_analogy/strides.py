@@ -81,7 +81,12 @@ def paw_tips(skeleton: sk.Skeleton, motion: Motion, paws: tuple = sk.PAWS) -> np
 
 
 def find_footfalls(
-    paw_tips: np.ndarray, fps: float, *, size: float | None = None, min_duration: float = 0.04
+    paw_tips: np.ndarray,
+    fps: float,
+    *,
+    size: float | None = None,
+    min_stance: float = 0.04,
+    min_swing: float = 0.08,
 ) -> Footfalls:
     """Find when each paw is planted, from its height and horizontal speed.
 
@@ -95,9 +100,11 @@ def find_footfalls(
     size : float, optional
         A length for the dog's size (metres): the thresholds scale with it. By default the
         median distance between the hind and fore paw of a side (about the trunk's length).
-    min_duration : float
-        Stances and swings shorter than this (seconds, and never under 2 frames) are noise:
-        short swings are merged into the stances around them, then short stances dropped.
+    min_stance, min_swing : float
+        Shortest stance and swing (seconds, never under 2 frames); shorter ones are noise:
+        short swings are merged into the stances around them, then short stances dropped,
+        also at the motion's ends (so no touchdown or lift-off is placed on a few frames
+        there that cannot be told apart).
 
     Returns
     -------
@@ -134,7 +141,8 @@ def find_footfalls(
     fine = _smooth(tips, fine_sigma)
     noise *= _gain(fine_sigma)
     ground = np.percentile(smooth[:, :, 2], 5, axis=0)
-    min_frames = max(2, int(round(min_duration * fps)))
+    min_frames = max(2, int(round(min_stance * fps)))
+    min_swing_frames = max(2, int(round(min_swing * fps)))
     contact = np.zeros((frames, 4), dtype=bool)
     for p in range(4):
         if ground[p] - ground.min() > 0.08 * size:
@@ -151,7 +159,8 @@ def find_footfalls(
         coarse = _hysteresis(height, horizontal[:, p], *thresholds)
         tolerance = max(0.015 * size, 4.5 * noise[p])
         refined = _refine(coarse, fine[:, p], horizontal[:, p], tolerance, min_frames)
-        contact[:, p] = _drop_short(~_drop_short(~refined, min_frames), min_frames)
+        merged = ~_drop_short(~refined, min_swing_frames, ends=True)
+        contact[:, p] = _drop_short(merged, min_frames, ends=True)
     return Footfalls(contact, float(fps))
 
 
@@ -283,11 +292,13 @@ def _away(window, plant, frame, min_frames):
     return _drop_short(np.linalg.norm(positions - plant, axis=1) > allowed, min_frames)
 
 
-def _drop_short(mask, min_frames):
-    """``mask`` without True runs shorter than ``min_frames`` (runs touching an end stay)."""
+def _drop_short(mask, min_frames, *, ends=False):
+    """``mask`` without True runs shorter than ``min_frames``; runs touching an end of the
+    mask stay unless ``ends``."""
     out = mask.copy()
     for start, stop in _runs(mask):
-        if stop - start < min_frames and start > 0 and stop < mask.shape[0]:
+        inside = start > 0 and stop < mask.shape[0]
+        if stop - start < min_frames and (ends or inside):
             out[start:stop] = False
     return out
 
