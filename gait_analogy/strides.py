@@ -375,6 +375,20 @@ def find_paws(
     return {label: paws[label] for label in PAW_LABELS}
 
 
+def with_tails(names, parents, heads: np.ndarray, tails: np.ndarray) -> tuple:
+    """Bone heads plus the tails of chain-ending bones, as points for :func:`find_paws`.
+
+    ``heads`` and ``tails`` are (frames, bones, 3) world positions (as Blender gives them);
+    returns ``(names, parents, positions)`` with one more point, named ``"<bone>.tail"``
+    and parented to its bone, for each bone without children.
+    """
+    names, parents = list(names), list(parents)
+    has_child = {p for p in parents if p >= 0}
+    ends = [b for b in range(len(names)) if b not in has_child]
+    points = np.concatenate([np.asarray(heads), np.asarray(tails)[:, ends]], axis=1)
+    return names + [f"{names[b]}.tail" for b in ends], parents + ends, points
+
+
 def _paws_by_name(names, override):
     if set(override) != set(PAW_LABELS):
         raise GaitAnalogyError(

@@ -266,3 +266,12 @@ def test_a_target_range_chosen_by_the_user():
     assert stop - start == pytest.approx(90, abs=1)
     with pytest.raises(GaitAnalogyError, match="frame range 120..30"):
         st.match_ranges(target, {"A": a}, target_range=(120, 30))
+
+
+def test_bone_tails_become_the_chain_ends():
+    heads = np.zeros((2, 3, 3))
+    tails = np.ones((2, 3, 3))
+    names, parents, points = st.with_tails(["root", "a", "b"], [-1, 0, 0], heads, tails)
+    assert names == ["root", "a", "b", "a.tail", "b.tail"]
+    assert parents == [-1, 0, 0, 1, 2]
+    assert points.shape == (2, 5, 3) and points[:, 3:].min() == 1.0
