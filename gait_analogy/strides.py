@@ -158,7 +158,8 @@ def find_footfalls(
         )
         coarse = _hysteresis(height, horizontal[:, p], *thresholds)
         tolerance = max(0.015 * size, 4.5 * noise[p])
-        refined = _refine(coarse, fine[:, p], horizontal[:, p], tolerance, min_frames)
+        refined = _refine(coarse, fine[:, p], horizontal[:, p], tolerance,
+                          (min_frames, min_swing_frames))
         merged = ~_drop_short(~refined, min_swing_frames, ends=True)
         contact[:, p] = _drop_short(merged, min_frames, ends=True)
     return Footfalls(contact, float(fps))
@@ -256,8 +257,9 @@ def _refine(coarse, position, speed, tolerance, min_frames):
 
     The planted position at each end of a coarse stance is where the paw was at its slowest
     frame in that third of the stance; a paw that slides while planted may drift from it at
-    the rate it moves from one of those frames to the other. Excursions shorter than
-    ``min_frames`` (noise) do not end a stance.
+    the rate it moves from one of those frames to the other. Only an excursion as long as the
+    shortest swing ends a stance (shorter ones are noise). ``min_frames``: the shortest
+    stance and swing, in frames.
     """
     frames = coarse.shape[0]
     refined = np.zeros(frames, dtype=bool)
@@ -274,11 +276,12 @@ def _refine(coarse, position, speed, tolerance, min_frames):
         drift = np.linalg.norm(position[last] - position[first]) / max(last - first, 1)
         window = (position[floor:ceiling], np.arange(floor, ceiling), tolerance, drift)
         # The plant: the median over a few frames from the slowest one inwards (less noisy).
-        plant = np.median(position[first: min(first + min_frames, stop)], axis=0)
-        before = _away(window, plant, first, min_frames)[: first - floor][::-1]
+        stance, swing = min_frames
+        plant = np.median(position[first: min(first + stance, stop)], axis=0)
+        before = _away(window, plant, first, swing)[: first - floor][::-1]
         touchdown = first - (int(np.argmax(before)) if before.any() else before.size)
-        plant = np.median(position[max(last + 1 - min_frames, start): last + 1], axis=0)
-        after = _away(window, plant, last, min_frames)[last - floor + 1:]
+        plant = np.median(position[max(last + 1 - stance, start): last + 1], axis=0)
+        after = _away(window, plant, last, swing)[last - floor + 1:]
         liftoff = last + 1 + (int(np.argmax(after)) if after.any() else after.size)
         refined[touchdown:liftoff] = True
         floor = liftoff
