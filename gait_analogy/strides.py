@@ -67,9 +67,7 @@ class Footfalls:
 
     def stances(self, paw) -> list:
         """(start, stop) frame ranges of the stances of ``paw``, cut at the motion's ends."""
-        c = np.concatenate([[False], self.contact[:, _paw_index(paw)], [False]])
-        edges = np.flatnonzero(np.diff(c.astype(np.int8)))
-        return [(int(a), int(b)) for a, b in zip(edges[::2], edges[1::2], strict=True)]
+        return [(int(a), int(b)) for a, b in _runs(self.contact[:, _paw_index(paw)])]
 
 
 def paw_tips(skeleton: sk.Skeleton, motion: Motion, paws: tuple = sk.PAWS) -> np.ndarray:
@@ -117,11 +115,11 @@ def find_footfalls(
     and a half of the dog's speed, or a quarter and a half of the way from the paw's slow to
     its fast speeds (10th and 90th percentiles) if that is more. A paw whose ground level is
     more than 8 % of ``size`` above the lowest paw's never lands (a limb carried). Each
-    stance's ends are then moved to where the paw leaves the position it had at its slowest
-    frame near that end by more than 1.5 % of ``size`` (or 4 standard deviations of the
-    smoothed positions' noise, if that is more; plus the drift of a paw that slides), so that
-    the stance and swing durations do not depend on the thresholds. Made for overground walks
-    (on a treadmill the paws do not stop).
+    stance's ends are then moved to where the paw, for at least ``min_swing``, leaves the
+    position it had at its slowest frame near that end by more than 1.5 % of ``size`` (or
+    4.5 standard deviations of the noise left on the lightly smoothed tips, if that is more;
+    plus the drift of a paw that slides), so that the stance and swing durations do not depend
+    on the thresholds. Made for overground walks (on a treadmill the paws do not stop).
     """
     tips = _checked_tips(paw_tips, fps)
     frames = tips.shape[0]
@@ -325,7 +323,8 @@ def find_paws(
     up : 3-vector
         The up axis of the world.
     override : dict, optional
-        ``{"LH": name, "LF": name, "RH": name, "RF": name}``: use these joints as they are.
+        ``{"LH": name, "LF": name, "RH": name, "RF": name}``: use these joints as they are
+        (a bone whose tail :func:`with_tails` added stands for that tail).
 
     The paws are the four chain ends (joints without children) nearest the ground; chain ends
     closer together than 8 % of the skeleton's extent count as one paw (toes of one foot), the
@@ -342,11 +341,7 @@ def find_paws(
             f"joint positions must be (frames, {len(names)}, 3); got {positions.shape}"
         )
     up = np.asarray(up, dtype=np.float64) / np.linalg.norm(up)
-    has_child = np.zeros(len(names), dtype=bool)
-    for parent in parents:
-        if parent >= 0:
-            has_child[parent] = True
-    ends = np.flatnonzero(~has_child)
+    ends = np.array(_chain_ends(parents))
     heights = np.percentile(positions[:, ends] @ up, 10, axis=0)
     rest = positions[0]
     extent = np.linalg.norm(rest.max(0) - rest.min(0))
@@ -367,15 +362,19 @@ def find_paws(
         )
     forward = _forward(positions, chosen, up, extent)
     left = np.cross(up, forward)
-    body = positions.mean(axis=1, keepdims=True)
-    relative = (positions[:, chosen] - body).mean(axis=0)
+    relative = (positions[:, chosen] - positions.mean(axis=1, keepdims=True)).mean(axis=0)
     order = np.argsort(relative @ forward)
-    hind, fore = [chosen[i] for i in order[:2]], [chosen[i] for i in order[2:]]
     paws = {}
-    for pair, kind in ((hind, "H"), (fore, "F")):
-        sides = sorted(pair, key=lambda j: float((positions[:, j] - body[:, 0]).mean(0) @ left))
-        paws["R" + kind], paws["L" + kind] = sides
+    for pair, kind in ((order[:2], "H"), (order[2:], "F")):
+        right, left_paw = sorted(pair, key=lambda i: float(relative[i] @ left))
+        paws["R" + kind], paws["L" + kind] = chosen[right], chosen[left_paw]
     return {label: paws[label] for label in PAW_LABELS}
+
+
+def _chain_ends(parents):
+    """Indices of the joints that no joint has as parent."""
+    has_child = {p for p in parents if p >= 0}
+    return [j for j in range(len(parents)) if j not in has_child]
 
 
 def with_tails(names, parents, heads: np.ndarray, tails: np.ndarray) -> tuple:
@@ -386,8 +385,7 @@ def with_tails(names, parents, heads: np.ndarray, tails: np.ndarray) -> tuple:
     and parented to its bone, for each bone without children.
     """
     names, parents = list(names), list(parents)
-    has_child = {p for p in parents if p >= 0}
-    ends = [b for b in range(len(names)) if b not in has_child]
+    ends = _chain_ends(parents)
     points = np.concatenate([np.asarray(heads), np.asarray(tails)[:, ends]], axis=1)
     return names + [f"{names[b]}.tail" for b in ends], parents + ends, points
 
@@ -400,7 +398,12 @@ def _paws_by_name(names, override):
     missing = [n for n in override.values() if n not in names]
     if missing:
         raise GaitAnalogyError(f"the armature has no bone named {', '.join(map(repr, missing))}")
-    return {label: names.index(override[label]) for label in PAW_LABELS}
+    # A chain-ending bone stands for its tail (the paw's tip) where :func:`with_tails` added it.
+    return {
+        label: names.index(f"{override[label]}.tail" if f"{override[label]}.tail" in names
+                           else override[label])
+        for label in PAW_LABELS
+    }
 
 
 def _forward(positions, paws, up, extent):

@@ -141,7 +141,7 @@ def canine_points(dog, motion, heading_deg=0.0):
     skeleton = sk.canine(dog.proportions)
     positions, rotations = sk.forward_kinematics(skeleton, motion)
     ends = sk.end_positions(skeleton, positions, rotations)
-    names = list(skeleton.joints) + [f"{j}.tip" for j in ends]
+    names = list(skeleton.joints) + [f"{j}.tail" for j in ends]
     parents = list(skeleton.parents) + [skeleton.index(j) for j in ends]
     points = np.concatenate([positions, np.stack(list(ends.values()), axis=1)], axis=1)
     a = np.radians(heading_deg)
@@ -154,8 +154,8 @@ def test_paws_of_an_armature_are_found_and_named(heading):
     names, parents, points = canine_points(LAB, sy.walk(LAB, strides=2), heading)
     paws = st.find_paws(names, parents, points)
     assert {label: names[j] for label, j in paws.items()} == {
-        "LH": "rear_paw_L.tip", "LF": "front_paw_L.tip",
-        "RH": "rear_paw_R.tip", "RF": "front_paw_R.tip",
+        "LH": "rear_paw_L.tail", "LF": "front_paw_L.tail",
+        "RH": "rear_paw_R.tail", "RF": "front_paw_R.tail",
     }
 
 
@@ -166,19 +166,21 @@ def test_paws_on_a_treadmill_and_with_toes():
         for k, shift in enumerate((0.015, -0.02)):
             names.append(f"{paw}.toe{k}")
             parents.append(names.index(paw))
-            tip = points[:, names.index(f"{paw}.tip")]
+            tip = points[:, names.index(f"{paw}.tail")]
             points = np.concatenate([points, (tip + [0.0, shift, 0.004])[:, None]], axis=1)
     paws = st.find_paws(names, parents, points)
     assert names[paws["LH"]].startswith("rear_paw_L.")
     assert names[paws["RF"]].startswith("front_paw_R.")
-    assert names[paws["LF"]] == "front_paw_L.tip"
-    assert names[paws["RH"]] == "rear_paw_R.tip"
+    assert names[paws["LF"]] == "front_paw_L.tail"
+    assert names[paws["RH"]] == "rear_paw_R.tail"
 
 
 def test_paws_named_by_the_user():
     names, parents, points = canine_points(LAB, sy.walk(LAB, strides=1))
     override = st.parse_paws("LH=rear_paw_L, LF=front_paw_L, RH=rear_paw_R, RF=front_paw_R")
     paws = st.find_paws(names, parents, points, override=override)
+    assert [names[paws[label]] for label in st.PAW_LABELS] == [f"{p}.tail" for p in sk.PAWS]
+    paws = st.find_paws(names[:-4], parents[:-4], points[:, :-4], override=override)
     assert [names[paws[label]] for label in st.PAW_LABELS] == list(sk.PAWS)
     with pytest.raises(GaitAnalogyError, match="no bone named 'hoof'"):
         st.find_paws(names, parents, points, override={**override, "LH": "hoof"})
