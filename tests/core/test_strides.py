@@ -277,3 +277,23 @@ def test_bone_tails_become_the_chain_ends():
     assert names == ["root", "a", "b", "a.tail", "b.tail"]
     assert parents == [-1, 0, 0, 1, 2]
     assert points.shape == (2, 5, 3) and points[:, 3:].min() == 1.0
+
+
+def test_stride_phase_of_a_motion_with_one_or_no_reference_touchdown():
+    fps = 60.0
+    footfalls = st.find_footfalls(tips(LAB, strides=1.3, fps=fps, phase=0.5), fps)
+    assert footfalls.touchdowns("LH").size == 1
+    phase = st.stride_phase(footfalls)
+    assert phase[-1] - phase[0] == pytest.approx((footfalls.frames - 1) / fps, abs=0.03)
+    assert st._circular(phase[0] - 0.5) < 0.02
+    contact = footfalls.contact.copy()
+    contact[:, 0] = True  # the left hind never lifts
+    with pytest.raises(GaitAnalogyError, match="left hind paw never touches down"):
+        st.stride_phase(st.Footfalls(contact, fps))
+
+
+def test_synthetic_footfall_patterns_are_checked():
+    with pytest.raises(GaitAnalogyError, match="unknown footfall pattern 'canter'"):
+        sy.walk(LAB, footfall="canter")
+    with pytest.raises(GaitAnalogyError, match="needs a phase for each of rear_L"):
+        sy.walk(LAB, footfall={"rear_L": 0.0})
