@@ -134,6 +134,16 @@ def limb_rom_dofs(motion: Motion, joint_names, chains: dict) -> dict:
     return dofs
 
 
+def major_joint_dofs(motion: Motion, joint_names, parents, paws: dict) -> dict:
+    """The DOFs whose range of motion a report shows: :func:`canine_rom_dofs` where the
+    motion has them all, else :func:`limb_rom_dofs` of the limbs of ``paws`` (label -> joint
+    index into ``joint_names``, as :func:`strides.find_paws` gives)."""
+    canine = canine_rom_dofs()
+    if all(name in motion.dof_names for name in canine.values()):
+        return canine
+    return limb_rom_dofs(motion, joint_names, st.limb_chains(parents, paws))
+
+
 def range_of_motion(motion: Motion, dofs: dict) -> dict:
     """``{label: {"dof", "min_deg", "max_deg", "range_deg"}}`` over the whole motion, for
     ``dofs`` ``{label: DOF name}`` (e.g. :func:`canine_rom_dofs`)."""

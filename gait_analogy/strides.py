@@ -466,6 +466,40 @@ def limb_chains(parents, paws: dict) -> dict:
     return chains
 
 
+@dataclass(frozen=True)
+class Gait:
+    """What :func:`analyse` finds in one armature's motion.
+
+    ``paws``: label -> point index into the names given; ``names``: those point names;
+    ``tips``: (frames, 4, 3) paw-tip positions (m); ``footfalls``; ``pattern``; ``phase``:
+    (frames,) stride phase from the left hind touchdowns.
+    """
+
+    paws: dict
+    names: list
+    tips: np.ndarray
+    footfalls: "Footfalls"
+    pattern: "FootfallPattern"
+    phase: np.ndarray
+
+
+def analyse(names, parents, heads, tails, fps: float, *, override: dict | None = None,
+            up=(0.0, 0.0, 1.0)) -> Gait:
+    """Paws, footfalls, footfall pattern and stride phase of an armature's motion.
+
+    ``names`` and ``parents`` describe the bones, ``heads`` and ``tails`` are their world
+    positions (frames, bones, 3) in metres, ``fps`` the frame rate; ``override`` names the
+    paw bones (see :func:`find_paws`). Raises GaitAnalogyError when the motion has too few
+    footfalls to tell its pattern or phase.
+    """
+    names, parents, points = with_tails(names, parents, heads, tails)
+    paws = find_paws(names, parents, points, up=up, override=override)
+    tips = points[:, [paws[label] for label in PAW_LABELS]]
+    footfalls = find_footfalls(tips, fps)
+    return Gait(paws, names, tips, footfalls, footfall_pattern(footfalls),
+                stride_phase(footfalls))
+
+
 # --- footfall patterns ----------------------------------------------------------------------
 
 

@@ -9,6 +9,7 @@ from gait_analogy import metrics
 from gait_analogy import skeleton as sk
 from gait_analogy import strides as st
 from gait_analogy import synthetic as sy
+from gait_analogy.motion import Motion
 
 
 def figures_of(dog, motion, **kwargs):
@@ -93,3 +94,16 @@ def test_limb_joints_of_any_skeleton_use_their_widest_dof():
     assert len(dofs) == 18  # 4 joints a hind limb, 5 a fore limb
     rom = metrics.range_of_motion(motion, dofs)
     assert all(entry["range_deg"] >= 0 for entry in rom.values())
+
+
+def test_major_joints_of_the_canine_skeleton_and_of_any_other():
+    skeleton = sk.canine()
+    motion = sy.walk(sy.breed("labrador"), strides=2)
+    paws = {label: skeleton.index(j) for label, j in zip(st.PAW_LABELS, sk.PAWS, strict=True)}
+    dofs = metrics.major_joint_dofs(motion, skeleton.joints, skeleton.parents, paws)
+    assert dofs == metrics.canine_rom_dofs()
+    renamed = Motion(motion.values, [n.replace("thigh", "femur") for n in motion.dof_names],
+                     motion.fps)
+    joints = [j.replace("thigh", "femur") for j in skeleton.joints]
+    dofs = metrics.major_joint_dofs(renamed, joints, skeleton.parents, paws)
+    assert dofs["LH femur_L"] == "femur_L.rot_y" and len(dofs) == 18

@@ -297,3 +297,19 @@ def test_synthetic_footfall_patterns_are_checked():
         sy.walk(LAB, footfall="canter")
     with pytest.raises(GaitAnalogyError, match="needs a phase for each of rear_L"):
         sy.walk(LAB, footfall={"rear_L": 0.0})
+
+
+def test_analyse_an_armature_from_its_bone_heads_and_tails():
+    skeleton = sk.canine(LAB.proportions)
+    motion = sy.walk(LAB, strides=3, phase=0.25)
+    heads, rotations = sk.forward_kinematics(skeleton, motion)
+    ends = sk.end_positions(skeleton, heads, rotations)
+    tails = heads.copy()  # only chain-ending bones' tails are used
+    for joint, tip in ends.items():
+        tails[:, skeleton.index(joint)] = tip
+    gait = st.analyse(skeleton.joints, skeleton.parents, heads, tails, motion.fps)
+    assert [gait.names[gait.paws[label]] for label in st.PAW_LABELS] == [
+        f"{paw}.tail" for paw in sk.PAWS]
+    assert gait.pattern.name == "lateral-sequence walk"
+    assert gait.tips.shape == (motion.frames, 4, 3)
+    assert st._circular(gait.phase[0] - 0.25) < 0.02
