@@ -10,13 +10,11 @@ from gait_analogy_extension.scene import armature, files
 SAMPLES = Path(__file__).resolve().parents[2] / "samples"
 
 
-def paws_and_tips(obj):
+def gait_of(obj):
     frames = obj.animation_data.action.frame_range
     names, heads, tails = armature.joint_positions(obj, int(frames[0]), int(frames[1]))
     parents = [names.index(b.parent.name) if b.parent else -1 for b in obj.pose.bones]
-    names, parents, points = strides.with_tails(names, parents, heads, tails)
-    paws = strides.find_paws(names, parents, points)
-    return {label: names[j] for label, j in paws.items()}, points[:, list(paws.values())]
+    return strides.analyse(names, parents, heads, tails, obj[files.FPS_KEY])
 
 
 def test_paws_of_a_bvh_with_meaningless_bone_names(scene, tmp_path):
@@ -28,12 +26,13 @@ def test_paws_of_a_bvh_with_meaningless_bone_names(scene, tmp_path):
                                                                         reverse=True))}
     path = tmp_path / "anonymous.bvh"
     path.write_text(text)
-    paws, tips = paws_and_tips(files.import_bvh(path))
-    found = {label: renamed[bone.removesuffix(".tail")] for label, bone in paws.items()}
+    gait = gait_of(files.import_bvh(path))
+    found = {label: renamed[gait.names[j].removesuffix(".tail")] for label, j in
+             gait.paws.items()}
     assert found == {"LH": "rear_paw_L", "LF": "front_paw_L",
                      "RH": "rear_paw_R", "RF": "front_paw_R"}
     dog = synthetic.breed("german_shepherd")
-    figures = metrics.gait_figures(tips, files.bvh_frame_rate(path))
+    figures = metrics.gait_figures(gait.tips, files.bvh_frame_rate(path), gait.footfalls)
     assert figures["pattern"].startswith("lateral-sequence walk")
     assert figures["stride_length_m"] == pytest.approx(dog.stride_length, rel=0.03)
     assert figures["cadence_strides_per_min"] == pytest.approx(60 * dog.stride_frequency,
@@ -43,10 +42,7 @@ def test_paws_of_a_bvh_with_meaningless_bone_names(scene, tmp_path):
 def test_healthy_and_affected_samples_are_compatible_lateral_walks(scene):
     patterns = []
     for name in ("labrador_healthy", "labrador_hip_dysplasia", "german_shepherd_healthy"):
-        obj = files.import_bvh(SAMPLES / f"{name}.bvh")
-        _, tips = paws_and_tips(obj)
-        footfalls = strides.find_footfalls(tips, obj[files.FPS_KEY])
-        patterns.append(strides.footfall_pattern(footfalls))
+        patterns.append(gait_of(files.import_bvh(SAMPLES / f"{name}.bvh")).pattern)
     assert {p.name for p in patterns} == {"lateral-sequence walk"}
     strides.check_compatible(patterns[0], patterns[2], "A", "B")
     strides.check_compatible(patterns[1], patterns[2], "A'", "B")
