@@ -12,8 +12,8 @@ Exit status 0 on success; on bad input one line on stderr and a non-zero status.
 """
 
 import argparse
-import atexit
 import importlib.util
+import os
 import sys
 from pathlib import Path
 
@@ -35,19 +35,22 @@ def load_extension():
     sys.modules[PACKAGE] = module
     spec.loader.exec_module(module)
     module.register()
-    atexit.register(_unregister_at_exit)
     return module
 
 
-def _registered():
-    return hasattr(bpy.types, "GAIT_OT_synthesize")
+def skip_crashing_exit(status):
+    """End the process at once with ``status`` where a normal exit would crash.
 
-
-def _unregister_at_exit():
-    """Unregister before Python ends: the bpy 4.2 module crashes (SIGSEGV) on exit while
-    classes defined in Python are still registered."""
-    if _registered():
-        sys.modules[PACKAGE].unregister()
+    The bpy module of Blender 4.2 crashes (SIGSEGV) in its C++ clean-up after Python has ended
+    once Python classes were registered (a property with a poll function is enough, even
+    unregistered again): seen with bpy 4.2.23, not with bpy 5.0.1. In a Blender binary and
+    on 5.0 this returns and the process ends as usual.
+    """
+    if bpy.app.binary_path or bpy.app.version >= (5, 0, 0):
+        return
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)
 
 
 class BadInput(Exception):
@@ -155,7 +158,7 @@ def run_synthesize(args):
 def load_extension_state():
     """Re-register after a factory reset, which unregisters add-ons loaded by hand."""
     module = sys.modules[PACKAGE]
-    if not _registered():
+    if not hasattr(bpy.types, "GAIT_OT_synthesize"):
         module.register()
 
 
@@ -233,4 +236,6 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    status = main()
+    skip_crashing_exit(status)
+    sys.exit(status)

@@ -1,5 +1,8 @@
 """pytest set-up shared by all test folders."""
 
+import atexit
+import sys
+
 import pytest
 
 
@@ -20,3 +23,10 @@ class _RootAsFolder:
 
 def pytest_configure(config):
     config.pluginmanager.register(_RootAsFolder(), "gait-root-as-folder")
+
+
+def pytest_sessionfinish(session, exitstatus):
+    """Keep pytest's exit status where the bpy module would crash on exit (see batch.py)."""
+    batch = sys.modules.get("batch")
+    if batch is not None:
+        atexit.register(batch.skip_crashing_exit, int(exitstatus))

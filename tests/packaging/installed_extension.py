@@ -127,6 +127,8 @@ def install(zip_path, report_path, runs_path, corpus=None):
     bpy.ops.preferences.addon_enable(module=MODULE)
     report["registered_again"] = all(cls.is_registered for cls in classes)
     Path(report_path).write_text(json.dumps(report, indent=1))
+    # The installed batch.py knows how this session can end without the bpy 4.2 exit crash.
+    importlib.import_module(f"{MODULE}.batch").skip_crashing_exit(0)
 
 
 def uninstall(report_path):
