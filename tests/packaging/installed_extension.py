@@ -69,11 +69,18 @@ def write_and_play(package):
 
 
 def active_animation():
-    """Name of the active object and the number of frames of its action (0 if none)."""
+    """The active object's name and the frames of its action (0 if none); the scene's frame
+    count and rate."""
     obj = bpy.context.view_layer.objects.active
     action = obj.animation_data.action if obj is not None and obj.animation_data else None
     start, end = action.frame_range if action is not None else (1, 0)
-    return {"active": obj.name if obj is not None else None, "frames": round(end - start) + 1}
+    scene = bpy.context.scene
+    return {
+        "active": obj.name if obj is not None else None,
+        "frames": round(end - start) + 1,
+        "scene_frames": scene.frame_end - scene.frame_start + 1,
+        "scene_fps": scene.render.fps / scene.render.fps_base,
+    }
 
 
 def install(zip_path, report_path, runs_path, corpus=None):

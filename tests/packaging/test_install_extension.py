@@ -34,6 +34,13 @@ OPERATOR_RUNS = [
     {"operator": "gait.synthesize", "adds": ARMATURE,
      "args": {"healthy": CASE[0], "affected": CASE[1], "target": CASE[2]}},
 ]  # fmt: skip
+# Needing the corpus: Eb015pi has 26 markers; one collection with an empty for each.
+CORPUS_RUNS = [
+    {"operator": "gait.import_c3d", "adds": {"collections": 1, "objects": 26},
+     "args": {"filepath": "{corpus}/c3d-org/Eb015pi.c3d"}},
+]  # fmt: skip
+if CORPUS.is_dir():
+    OPERATOR_RUNS += CORPUS_RUNS
 
 
 def blender_like_path(tmp_path):
@@ -158,3 +165,13 @@ def test_synthesis_from_the_bundled_samples_takes_the_condition_timing(installed
     assert result["active"] == "german_shepherd_healthy as labrador_hip_dysplasia"
     # Hip dysplasia walks 10 % slower: B' lasts about 1.1 times as long as B.
     assert result["frames"] / target["frames"] == pytest.approx(1.10, abs=0.03)
+
+
+def test_c3d_import_through_the_installed_extension(installed):
+    if not CORPUS.is_dir():
+        pytest.skip(f"the shared C3D corpus is not at {CORPUS}")
+    run = installed["runs"][len(OPERATOR_RUNS) - len(CORPUS_RUNS)]
+    assert run["operator"] == "gait.import_c3d"
+    assert run["result"] == ["FINISHED"], run
+    # 450 frames at 50 Hz keep their times in the scene's rate (the BVH imports set ~60 fps).
+    assert run["scene_frames"] == pytest.approx(450 * run["scene_fps"] / 50, abs=2)
