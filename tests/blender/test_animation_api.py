@@ -1,25 +1,15 @@
 """scene.animation on the Blender it runs in: 4.2's Action.fcurves or 4.4+ slots/channelbags."""
 
-import importlib
-import sys
-from pathlib import Path
-
 import bpy
 import numpy as np
 import pytest
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
-import batch  # noqa: E402
-
-batch.load_extension()
-animation = importlib.import_module(f"{batch.PACKAGE}.scene.animation")
+from gait_analogy_extension.scene import animation
 
 
 @pytest.fixture
-def dog():
-    bpy.ops.wm.read_factory_settings(use_empty=True)
+def dog(scene):
     obj = bpy.data.objects.new("Dog", None)
-    bpy.context.scene.collection.objects.link(obj)
+    scene.collection.objects.link(obj)
     return obj
 
 
