@@ -698,9 +698,15 @@ def match_ranges(
     return (start, stop), segments, notes
 
 
+_PHASE_SLACK = 0.1  # strides
+
+
 def _cut(phase, name, begin, span, target_name, repeat, notes):
     frames = np.arange(phase.size, dtype=np.float64)
-    slack = 0.5 * float(np.median(np.diff(phase)))  # half a frame, in strides
+    # A capture that starts or ends a little past the phase it should: within 10 % of a stride
+    # (or half a frame) the time alignment absorbs it, and no stride is lost.
+    half_frame = 0.5 * float(np.median(np.diff(phase)))
+    slack = max(half_frame, _PHASE_SLACK)
     start = np.ceil(phase[0] - slack - begin) + begin
 
     def frame(value):
@@ -709,8 +715,11 @@ def _cut(phase, name, begin, span, target_name, repeat, notes):
     held = phase[-1] + slack - start
     if held >= span:
         a, b = frame(start), min(frame(start + span) + 1, phase.size)
+        if phase[-1] - (start + span) <= slack:
+            b = phase.size  # ends within the slack: keep the capture's last frames
         notes.append(f"{name}: frames {a}-{b - 1}, the same {span:.2f} strides.")
         return [(a, b)]
+    held = phase[-1] + half_frame - start  # what repeating can use: the frames there are
     if held < 1 or not repeat:
         raise GaitAnalogyError(
             f"{name} holds {max(held, 0):.2f} strides from {begin:.0%} of a stride, where "
@@ -721,7 +730,7 @@ def _cut(phase, name, begin, span, target_name, repeat, notes):
         )
     # Take as much as there is, then go back by whole strides (to the earliest frame of the
     # same phase) and go on from there, until the target's strides are covered.
-    end, left, pieces = phase[-1] + slack, span, []
+    end, left, pieces = phase[-1] + half_frame, span, []
     position = start
     while True:
         length = min(left, end - position)

@@ -96,7 +96,8 @@ def bone_rest_frames(obj, forward):
     }
 
 
-def _frame_range(obj, frame_start, frame_end):
+def frame_span(obj, frame_start=None, frame_end=None):
+    """First and last frame (inclusive) to read of ``obj``'s action: its range by default."""
     action = obj.animation_data.action if obj.animation_data else None
     if action is None:
         raise GaitAnalogyError(f"armature {obj.name!r} has no action to read")
@@ -107,7 +108,7 @@ def _frame_range(obj, frame_start, frame_end):
         raise GaitAnalogyError(
             f"armature {obj.name!r}: frame range {start}..{end} holds fewer than 2 frames"
         )
-    return action, np.arange(start, end + 1, dtype=np.float64)
+    return start, end
 
 
 def _channel(curves, path, size, default, frames):
@@ -157,7 +158,9 @@ def read_motion(obj, frame_start=None, frame_end=None):
     """
     if obj is None or obj.type != "ARMATURE":
         raise GaitAnalogyError(f"{getattr(obj, 'name', obj)!r} is not an armature")
-    action, frames = _frame_range(obj, frame_start, frame_end)
+    start, end = frame_span(obj, frame_start, frame_end)
+    action = obj.animation_data.action
+    frames = np.arange(start, end + 1, dtype=np.float64)
     curves = {(fc.data_path, fc.array_index): fc for fc in animation.fcurves(action, obj)}
     root = root_bone(obj)
     pose_root = obj.pose.bones[root.name]

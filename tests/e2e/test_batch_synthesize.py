@@ -51,6 +51,7 @@ def test_synthesized_dog_matches_the_known_affected_dog(run_batch, tmp_path, hea
                      "--target", inputs[2], "--export-bvh", out, "--out", tmp_path / "r.blend")
     assert done.returncode == 0, done.stderr
     assert out.is_file() and (tmp_path / "r.blend").is_file()
+    assert "Frame Time: 0.016667" in out.read_text(), "B' keeps B's 60 fps"
     assert [p.read_bytes() for p in inputs] == before, "input files must not change"
     truth, joints = true_positions(breed_name, condition)
     error, ratio = position_error_cm(out, truth, joints)

@@ -1,0 +1,73 @@
+"""Gait analysis of armatures: paws, footfalls, pattern and stride phase, and the report."""
+
+from pathlib import Path
+
+from ..gait_analogy import metrics, report, strides
+from . import armature
+
+
+def analyse(obj, frame_start=None, frame_end=None, paws=None):
+    """The :class:`strides.Gait` of an armature's action over its frames (or the given ones).
+
+    ``paws`` optionally names the paw bones (``{"LH": bone, ...}``); otherwise the four
+    limb-chain ends nearest the ground are taken.
+    """
+    start, end = armature.frame_span(obj, frame_start, frame_end)
+    names, heads, tails = armature.joint_positions(obj, start, end)
+    motion, _ = armature.read_motion(obj, start, end)
+    return strides.analyse(names, _parents(obj, names), heads, tails, motion.fps, override=paws)
+
+
+def _parents(obj, names):
+    """Parent index (into ``names``) of each named bone; -1 for a bone without a parent."""
+    bones = obj.data.bones
+    return [names.index(bones[n].parent.name) if bones[n].parent else -1 for n in names]
+
+
+def _point_parents(obj, points):
+    """Parents of the points :func:`strides.with_tails` makes: bones, then ``"<bone>.tail"``."""
+    bones = [n for n in points if not n.endswith(".tail")]
+    tails = [points.index(n[: -len(".tail")]) for n in points if n.endswith(".tail")]
+    return _parents(obj, bones) + tails
+
+
+def write_report(path, roles, *, notes=(), paws=None):
+    """Write the JSON report and its PNG figure (same name, ``.png``) for labelled armatures.
+
+    ``roles`` maps a role ("A", "A'", "B", "B'") to an armature object. Returns the two paths.
+    """
+    entries, curves, touchdowns, rates = [], {}, {}, {}
+    for role, obj in roles.items():
+        motion, _ = armature.read_motion(obj)
+        gait = analyse(obj, paws=paws)
+        joint_dofs = metrics.major_joint_dofs(motion, gait.names, _point_parents(obj, gait.names),
+                                              gait.paws)
+        entry = {"role": role, "name": obj.name,
+                 **metrics.gait_figures(gait.tips, motion.fps, gait.footfalls),
+                 "range_of_motion": metrics.range_of_motion(motion, joint_dofs)}
+        entries.append(entry)
+        label = f"{role}: {obj.name}"
+        dofs = _figure_dofs(motion, joint_dofs)
+        curves[label] = {dof: motion.curve(dof) for dof in dofs}
+        touchdowns[label] = gait.footfalls.touchdowns("LH")
+        rates[label] = motion.fps
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    json_path = report.write_report_json(path, report.make_report(entries, notes))
+    png_path = Path(path).with_suffix(".png")
+    report.write_figure(png_path, curves, touchdowns, fps=rates, dofs=dofs,
+                        title=_analogy_title(roles),
+                        emphasis=[label for label in curves if label.startswith("B'")])
+    return json_path, png_path
+
+
+def _analogy_title(roles):
+    """``A : A' :: B : B'`` with the armatures' names, as far as the roles are given."""
+    names = [roles[r].name if r in roles else "?" for r in ("A", "A'", "B", "B'")]
+    return f"{names[0]} : {names[1]} :: {names[2]} : {names[3]}"
+
+
+def _figure_dofs(motion, joint_dofs):
+    """The thesis's figure DOFs where the skeleton has them, else two major-joint DOFs."""
+    if all(dof in motion.dof_names for dof in report.FIGURE_DOFS):
+        return report.FIGURE_DOFS
+    return tuple(list(joint_dofs.values())[:2])
