@@ -21,7 +21,7 @@ def paw_tips(motion):
 
 def true_stances(frames, limb):
     """The frame ranges in which the synthetic walk plants ``limb`` (from its phase plan)."""
-    phase = np.mod(DOG.stride_frequency * np.arange(frames) / FPS + sy.LATERAL_WALK[limb], 1.0)
+    phase = np.mod(DOG.stride_frequency * np.arange(frames) / FPS - sy.LATERAL_WALK[limb], 1.0)
     stance = (phase < DOG.duty_factor).astype(int)
     edges = np.flatnonzero(np.diff(np.concatenate([[0], stance, [0]])))
     return list(zip(edges[::2], edges[1::2], strict=True))
