@@ -285,6 +285,16 @@ def bend_directions(root: np.ndarray, middle: np.ndarray, end: np.ndarray) -> np
     return filled / np.linalg.norm(filled, axis=1, keepdims=True)
 
 
+def joint_angle(above: np.ndarray, at: np.ndarray, below: np.ndarray) -> np.ndarray:
+    """The angle (frames,) in degrees at joint ``at`` between the segments to ``above`` and
+    ``below`` (each (frames, 3)): 180 for a straight limb."""
+    u = np.asarray(above, dtype=np.float64) - at
+    v = np.asarray(below, dtype=np.float64) - at
+    cos = np.sum(u * v, axis=1) / np.maximum(
+        np.linalg.norm(u, axis=1) * np.linalg.norm(v, axis=1), 1e-12)
+    return np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
+
+
 def root_drop(roots: np.ndarray, targets: np.ndarray, weights: np.ndarray, reach: np.ndarray,
               blend: int) -> np.ndarray:
     """How far to lower the root (frames,), m, so each held paw's target is within reach.

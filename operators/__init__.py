@@ -2,8 +2,8 @@
 
 import bpy
 
-from . import export_bvh, roles, synthesize
+from . import export_bvh, footskate, roles, synthesize
 
-classes = (*roles.classes, *synthesize.classes, *export_bvh.classes)
+classes = (*roles.classes, *synthesize.classes, *export_bvh.classes, *footskate.classes)
 
 register, unregister = bpy.utils.register_classes_factory(classes)
