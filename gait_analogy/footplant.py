@@ -229,8 +229,8 @@ def limb_chains(names, parents, heads, tails, *, paws=None, bones: int = CHAIN_B
         unknown = [p for p in paws if p not in names]
         if unknown:
             raise GaitAnalogyError(
-                f"the armature has no bone named {', '.join(map(repr, unknown))}; "
-                f"its bones: {', '.join(names[:30])}"
+                f"no bone named {', '.join(map(repr, unknown))}; "
+                f"the bones are: {', '.join(names[:30])}"
             )
     elif all(p in names for p in PAWS):
         paws = list(PAWS)

@@ -6,6 +6,7 @@ from bpy_extras.io_utils import ExportHelper
 
 from ..gait_analogy.errors import GaitAnalogyError
 from ..scene import armature, files
+from .polls import active_animated_armature
 
 
 class GAIT_OT_export_bvh(bpy.types.Operator, ExportHelper):
@@ -20,14 +21,7 @@ class GAIT_OT_export_bvh(bpy.types.Operator, ExportHelper):
 
     @classmethod
     def poll(cls, context):
-        obj = context.active_object
-        if obj is None or obj.type != "ARMATURE":
-            cls.poll_message_set("Make an armature the active object")
-            return False
-        if obj.animation_data is None or obj.animation_data.action is None:
-            cls.poll_message_set("The active armature has no action to export")
-            return False
-        return True
+        return active_animated_armature(cls, context, "export")
 
     def execute(self, context):
         obj = context.active_object

@@ -1,0 +1,388 @@
+"""Footskate cleanup with Blender's own IK constraints (Kovar, Schreiner and Gleicher 2002).
+
+For an armature's action: the paws' plants are found from their tips' world positions
+(:mod:`gait_analogy.footplant`); each plant gets an empty at its target (the tip's mean
+position) and an IK constraint on the paw bone that pulls the tip there through the limb
+chain (thigh to paw, upper arm to paw), its influence keyed to blend in and out over a few
+frames around the plant. One pole empty per limb follows the animated knee or elbow, offset
+along the way it bends, so the IK keeps the limb's own bending plane and the joint bends the
+right way. Where a target is out of the chain's reach the root bone is lowered, eased in and
+out. The chains are then baked into the action with visual keying and the helpers removed,
+unless they are kept (disabled, so the baked action plays unchanged) to be edited.
+
+Only the given armature, its action and the helper objects this module makes are touched.
+"""
+
+from dataclasses import dataclass, field
+
+import bpy
+import numpy as np
+from bpy_extras import anim_utils
+from mathutils import Vector
+
+from ..gait_analogy import footplant
+from ..gait_analogy.errors import GaitAnalogyError
+from . import animation, armature
+
+HELPER_KEY = "gait_footskate_of"  # on helper empties: the name of the armature they serve
+CONSTRAINT_PREFIX = "Footplant"
+_REACH = 0.97  # how far a chain may be stretched, as a fraction of its rest span
+_POLE_SAMPLES = 9  # frames that set each limb's pole angle
+
+
+@dataclass
+class Cleanup:
+    """What a cleanup did, per paw bone; speeds in m/s, angles in degrees, lengths in m."""
+
+    chains: dict
+    plants: dict
+    frame_start: int
+    frame_end: int
+    sliding_before: dict = field(default_factory=dict)
+    sliding_after: dict = field(default_factory=dict)
+    angle_change_outside: float = 0.0  # largest change of a chain joint angle off the plants
+    pop_before: float = 0.0  # largest frame-to-frame change of a knee or elbow angle
+    pop_after: float = 0.0
+    pop_added: float = 0.0  # largest frame-to-frame change of what the cleanup did to one
+    lowered: float = 0.0  # largest lowering of the root
+    helpers: tuple = ()  # names of the helper objects kept
+
+    def summary(self) -> str:
+        count = sum(len(p) for p in self.plants.values())
+        before = _mean(self.sliding_before.values()) * 100
+        after = _mean(self.sliding_after.values()) * 100
+        text = (f"{count} plants on {len(self.plants)} paws, frames {self.frame_start}-"
+                f"{self.frame_end}: paw sliding {before:.1f} -> {after:.1f} cm/s")
+        if self.lowered > 0:
+            text += f", root lowered up to {self.lowered * 100:.1f} cm"
+        return text
+
+
+def _mean(values):
+    values = [v for v in values if np.isfinite(v)]
+    return float(np.mean(values)) if values else 0.0
+
+
+def clean_footskate(obj, *, paws=None, height=0.06, speed=0.8, min_duration=0.08, blend=0.1,
+                    keep_helpers=False) -> Cleanup:
+    """Hold the paws of armature ``obj`` still during their plants; see the module docstring.
+
+    ``paws``: paw bone names (default: found, see :func:`footplant.limb_chains`); ``height``,
+    ``speed``, ``min_duration``: the plant thresholds of :func:`footplant.detect_plants`;
+    ``blend``: seconds over which each hold eases in and out. Returns a :class:`Cleanup`.
+    """
+    action = _action(obj)
+    remove_helpers(obj)
+    start, end = (int(round(f)) for f in action.frame_range)
+    if end - start < 2:
+        raise GaitAnalogyError(f"armature {obj.name!r}: its action has fewer than 3 frames")
+    chains = _chains(obj, paws)
+    _refuse_other_constraints(obj, chains)
+    fps = float(obj.get(armature.FPS_KEY, bpy.context.scene.render.fps
+                        / bpy.context.scene.render.fps_base))
+    if not blend >= 0:
+        raise GaitAnalogyError(f"the blend time must be 0 s or more; got {blend}")
+    blend = int(round(blend * fps))
+    names, heads, tails = armature.joint_positions(obj, start, end)
+    index = {name: i for i, name in enumerate(names)}
+    reach = {paw: _span(obj, chain) for paw, chain in chains.items()}
+    size = float(np.mean(list(reach.values())))
+    result = Cleanup(chains, {}, start, end)
+    weights, targets = {}, {}
+    for paw in chains:
+        tip = tails[:, index[paw]]
+        plants = footplant.detect_plants(tip, fps, leg_length=size, height=height,
+                                         speed=speed, min_duration=min_duration)
+        result.plants[paw] = plants
+        result.sliding_before[paw] = footplant.sliding_speed(tip, fps, plants)
+        weights[paw] = footplant.influence(plants, len(tip), blend)
+        targets[paw] = _held_targets(plants, weights[paw], len(tip))
+    if not any(result.plants.values()):
+        raise GaitAnalogyError(
+            f"armature {obj.name!r}: no paw of {', '.join(chains)} is ever planted; check "
+            "the paw bones or raise the height and speed thresholds"
+        )
+    paws_list = list(chains)
+    drop = footplant.root_drop(
+        np.stack([heads[:, index[chains[p][0]]] for p in paws_list]),
+        np.stack([targets[p] for p in paws_list]),
+        np.stack([weights[p].sum(axis=0) for p in paws_list]),
+        np.array([reach[p] * _REACH for p in paws_list]), blend)
+    if drop.any():
+        _lower_root(obj, action, start, drop)
+        heads[..., 2] -= drop[:, None]
+        tails[..., 2] -= drop[:, None]
+        result.lowered = float(drop.max())
+    helpers = []
+    try:
+        for paw, chain in chains.items():
+            if result.plants[paw]:
+                helpers += _hold(obj, action, paw, chain, result.plants[paw], weights[paw],
+                                 heads[:, index[chain[0]]], heads[:, index[chain[1]]],
+                                 tails[:, index[paw]], reach[paw], start)
+        _bake(obj, action, chains, start, end)
+    except BaseException:
+        _remove(obj, action, helpers)
+        raise
+    if keep_helpers:
+        for paw in chains:
+            for constraint in obj.pose.bones[paw].constraints:
+                if constraint.name == CONSTRAINT_PREFIX:
+                    constraint.enabled = False
+        result.helpers = tuple(h.name for h in helpers)
+    else:
+        _remove(obj, action, helpers)
+    _, heads_after, tails_after = armature.joint_positions(obj, start, end)
+    _figures(result, index, fps, weights, heads, tails, heads_after, tails_after)
+    return result
+
+
+def _action(obj):
+    if obj is None or obj.type != "ARMATURE":
+        raise GaitAnalogyError(f"{getattr(obj, 'name', obj)!r} is not an armature")
+    action = obj.animation_data.action if obj.animation_data else None
+    if action is None:
+        raise GaitAnalogyError(f"armature {obj.name!r} has no action to clean")
+    return action
+
+
+def _chains(obj, paws):
+    bones = list(obj.data.bones)
+    names = [b.name for b in bones]
+    parents = [names.index(b.parent.name) if b.parent else -1 for b in bones]
+    world = obj.matrix_world
+    heads = np.array([world @ b.head_local for b in bones])
+    tails = np.array([world @ b.tail_local for b in bones])
+    try:
+        return footplant.limb_chains(names, parents, heads, tails, paws=paws)
+    except GaitAnalogyError as error:
+        raise GaitAnalogyError(f"armature {obj.name!r}: {error}") from None
+
+
+def _refuse_other_constraints(obj, chains):
+    for chain in chains.values():
+        for bone in chain:
+            others = [c.name for c in obj.pose.bones[bone].constraints]
+            if others:
+                raise GaitAnalogyError(
+                    f"bone {bone!r} of armature {obj.name!r} has constraints "
+                    f"({', '.join(others)}); apply or remove them before the cleanup bakes it"
+                )
+
+
+def _span(obj, chain):
+    """The longest distance the chain can span: head to head down the chain, then the tip (m)."""
+    world = obj.matrix_world
+    points = [world @ obj.data.bones[b].head_local for b in chain]
+    points.append(world @ obj.data.bones[chain[-1]].tail_local)
+    return float(sum((b - a).length for a, b in zip(points[:-1], points[1:], strict=True)))
+
+
+def _held_targets(plants, weights, frames):
+    """(frames, 3): the target each frame's hold pulls to, NaN where the paw is free."""
+    held = np.full((frames, 3), np.nan)
+    for plant, w in zip(plants, weights, strict=True):
+        held[w > 0] = plant.target
+    return held
+
+
+def _lower_root(obj, action, start, drop):
+    """Add a world-space lowering (frames,) m to the root bone's location curves."""
+    root = armature.root_bone(obj)
+    pose_root = obj.pose.bones[root.name]
+    world_to_bone = (root.matrix_local.to_3x3().inverted()
+                     @ obj.matrix_world.to_3x3().inverted())
+    shift = np.outer(-drop, np.array(world_to_bone @ Vector((0.0, 0.0, 1.0))))
+    frames = start + np.arange(len(drop), dtype=np.float64)
+    path = f'pose.bones["{root.name}"].location'
+    curves = {fc.array_index: fc for fc in animation.fcurves(action, obj) if fc.data_path == path}
+    for axis in range(3):
+        if axis in curves:
+            values = animation.sample_curve(curves[axis], frames)
+        else:
+            values = np.full(len(frames), pose_root.location[axis])
+        animation.write_curve(action, obj, path, axis, frames, values + shift[:, axis],
+                              group=root.name)
+
+
+def _hold(obj, action, paw, chain, plants, weights, top, middle, tip, reach, start):
+    """Plant targets, pole and the IK constraint for one paw; returns the helpers made.
+
+    Each plant has its own empty (move it to move the plant). The IK constraint aims at one
+    target empty per paw that follows the animated paw tip and is pulled onto the plant's
+    empty by a Copy Location constraint per plant, with the plant's influence ramp: the
+    target slides smoothly from the animated tip onto the plant and back, while the IK's own
+    influence blends the solved chain in and out. (Blender's IK does not leave a chain alone
+    at zero influence, so there is one IK constraint per paw, not one per plant.)
+    """
+    collection = obj.users_collection[0] if obj.users_collection else bpy.context.collection
+    frames = start + np.arange(len(tip), dtype=np.float64)
+    bend = footplant.bend_directions(top, middle, tip)
+    pole = _helper(collection, obj, f"{obj.name} {paw} pole", "SINGLE_ARROW", reach * 0.2)
+    pole_action = animation.new_action(pole, pole.name)
+    placed = middle + bend * reach
+    for axis in range(3):
+        animation.write_curve(pole_action, pole, "location", axis, frames, placed[:, axis])
+    target = _helper(collection, obj, f"{obj.name} {paw} target", "PLAIN_AXES", reach * 0.1)
+    target_action = animation.new_action(target, target.name)
+    for axis in range(3):  # the paw as animated; each plant's Copy Location pulls it in
+        animation.write_curve(target_action, target, "location", axis, frames, tip[:, axis])
+    helpers = [pole, target]
+    for i, (plant, w) in enumerate(zip(plants, weights, strict=True)):
+        spot = _helper(collection, obj, f"{obj.name} {paw} plant {i + 1}", "SPHERE",
+                       reach * 0.05)
+        spot.location = Vector(plant.target)
+        helpers.append(spot)
+        copy = target.constraints.new("COPY_LOCATION")
+        copy.name = f"{CONSTRAINT_PREFIX} {i + 1}"
+        copy.target = spot
+        keyed = np.flatnonzero(w > 0)
+        first, last = max(keyed[0] - 1, 0), min(keyed[-1] + 1, len(w) - 1)
+        animation.write_curve(target_action, target, f'constraints["{copy.name}"].influence',
+                              0, frames[first : last + 1], w[first : last + 1])
+    pole_angle = _pole_angle(obj, chain, top, tip, placed, weights, start)  # before the IK
+    bone = obj.pose.bones[paw]
+    constraint = bone.constraints.new("IK")
+    constraint.name = CONSTRAINT_PREFIX
+    constraint.target = target
+    constraint.pole_target = pole
+    constraint.pole_angle = pole_angle
+    constraint.chain_count = len(chain)
+    constraint.use_tail = True
+    constraint.use_stretch = False
+    path = f'{bone.path_from_id()}.constraints["{constraint.name}"].influence'
+    animation.write_curve(action, obj, path, 0, frames, weights.sum(axis=0),
+                          group=CONSTRAINT_PREFIX)
+    return helpers
+
+
+def _helper(collection, obj, name, display, size):
+    empty = bpy.data.objects.new(name, None)
+    empty.empty_display_type = display
+    empty.empty_display_size = size
+    empty[HELPER_KEY] = obj.name
+    collection.objects.link(empty)
+    return empty
+
+
+def _pole_angle(obj, chain, top, tip, placed, weights, start):
+    """The IK pole angle (radians) that keeps the chain as animated, from held frames.
+
+    Blender's IK turns the chain about the line from its root to its tip until the direction
+    ``cos(angle) X + sin(angle) Z`` of the top bone (its X and Z axes), seen across that line,
+    points at the pole. On the animation itself that gives, per frame, the angle with
+    ``(X cos a + Z sin a) . n = 0`` and ``(X cos a + Z sin a) . p > 0``, where p is the pole's
+    direction across the line and n the normal of the plane they span; the circular mean
+    over the held frames is used.
+    """
+    held = np.flatnonzero(weights.sum(axis=0) >= 1.0)
+    picks = held[np.linspace(0, len(held) - 1, min(_POLE_SAMPLES, len(held))).astype(int)]
+    scene = bpy.context.scene
+    current = scene.frame_current
+    top_bone = obj.pose.bones[chain[0]]
+    world = obj.matrix_world.to_3x3()
+    angles = []
+    try:
+        for frame in picks:
+            scene.frame_set(int(start + frame))
+            x_axis = np.array(world @ top_bone.x_axis)
+            z_axis = np.array(world @ top_bone.z_axis)
+            line = tip[frame] - top[frame]
+            line /= np.linalg.norm(line)
+            across = placed[frame] - top[frame]
+            across -= np.dot(across, line) * line
+            normal = np.cross(line, across)
+            angle = np.arctan2(-np.dot(x_axis, normal), np.dot(z_axis, normal))
+            if np.dot(x_axis * np.cos(angle) + z_axis * np.sin(angle), across) < 0:
+                angle += np.pi
+            angles.append(angle)
+    finally:
+        scene.frame_set(current)
+    return float(np.angle(np.mean(np.exp(1j * np.array(angles)))))
+
+
+def _bake(obj, action, chains, start, end):
+    """Bake the chain bones' visual rotations on every frame into ``action``."""
+    bones = {b for chain in chains.values() for b in chain}
+    selected = {pb.name: _selected(pb) for pb in obj.pose.bones}
+    try:
+        for pb in obj.pose.bones:
+            _select(pb, pb.name in bones)
+        options = anim_utils.BakeOptions(
+            only_selected=True, do_pose=True, do_object=False, do_visual_keying=True,
+            do_constraint_clear=False, do_parents_clear=False, do_clean=False,
+            do_location=False, do_rotation=True, do_scale=False, do_bbone=False,
+            do_custom_props=False,
+        )
+        anim_utils.bake_action(obj, action=action, frames=range(start, end + 1),
+                               bake_options=options)
+    finally:
+        for pb in obj.pose.bones:
+            _select(pb, selected[pb.name])
+
+
+def _selected(pose_bone):
+    # Blender 5.0 keeps the selection on the pose bone; 4.2 on the bone.
+    return pose_bone.select if hasattr(pose_bone, "select") else pose_bone.bone.select
+
+
+def _select(pose_bone, state):
+    if hasattr(pose_bone, "select"):
+        pose_bone.select = state
+    else:
+        pose_bone.bone.select = state
+
+
+def remove_helpers(obj):
+    """Remove the footskate helpers a kept cleanup left on ``obj`` (constraints, empties)."""
+    action = obj.animation_data.action if obj.animation_data else None
+    helpers = [o for o in bpy.data.objects if o.get(HELPER_KEY) == obj.name]
+    _remove(obj, action, helpers)
+
+
+def _remove(obj, action, helpers):
+    for pose_bone in obj.pose.bones:
+        for constraint in list(pose_bone.constraints):
+            if constraint.name == CONSTRAINT_PREFIX and constraint.type == "IK":
+                pose_bone.constraints.remove(constraint)
+    if action is not None:
+        curves = animation.fcurves(action, obj)
+        mine = f'.constraints["{CONSTRAINT_PREFIX}"].'
+        for fcurve in [fc for fc in curves if mine in fc.data_path]:
+            curves.remove(fcurve)
+    for helper in helpers:
+        helper_action = helper.animation_data.action if helper.animation_data else None
+        bpy.data.objects.remove(helper)
+        if helper_action is not None and helper_action.users == 0:
+            bpy.data.actions.remove(helper_action)
+    bpy.context.view_layer.update()
+
+
+def _figures(result, index, fps, weights, heads, tails, heads_after, tails_after):
+    """Sliding after the cleanup, joint angle changes off the plants, knee and elbow pops."""
+    changes, pops_before, pops_after, added = [0.0], [0.0], [0.0], [0.0]
+    for paw, chain in result.chains.items():
+        result.sliding_after[paw] = footplant.sliding_speed(
+            tails_after[:, index[paw]], fps, result.plants[paw])
+        free = weights[paw].sum(axis=0) == 0
+        for joint in range(1, len(chain)):
+            before = _joint_angle(heads, tails, index, chain, joint)
+            after = _joint_angle(heads_after, tails_after, index, chain, joint)
+            changes.append(float(np.abs(after - before)[free].max(initial=0.0)))
+            if joint == 1:  # the knee or elbow
+                pops_before.append(float(np.abs(np.diff(before)).max()))
+                pops_after.append(float(np.abs(np.diff(after)).max()))
+                added.append(float(np.abs(np.diff(after - before)).max()))
+    result.angle_change_outside = max(changes)
+    result.pop_before = max(pops_before)
+    result.pop_after = max(pops_after)
+    result.pop_added = max(added)
+
+
+def _joint_angle(heads, tails, index, chain, joint):
+    """Angle (frames,) in degrees at the head of ``chain[joint]`` between it and its parent."""
+    above = heads[:, index[chain[joint - 1]]]
+    at = heads[:, index[chain[joint]]]
+    below = tails[:, index[chain[joint]]]
+    return footplant.joint_angle(above, at, below)
+

@@ -1,0 +1,253 @@
+"""Footskate cleanup on armatures: paws held during plants, the rest of the motion left alone.
+
+Figures are printed (run with -s to see them) and asserted:
+- paw sliding during plants (mean horizontal paw-tip speed, cm/s) falls by at least 90 %;
+- off the plants and their blend frames, no bone rotates by more than 0.05 degrees;
+- knees and elbows: what the cleanup changes in their angle moves by at most 8 degrees a
+  frame at 60 fps, and their largest frame-to-frame change grows by at most 1 degree.
+"""
+
+import bpy
+import numpy as np
+import pytest
+from gait_analogy_extension.gait_analogy import footplant, skeleton, synthetic
+from gait_analogy_extension.operators.footskate import RESULT_KEY
+from gait_analogy_extension.scene import animation, armature, footskate
+
+FPS = 60
+BREED = synthetic.breed("labrador")
+SKELETON = skeleton.canine(BREED.proportions)
+BLEND = 6  # frames: the default 0.1 s at 60 fps
+
+
+def make_dog(scene, name, motion, skel=SKELETON):
+    scene.render.fps = FPS
+    obj = armature.create_armature(scene.collection, name, skel, motion)
+    bpy.context.view_layer.objects.active = obj
+    return obj
+
+
+def hip_dysplasia():
+    """The Labrador with hip dysplasia: its rear paws slide ~38 cm/s, its front paws ~14."""
+    walk = synthetic.walk(BREED, strides=3, fps=FPS)
+    return synthetic.apply_condition(walk, synthetic.condition("hip_dysplasia"))
+
+
+SLIDE_M, SLIDE_HZ = 0.015, 2.0
+
+
+def known_slide():
+    """The healthy walk with the root shaken back and forth: every planted paw slides with it,
+    at a mean speed of 4 * amplitude * frequency = 12 cm/s."""
+    motion = synthetic.walk(BREED, strides=3, fps=FPS)
+    values = motion.values.copy()
+    t = np.arange(motion.frames) / FPS
+    values[:, motion.index("pelvis.loc_x")] += SLIDE_M * np.sin(2 * np.pi * SLIDE_HZ * t)
+    return motion.with_values(values)
+
+
+def measure(obj, plants=None):
+    """Paw tips and knee/elbow angles per frame; plants found on the tips if not given."""
+    action = obj.animation_data.action
+    start, end = (int(round(f)) for f in action.frame_range)
+    names, heads, tails = armature.joint_positions(obj, start, end)
+    at = {n: i for i, n in enumerate(names)}
+    chains = footskate._chains(obj, None)
+    size = float(np.mean([footskate._span(obj, c) for c in chains.values()]))
+    tips = {paw: tails[:, at[paw]] for paw in chains}
+    if plants is None:
+        plants = {paw: footplant.detect_plants(tip, FPS, leg_length=size)
+                  for paw, tip in tips.items()}
+    sliding = {paw: footplant.sliding_speed(tips[paw], FPS, plants[paw]) for paw in chains}
+    knees = {paw: footplant.joint_angle(heads[:, at[c[0]]], heads[:, at[c[1]]],
+                                        tails[:, at[c[1]]]) for paw, c in chains.items()}
+    return plants, sliding, knees, tips
+
+
+def rotations(motion, bone):
+    angles = np.stack([motion.curve(f"{bone}.rot_{a}") for a in "xyz"], axis=1)
+    return skeleton.rotations_from_euler(angles)
+
+
+def largest_turn_off_plants(obj, plants, before, after):
+    """Largest rotation (deg) of a bone between two motions on frames where no hold of its
+    limb is on (every frame for bones outside the limb chains)."""
+    chains = footskate._chains(obj, None)
+    free = {bone: np.ones(before.frames, bool) for bone in SKELETON.joints}
+    for paw, chain in chains.items():
+        held = footplant.influence(plants[paw], before.frames, BLEND).sum(axis=0) > 0
+        for bone in chain:
+            free[bone] = ~held
+    return max(np.degrees((rotations(before, b).inv() * rotations(after, b)).magnitude())
+               [free[b]].max() for b in SKELETON.joints)
+
+
+def check_cleanup(obj, label, pop_bound):
+    before_motion, _ = armature.read_motion(obj)
+    plants, before, knees_before, _ = measure(obj)
+    assert bpy.ops.gait.clean_footskate() == {"FINISHED"}
+    _, after, knees_after, _ = measure(obj, plants)
+    after_motion, _ = armature.read_motion(obj)
+    slide_before = np.mean(list(before.values())) * 100
+    slide_after = np.mean(list(after.values())) * 100
+    turned = largest_turn_off_plants(obj, plants, before_motion, after_motion)
+    added = max(np.abs(np.diff(knees_after[p] - knees_before[p])).max() for p in plants)
+    pop_before = max(np.abs(np.diff(k)).max() for k in knees_before.values())
+    pop_after = max(np.abs(np.diff(k)).max() for k in knees_after.values())
+    print(f"\n{label}: paw sliding {slide_before:.1f} -> {slide_after:.2f} cm/s "
+          f"({100 * (1 - slide_after / slide_before):.1f} % less); largest rotation off the "
+          f"plants {turned:.4f} deg; knee/elbow change added {added:.2f} deg/frame; largest "
+          f"knee/elbow step {pop_before:.1f} -> {pop_after:.1f} deg/frame")
+    for paw in plants:
+        print(f"  {paw}: {len(plants[paw])} plants "
+              f"{[(p.start, p.stop) for p in plants[paw]]}, {before[paw] * 100:.1f} -> "
+              f"{after[paw] * 100:.2f} cm/s")
+    assert slide_after <= 0.1 * slide_before
+    assert all(after[p] <= 0.1 * before[p] + 0.002 for p in plants)  # each paw, within 2 mm/s
+    assert turned < 0.05
+    assert added <= pop_bound
+    assert pop_after <= pop_before + 1.0
+    return slide_before, slide_after
+
+
+def test_hip_dysplasia_paws_stop_sliding(scene):
+    obj = make_dog(scene, "Lab HD", hip_dysplasia())
+    slide_before, _ = check_cleanup(obj, "hip dysplasia", pop_bound=8.0)
+    assert slide_before > 20.0  # the fixture does slide: ~26 cm/s over the four paws
+    assert "paw sliding" in obj[RESULT_KEY]
+
+
+def test_a_known_slide_is_taken_out(scene):
+    obj = make_dog(scene, "Lab slide", known_slide())
+    slide_before, _ = check_cleanup(obj, "known slide", pop_bound=8.0)
+    assert slide_before == pytest.approx(4 * SLIDE_M * SLIDE_HZ * 100, rel=0.2)
+
+
+def test_the_root_is_lowered_where_a_plant_is_out_of_reach(scene):
+    motion = synthetic.walk(BREED, strides=3, fps=FPS)
+    values = motion.values.copy()  # a 5 cm shake at 1 Hz stretches the legs past their reach
+    values[:, motion.index("pelvis.loc_x")] += 0.05 * np.sin(2 * np.pi * np.arange(
+        motion.frames) / FPS)
+    obj = make_dog(scene, "Lab shaken", motion.with_values(values))
+    before, _ = armature.read_motion(obj)
+    plants, _, _, _ = measure(obj)
+    result = footskate.clean_footskate(obj)
+    after, _ = armature.read_motion(obj)
+    _, sliding, _, tips = measure(obj, plants)
+    lowering = before.curve("pelvis.loc_z") - after.curve("pelvis.loc_z")
+    print(f"\nshaken: root lowered up to {result.lowered * 100:.1f} cm; paw sliding "
+          f"{np.mean(list(result.sliding_before.values())) * 100:.1f} -> "
+          f"{np.mean(list(sliding.values())) * 100:.2f} cm/s")
+    assert result.lowered > 0.01
+    assert lowering.min() > -1e-6 and lowering.max() == pytest.approx(result.lowered, abs=1e-5)
+    assert np.abs(np.diff(lowering)).max() <= result.lowered / BLEND + 1e-6  # eased in and out
+    for paw, paw_plants in plants.items():  # every held paw reaches its target
+        for plant in paw_plants:
+            gap = np.linalg.norm(tips[paw][plant.start : plant.stop] - plant.target, axis=1)
+            assert gap.max() < 0.001
+
+
+def test_helpers_are_removed_unless_kept(scene):
+    obj = make_dog(scene, "Lab", hip_dysplasia())
+    objects, actions = set(bpy.data.objects), set(bpy.data.actions)
+    assert bpy.ops.gait.clean_footskate() == {"FINISHED"}
+    assert set(bpy.data.objects) == objects and set(bpy.data.actions) == actions
+    assert not any(pb.constraints for pb in obj.pose.bones)
+    paths = [fc.data_path for fc in animation.fcurves(obj.animation_data.action, obj)]
+    assert not [p for p in paths if "constraints" in p]
+    assert not [p for p in paths if p.endswith(".location") and "pelvis" not in p]
+
+    other = make_dog(scene, "Lab 2", hip_dysplasia())
+    plants, _, _, tips = measure(other)
+    baked_result = bpy.ops.gait.clean_footskate(keep_helpers=True)
+    assert baked_result == {"FINISHED"}
+    helpers = [o for o in bpy.data.objects if o.get(footskate.HELPER_KEY) == other.name]
+    count = sum(len(p) for p in plants.values())
+    assert len(helpers) == count + 2 * len(plants)  # a spot per plant, a target and pole a paw
+    kept = [c for pb in other.pose.bones for c in pb.constraints]
+    assert len(kept) == 4 and all(c.type == "IK" and not c.enabled for c in kept)
+    _, sliding, _, _ = measure(other, plants)  # the baked action plays as cleaned
+    assert max(sliding.values()) < 0.005
+    spot = bpy.data.objects[f"{other.name} rear_paw_L plant 2"]
+    np.testing.assert_allclose(spot.location, plants["rear_paw_L"][1].target, atol=1e-6)
+    # a second run clears the kept helpers first and does not stack new ones on them
+    assert bpy.ops.gait.clean_footskate() == {"FINISHED"}
+    assert not [o for o in bpy.data.objects if o.get(footskate.HELPER_KEY) == other.name]
+    assert not any(pb.constraints for pb in other.pose.bones)
+
+
+def snapshot(obj):
+    keys = {}
+    for fcurve in animation.fcurves(obj.animation_data.action, obj):
+        co = np.empty(2 * len(fcurve.keyframe_points))
+        fcurve.keyframe_points.foreach_get("co", co)
+        keys[(fcurve.data_path, fcurve.array_index)] = co
+    return obj.animation_data.action.name, tuple(obj.matrix_world.col[3]), keys
+
+
+def test_only_the_active_armature_and_its_limb_chains_change(scene):
+    bystander = make_dog(scene, "Bystander", hip_dysplasia())
+    untouched = snapshot(bystander)
+    obj = make_dog(scene, "Lab", hip_dysplasia())
+    before = snapshot(obj)[2]
+    assert bpy.ops.gait.clean_footskate() == {"FINISHED"}
+    after = snapshot(bystander)
+    assert after[:2] == untouched[:2] and after[2].keys() == untouched[2].keys()
+    assert all(np.array_equal(after[2][k], untouched[2][k]) for k in untouched[2])
+    chains = footskate._chains(obj, None)
+    limb_bones = {b for c in chains.values() for b in c}
+    changed = {path.split('"')[1] for (path, _), co in snapshot(obj)[2].items()
+               if not np.array_equal(co, before[(path, _)])}
+    assert changed <= limb_bones | {"pelvis"}
+    assert changed & limb_bones
+
+
+def renamed_skeleton():
+    """The canine skeleton with BVH-style names, so nothing is found by name."""
+    names = tuple(f"Bone{j:02d}" for j in range(len(SKELETON.joints)))
+    ends = {names[SKELETON.index(j)]: v for j, v in SKELETON.end_sites.items()}
+    return skeleton.Skeleton(names, SKELETON.parents, SKELETON.offsets, ends)
+
+
+def renamed_motion(motion, skel):
+    mapping = dict(zip(SKELETON.joints, skel.joints, strict=True))
+    names = tuple(mapping[n.split(".")[0]] + "." + n.split(".")[1] for n in motion.dof_names)
+    return type(motion)(motion.values, names, fps=motion.fps, root=mapping[motion.root])
+
+
+def test_any_armature_by_lowest_chains_or_by_named_paws(scene):
+    skel = renamed_skeleton()
+    obj = make_dog(scene, "BVH dog", renamed_motion(hip_dysplasia(), skel), skel)
+    chains = footskate._chains(obj, None)
+    expected = {skel.joints[SKELETON.index(p)] for p in skeleton.PAWS}
+    assert set(chains) == expected and all(len(c) == 4 for c in chains.values())
+    _, before, _, _ = measure(obj)
+    assert bpy.ops.gait.clean_footskate() == {"FINISHED"}
+    _, after, _, _ = measure(obj)
+    assert np.mean(list(after.values())) <= 0.1 * np.mean(list(before.values()))
+
+    two = sorted(expected)[:2]
+    other = make_dog(scene, "BVH dog 2", renamed_motion(hip_dysplasia(), skel), skel)
+    assert bpy.ops.gait.clean_footskate(paws=", ".join(two)) == {"FINISHED"}
+    assert "on 2 paws" in other[RESULT_KEY]
+    with pytest.raises(RuntimeError, match="no bone named 'LeftToe'"):
+        bpy.ops.gait.clean_footskate(paws="LeftToe")
+
+
+def test_refusals_say_what_is_wrong(scene):
+    bpy.context.view_layer.objects.active = None
+    assert not bpy.ops.gait.clean_footskate.poll()
+    empty = bpy.data.objects.new("Rig", bpy.data.armatures.new("Rig"))
+    scene.collection.objects.link(empty)
+    bpy.context.view_layer.objects.active = empty
+    assert not bpy.ops.gait.clean_footskate.poll()  # no action
+    # a dog that glides 3 m/s over the floor with its legs still never plants a paw
+    frames = 60
+    still = synthetic.walk(BREED, strides=1, fps=FPS).crop(0, 1)
+    values = np.repeat(still.values, frames, axis=0)
+    values[:, still.index("pelvis.loc_x")] = 3.0 * np.arange(frames) / FPS
+    glider = make_dog(scene, "Glider", still.with_values(values))
+    with pytest.raises(RuntimeError, match="is ever planted"):
+        bpy.ops.gait.clean_footskate()
+    assert not any(pb.constraints for pb in glider.pose.bones)
+    assert not [o for o in bpy.data.objects if o.get(footskate.HELPER_KEY)]
