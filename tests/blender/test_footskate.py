@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 from gait_analogy_extension.gait_analogy import footplant, skeleton, synthetic
 from gait_analogy_extension.operators.footskate import RESULT_KEY
-from gait_analogy_extension.scene import animation, armature, footskate
+from gait_analogy_extension.scene import animation, armature, files, footskate
+from mathutils import Matrix
 
 FPS = 60
 BREED = synthetic.breed("labrador")
@@ -48,6 +49,7 @@ def known_slide():
 
 def measure(obj, plants=None):
     """Paw tips and knee/elbow angles per frame; plants found on the tips if not given."""
+    fps = obj.get(armature.FPS_KEY, FPS)
     action = obj.animation_data.action
     start, end = (int(round(f)) for f in action.frame_range)
     names, heads, tails = armature.joint_positions(obj, start, end)
@@ -56,9 +58,9 @@ def measure(obj, plants=None):
     size = float(np.mean([footskate._span(obj, c) for c in chains.values()]))
     tips = {paw: tails[:, at[paw]] for paw in chains}
     if plants is None:
-        plants = {paw: footplant.detect_plants(tip, FPS, leg_length=size)
+        plants = {paw: footplant.detect_plants(tip, fps, leg_length=size)
                   for paw, tip in tips.items()}
-    sliding = {paw: footplant.sliding_speed(tips[paw], FPS, plants[paw]) for paw in chains}
+    sliding = {paw: footplant.sliding_speed(tips[paw], fps, plants[paw]) for paw in chains}
     knees = {paw: footplant.joint_angle(heads[:, at[c[0]]], heads[:, at[c[1]]],
                                         tails[:, at[c[1]]]) for paw, c in chains.items()}
     return plants, sliding, knees, tips
@@ -118,9 +120,17 @@ def test_hip_dysplasia_paws_stop_sliding(scene):
 
 
 def test_a_known_slide_is_taken_out(scene):
+    scene.frame_start = 11  # an action that does not start at frame 1
     obj = make_dog(scene, "Lab slide", known_slide())
+    assert obj.animation_data.action.frame_range[0] == 11
     slide_before, _ = check_cleanup(obj, "known slide", pop_bound=8.0)
     assert slide_before == pytest.approx(4 * SLIDE_M * SLIDE_HZ * 100, rel=0.2)
+
+
+def test_a_noisy_capture_is_cleaned_too(scene):
+    noisy = synthetic.add_noise(hip_dysplasia(), degrees=0.3, metres=0.001, seed=4)
+    obj = make_dog(scene, "Lab HD noisy", noisy)
+    check_cleanup(obj, "hip dysplasia with 0.3 deg and 1 mm noise", pop_bound=8.0)
 
 
 def test_the_root_is_lowered_where_a_plant_is_out_of_reach(scene):
@@ -215,19 +225,37 @@ def renamed_motion(motion, skel):
     return type(motion)(motion.values, names, fps=motion.fps, root=mapping[motion.root])
 
 
-def test_any_armature_by_lowest_chains_or_by_named_paws(scene):
+def bvh_dog(scene, tmp_path, name):
+    """The dysplastic dog with BVH-style bone names, through a BVH file (Euler XYZ bones, the
+    importer's bone rolls), its object turned and moved away from the origin."""
     skel = renamed_skeleton()
-    obj = make_dog(scene, "BVH dog", renamed_motion(hip_dysplasia(), skel), skel)
+    made = make_dog(scene, name, renamed_motion(hip_dysplasia(), skel), skel)
+    frames = int(made.animation_data.action.frame_range[1])
+    path = files.export_bvh(made, tmp_path / f"{name}.bvh", FPS, frames)
+    bpy.data.objects.remove(made)
+    scene.render.fps = 24  # the capture's own rate (60) is kept on the object
+    obj = files.import_bvh(path)
+    obj.matrix_world = Matrix.Translation((3.0, 1.0, 0.0)) @ Matrix.Rotation(1.0, 4, "Z")
+    bpy.context.view_layer.objects.active = obj
+    bpy.context.view_layer.update()
+    return skel, obj
+
+
+def test_any_armature_by_lowest_chains_or_by_named_paws(scene, tmp_path):
+    skel, obj = bvh_dog(scene, tmp_path, "BVH dog")
+    assert {pb.rotation_mode for pb in obj.pose.bones} == {"XYZ"}
     chains = footskate._chains(obj, None)
     expected = {skel.joints[SKELETON.index(p)] for p in skeleton.PAWS}
     assert set(chains) == expected and all(len(c) == 4 for c in chains.values())
     _, before, _, _ = measure(obj)
     assert bpy.ops.gait.clean_footskate() == {"FINISHED"}
     _, after, _, _ = measure(obj)
+    print(f"\nBVH dog: paw sliding {np.mean(list(before.values())) * 100:.1f} -> "
+          f"{np.mean(list(after.values())) * 100:.2f} cm/s")
     assert np.mean(list(after.values())) <= 0.1 * np.mean(list(before.values()))
 
+    _, other = bvh_dog(scene, tmp_path, "BVH dog 2")
     two = sorted(expected)[:2]
-    other = make_dog(scene, "BVH dog 2", renamed_motion(hip_dysplasia(), skel), skel)
     assert bpy.ops.gait.clean_footskate(paws=", ".join(two)) == {"FINISHED"}
     assert "on 2 paws" in other[RESULT_KEY]
     with pytest.raises(RuntimeError, match="no bone named 'LeftToe'"):
