@@ -38,6 +38,8 @@ class Cleanup:
     plants: dict
     frame_start: int
     frame_end: int
+    action: str = ""  # the action cleaned
+    copied: bool = False  # True if that is a copy made because others shared the action
     sliding_before: dict = field(default_factory=dict)
     sliding_after: dict = field(default_factory=dict)
     angle_change_outside: float = 0.0  # largest change of a chain joint angle off the plants
@@ -55,6 +57,8 @@ class Cleanup:
                 f"{self.frame_end}: paw sliding {before:.1f} -> {after:.1f} cm/s")
         if self.lowered > 0:
             text += f", root lowered up to {self.lowered * 100:.1f} cm"
+        if self.copied:
+            text += f"; the action was shared, the cleaned copy is {self.action!r}"
         return text
 
 
@@ -72,7 +76,6 @@ def clean_footskate(obj, *, paws=None, height=0.06, speed=0.8, min_duration=0.08
     ``blend``: seconds over which each hold eases in and out. Returns a :class:`Cleanup`.
     """
     action = _action(obj)
-    remove_helpers(obj)
     start, end = (int(round(f)) for f in action.frame_range)
     if end - start < 2:
         raise GaitAnalogyError(f"armature {obj.name!r}: its action has fewer than 3 frames")
@@ -102,24 +105,30 @@ def clean_footskate(obj, *, paws=None, height=0.06, speed=0.8, min_duration=0.08
             f"armature {obj.name!r}: no paw of {', '.join(chains)} is ever planted; check "
             "the paw bones or raise the height and speed thresholds"
         )
-    paws_list = list(chains)
+    held = [paw for paw in chains if result.plants[paw]]
     drop = footplant.root_drop(
-        np.stack([heads[:, index[chains[p][0]]] for p in paws_list]),
-        np.stack([targets[p] for p in paws_list]),
-        np.stack([weights[p].sum(axis=0) for p in paws_list]),
-        np.array([reach[p] * _REACH for p in paws_list]), blend)
+        np.stack([heads[:, index[chains[p][0]]] for p in held]),
+        np.stack([targets[p] for p in held]),
+        np.stack([weights[p].sum(axis=0) for p in held]),
+        np.array([reach[p] * _REACH for p in held]), blend)
+    heads[..., 2] -= drop[:, None]  # where the joints will be once the root is lowered
+    tails[..., 2] -= drop[:, None]
+    bends = {paw: footplant.bend_directions(heads[:, index[chains[paw][0]]],
+                                            heads[:, index[chains[paw][1]]],
+                                            tails[:, index[paw]]) for paw in held}
+    # Everything is checked: from here on the scene changes.
+    remove_helpers(obj)
+    action = _own_action(obj, action, result)
     if drop.any():
         _lower_root(obj, action, start, drop)
-        heads[..., 2] -= drop[:, None]
-        tails[..., 2] -= drop[:, None]
         result.lowered = float(drop.max())
     helpers = []
     try:
-        for paw, chain in chains.items():
-            if result.plants[paw]:
-                helpers += _hold(obj, action, paw, chain, result.plants[paw], weights[paw],
-                                 heads[:, index[chain[0]]], heads[:, index[chain[1]]],
-                                 tails[:, index[paw]], reach[paw], start)
+        for paw in held:
+            chain = chains[paw]
+            helpers += _hold(obj, action, paw, chain, result.plants[paw], weights[paw],
+                             heads[:, index[chain[0]]], heads[:, index[chain[1]]],
+                             tails[:, index[paw]], bends[paw], reach[paw], start)
         _bake(obj, action, chains, start, end)
     except BaseException:
         _remove(obj, action, helpers)
@@ -135,6 +144,18 @@ def clean_footskate(obj, *, paws=None, height=0.06, speed=0.8, min_duration=0.08
     _, heads_after, tails_after = armature.joint_positions(obj, start, end)
     _figures(result, index, fps, weights, heads, tails, heads_after, tails_after)
     return result
+
+
+def _own_action(obj, action, result):
+    """The action to clean: ``action``, or a copy for ``obj`` if other objects play it too."""
+    result.action = action.name
+    if action.users - int(action.use_fake_user) <= 1:
+        return action
+    copy = action.copy()
+    copy.name = f"{action.name} cleaned"
+    obj.animation_data.action = copy
+    result.action, result.copied = copy.name, True
+    return copy
 
 
 def _action(obj):
@@ -162,7 +183,8 @@ def _chains(obj, paws):
 def _refuse_other_constraints(obj, chains):
     for chain in chains.values():
         for bone in chain:
-            others = [c.name for c in obj.pose.bones[bone].constraints]
+            others = [c.name for c in obj.pose.bones[bone].constraints
+                      if not (c.type == "IK" and c.name == CONSTRAINT_PREFIX)]
             if others:
                 raise GaitAnalogyError(
                     f"bone {bone!r} of armature {obj.name!r} has constraints "
@@ -205,7 +227,7 @@ def _lower_root(obj, action, start, drop):
                               group=root.name)
 
 
-def _hold(obj, action, paw, chain, plants, weights, top, middle, tip, reach, start):
+def _hold(obj, action, paw, chain, plants, weights, top, middle, tip, bend, reach, start):
     """Plant targets, pole and the IK constraint for one paw; returns the helpers made.
 
     Each plant has its own empty (move it to move the plant). The IK constraint aims at one
@@ -217,7 +239,6 @@ def _hold(obj, action, paw, chain, plants, weights, top, middle, tip, reach, sta
     """
     collection = obj.users_collection[0] if obj.users_collection else bpy.context.collection
     frames = start + np.arange(len(tip), dtype=np.float64)
-    bend = footplant.bend_directions(top, middle, tip)
     pole = _helper(collection, obj, f"{obj.name} {paw} pole", "SINGLE_ARROW", reach * 0.2)
     pole_action = animation.new_action(pole, pole.name)
     placed = middle + bend * reach

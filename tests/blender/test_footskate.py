@@ -212,6 +212,23 @@ def test_only_the_active_armature_and_its_limb_chains_change(scene):
     assert changed & limb_bones
 
 
+def test_a_shared_action_is_copied_not_changed_for_the_others(scene):
+    obj = make_dog(scene, "Lab", hip_dysplasia())
+    twin = make_dog(scene, "Twin", synthetic.walk(BREED, strides=1, fps=FPS))
+    shared = obj.animation_data.action
+    twin.animation_data.action = shared
+    twin.animation_data.action_slot = obj.animation_data.action_slot
+    untouched = snapshot(twin)
+    bpy.context.view_layer.objects.active = obj
+    assert bpy.ops.gait.clean_footskate() == {"FINISHED"}
+    assert obj.animation_data.action != shared and twin.animation_data.action == shared
+    after = snapshot(twin)
+    assert all(np.array_equal(after[2][k], untouched[2][k]) for k in untouched[2])
+    assert "the action was shared" in obj[RESULT_KEY]
+    _, sliding, _, _ = measure(obj)
+    assert max(sliding.values()) < 0.005
+
+
 def renamed_skeleton():
     """The canine skeleton with BVH-style names, so nothing is found by name."""
     names = tuple(f"Bone{j:02d}" for j in range(len(SKELETON.joints)))
@@ -275,7 +292,18 @@ def test_refusals_say_what_is_wrong(scene):
     values = np.repeat(still.values, frames, axis=0)
     values[:, still.index("pelvis.loc_x")] = 3.0 * np.arange(frames) / FPS
     glider = make_dog(scene, "Glider", still.with_values(values))
+    untouched = snapshot(glider)
     with pytest.raises(RuntimeError, match="is ever planted"):
         bpy.ops.gait.clean_footskate()
     assert not any(pb.constraints for pb in glider.pose.bones)
     assert not [o for o in bpy.data.objects if o.get(footskate.HELPER_KEY)]
+    assert snapshot(glider)[2].keys() == untouched[2].keys()
+    # a limb bone with a constraint of the user's would be baked twice: refused, nothing changed
+    obj = make_dog(scene, "Constrained", hip_dysplasia())
+    obj.pose.bones["shin_L"].constraints.new("LIMIT_ROTATION")
+    untouched = snapshot(obj)
+    with pytest.raises(RuntimeError, match="'shin_L' of armature 'Constrained' has constraints"):
+        bpy.ops.gait.clean_footskate()
+    after = snapshot(obj)
+    assert after[2].keys() == untouched[2].keys()
+    assert all(np.array_equal(after[2][k], untouched[2][k]) for k in untouched[2])
