@@ -1,16 +1,18 @@
 """Footskate cleanup with Blender's own IK constraints (Kovar, Schreiner and Gleicher 2002).
 
 For an armature's action: the paws' plants are found from their tips' world positions
-(:mod:`gait_analogy.footplant`); each plant gets an empty at its target (the tip's mean
-position) and an IK constraint on the paw bone that pulls the tip there through the limb
-chain (thigh to paw, upper arm to paw), its influence keyed to blend in and out over a few
-frames around the plant. One pole empty per limb follows the animated knee or elbow, offset
-along the way it bends, so the IK keeps the limb's own bending plane and the joint bends the
-right way. Where a target is out of the chain's reach the root bone is lowered, eased in and
-out. The chains are then baked into the action with visual keying and the helpers removed,
-unless they are kept (disabled, so the baked action plays unchanged) to be edited.
+(:mod:`gait_analogy.footplant`) and each plant gets an empty at its target, the tip's mean
+position. Each limb chain (thigh to paw, upper arm to paw) gets one IK constraint on its paw
+bone, aimed at a target empty that follows the animated tip and is pulled onto the plant's
+empty around each plant; the IK's influence is keyed to blend in and out over a few frames
+around the plant. A pole empty per limb follows the animated knee or elbow, offset along the
+way it bends, so the IK keeps the limb's own bending plane and the joint bends the right way.
+Where a target is out of the chain's reach the root bone is lowered, eased in and out. The
+chains are then baked into the action with visual keying and the helpers removed, unless they
+are kept (the IK disabled, so the baked action plays unchanged) to be edited.
 
-Only the given armature, its action and the helper objects this module makes are touched.
+Nothing changes before every check has passed; then only the given armature, its action (a
+copy of it if other objects share it) and the helper objects made here are touched.
 """
 
 from dataclasses import dataclass, field
@@ -25,9 +27,8 @@ from ..gait_analogy.errors import GaitAnalogyError
 from . import animation, armature
 
 HELPER_KEY = "gait_footskate_of"  # on helper empties: the name of the armature they serve
-CONSTRAINT_PREFIX = "Footplant"
+CONSTRAINT_NAME = "Footplant"  # the IK; "Footplant 1", ... pull its target onto plants
 _REACH = 0.97  # how far a chain may be stretched, as a fraction of its rest span
-_POLE_SAMPLES = 9  # frames that set each limb's pole angle
 
 
 @dataclass
@@ -136,7 +137,7 @@ def clean_footskate(obj, *, paws=None, height=0.06, speed=0.8, min_duration=0.08
     if keep_helpers:
         for paw in chains:
             for constraint in obj.pose.bones[paw].constraints:
-                if constraint.name == CONSTRAINT_PREFIX:
+                if constraint.name == CONSTRAINT_NAME:
                     constraint.enabled = False
         result.helpers = tuple(h.name for h in helpers)
     else:
@@ -184,7 +185,7 @@ def _refuse_other_constraints(obj, chains):
     for chain in chains.values():
         for bone in chain:
             others = [c.name for c in obj.pose.bones[bone].constraints
-                      if not (c.type == "IK" and c.name == CONSTRAINT_PREFIX)]
+                      if not (c.type == "IK" and c.name == CONSTRAINT_NAME)]
             if others:
                 raise GaitAnalogyError(
                     f"bone {bone!r} of armature {obj.name!r} has constraints "
@@ -255,25 +256,26 @@ def _hold(obj, action, paw, chain, plants, weights, top, middle, tip, bend, reac
         spot.location = Vector(plant.target)
         helpers.append(spot)
         copy = target.constraints.new("COPY_LOCATION")
-        copy.name = f"{CONSTRAINT_PREFIX} {i + 1}"
+        copy.name = f"{CONSTRAINT_NAME} {i + 1}"
         copy.target = spot
         keyed = np.flatnonzero(w > 0)
         first, last = max(keyed[0] - 1, 0), min(keyed[-1] + 1, len(w) - 1)
         animation.write_curve(target_action, target, f'constraints["{copy.name}"].influence',
                               0, frames[first : last + 1], w[first : last + 1])
-    pole_angle = _pole_angle(obj, chain, top, tip, placed, weights, start)  # before the IK
+    pole_angles = _pole_angles(obj, chain, top, tip, placed, weights, start)  # before the IK
     bone = obj.pose.bones[paw]
     constraint = bone.constraints.new("IK")
-    constraint.name = CONSTRAINT_PREFIX
+    constraint.name = CONSTRAINT_NAME
     constraint.target = target
     constraint.pole_target = pole
-    constraint.pole_angle = pole_angle
     constraint.chain_count = len(chain)
     constraint.use_tail = True
     constraint.use_stretch = False
-    path = f'{bone.path_from_id()}.constraints["{constraint.name}"].influence'
-    animation.write_curve(action, obj, path, 0, frames, weights.sum(axis=0),
-                          group=CONSTRAINT_PREFIX)
+    path = f'{bone.path_from_id()}.constraints["{constraint.name}"].'
+    animation.write_curve(action, obj, path + "influence", 0, frames, weights.sum(axis=0),
+                          group=CONSTRAINT_NAME)
+    animation.write_curve(action, obj, path + "pole_angle", 0, frames, pole_angles,
+                          group=CONSTRAINT_NAME)
     return helpers
 
 
@@ -286,40 +288,40 @@ def _helper(collection, obj, name, display, size):
     return empty
 
 
-def _pole_angle(obj, chain, top, tip, placed, weights, start):
-    """The IK pole angle (radians) that keeps the chain as animated, from held frames.
+def _pole_angles(obj, chain, top, tip, placed, weights, start):
+    """The IK pole angle (radians, (frames,)) that keeps the chain's twist as animated.
 
     Blender's IK turns the chain about the line from its root to its tip until the direction
     ``cos(angle) X + sin(angle) Z`` of the top bone (its X and Z axes), seen across that line,
     points at the pole. On the animation itself that gives, per frame, the angle with
     ``(X cos a + Z sin a) . n = 0`` and ``(X cos a + Z sin a) . p > 0``, where p is the pole's
-    direction across the line and n the normal of the plane they span; the circular mean
-    over the held frames is used.
+    direction across the line and n the normal of the plane they span. Measured on the frames
+    the IK acts on; the others (influence 0) take their circular mean.
     """
-    held = np.flatnonzero(weights.sum(axis=0) >= 1.0)
-    picks = held[np.linspace(0, len(held) - 1, min(_POLE_SAMPLES, len(held))).astype(int)]
+    held = np.flatnonzero(weights.sum(axis=0) > 0)
     scene = bpy.context.scene
     current = scene.frame_current
     top_bone = obj.pose.bones[chain[0]]
-    world = obj.matrix_world.to_3x3()
-    angles = []
+    world = np.array(obj.matrix_world.to_3x3())
+    x_axes, z_axes = np.empty((len(held), 3)), np.empty((len(held), 3))
     try:
-        for frame in picks:
+        for i, frame in enumerate(held):
             scene.frame_set(int(start + frame))
-            x_axis = np.array(world @ top_bone.x_axis)
-            z_axis = np.array(world @ top_bone.z_axis)
-            line = tip[frame] - top[frame]
-            line /= np.linalg.norm(line)
-            across = placed[frame] - top[frame]
-            across -= np.dot(across, line) * line
-            normal = np.cross(line, across)
-            angle = np.arctan2(-np.dot(x_axis, normal), np.dot(z_axis, normal))
-            if np.dot(x_axis * np.cos(angle) + z_axis * np.sin(angle), across) < 0:
-                angle += np.pi
-            angles.append(angle)
+            x_axes[i], z_axes[i] = world @ top_bone.x_axis, world @ top_bone.z_axis
     finally:
         scene.frame_set(current)
-    return float(np.angle(np.mean(np.exp(1j * np.array(angles)))))
+    line = tip[held] - top[held]
+    line /= np.linalg.norm(line, axis=1, keepdims=True)
+    across = placed[held] - top[held]
+    across -= np.sum(across * line, axis=1, keepdims=True) * line
+    normal = np.cross(line, across)
+    angle = np.arctan2(-np.sum(x_axes * normal, axis=1), np.sum(z_axes * normal, axis=1))
+    up = x_axes * np.cos(angle)[:, None] + z_axes * np.sin(angle)[:, None]
+    angle = np.where(np.sum(up * across, axis=1) < 0, angle + np.pi, angle)
+    turn = np.exp(1j * angle)
+    angles = np.full(len(weights[0]), np.angle(turn.mean()))
+    angles[held] = np.angle(turn)
+    return angles
 
 
 def _bake(obj, action, chains, start, end):
@@ -364,11 +366,11 @@ def remove_helpers(obj):
 def _remove(obj, action, helpers):
     for pose_bone in obj.pose.bones:
         for constraint in list(pose_bone.constraints):
-            if constraint.name == CONSTRAINT_PREFIX and constraint.type == "IK":
+            if constraint.name == CONSTRAINT_NAME and constraint.type == "IK":
                 pose_bone.constraints.remove(constraint)
     if action is not None:
         curves = animation.fcurves(action, obj)
-        mine = f'.constraints["{CONSTRAINT_PREFIX}"].'
+        mine = f'.constraints["{CONSTRAINT_NAME}"].'
         for fcurve in [fc for fc in curves if mine in fc.data_path]:
             curves.remove(fcurve)
     for helper in helpers:
