@@ -7,6 +7,8 @@ Figures are printed (run with -s to see them) and asserted:
   frame at 60 fps, and their largest frame-to-frame change grows by at most 1 degree.
 """
 
+from pathlib import Path
+
 import bpy
 import numpy as np
 import pytest
@@ -14,6 +16,8 @@ from gait_analogy_extension.gait_analogy import footplant, skeleton, synthetic
 from gait_analogy_extension.operators.footskate import RESULT_KEY
 from gait_analogy_extension.scene import animation, armature, files, footskate
 from mathutils import Matrix
+
+import batch
 
 FPS = 60
 BREED = synthetic.breed("labrador")
@@ -227,6 +231,28 @@ def test_a_shared_action_is_copied_not_changed_for_the_others(scene):
     assert "the action was shared" in obj[RESULT_KEY]
     _, sliding, _, _ = measure(obj)
     assert max(sliding.values()) < 0.005
+
+
+def test_the_last_step_of_a_synthesis_cleans_b_prime_only(scene):
+    samples = Path(batch.ROOT) / "samples"
+    inputs = [files.import_bvh(samples / f"{stem}.bvh") for stem in
+              ("labrador_healthy", "labrador_hip_dysplasia", "german_shepherd_healthy")]
+    files.set_scene_rate(scene, FPS)
+    before = set(bpy.data.objects)
+    assert bpy.ops.gait.synthesize(healthy=inputs[0].name, affected=inputs[1].name,
+                                   target=inputs[2].name) == {"FINISHED"}
+    (b_prime,) = set(bpy.data.objects) - before
+    assert bpy.context.active_object == b_prime
+    untouched = [snapshot(obj) for obj in inputs]
+    plants, sliding, _, _ = measure(b_prime)
+    assert bpy.ops.gait.clean_footskate() == {"FINISHED"}
+    _, after, _, _ = measure(b_prime, plants)
+    print(f"\nB' {b_prime.name!r}: paw sliding {np.mean(list(sliding.values())) * 100:.1f} -> "
+          f"{np.mean(list(after.values())) * 100:.2f} cm/s")
+    assert np.mean(list(after.values())) <= 0.1 * np.mean(list(sliding.values()))
+    for obj, was in zip(inputs, untouched, strict=True):
+        now = snapshot(obj)
+        assert now[:2] == was[:2] and all(np.array_equal(now[2][k], was[2][k]) for k in was[2])
 
 
 def renamed_skeleton():
