@@ -53,6 +53,11 @@ class Plant:
         return self.stop - self.start
 
 
+def frame_ranges(plants: tuple, first: int = 0) -> str:
+    """The plants as inclusive frame ranges, numbered from ``first``: "1-38, 62-98"."""
+    return ", ".join(f"{first + p.start}-{first + p.stop - 1}" for p in plants) or "none"
+
+
 def horizontal_speed(tip: np.ndarray, fps: float) -> np.ndarray:
     """Horizontal speed (frames,) in m/s of a point (frames, 3), smoothed over about 0.1 s.
 

@@ -14,6 +14,7 @@ from ..scene import footskate
 from .polls import active_animated_armature
 
 RESULT_KEY = "gait_footskate"  # object property: the last cleanup's summary
+PLANTS_KEY = "gait_footplants"  # object property: per paw bone, its plants' frame ranges
 
 
 class GAIT_OT_clean_footskate(bpy.types.Operator):
@@ -73,6 +74,9 @@ class GAIT_OT_clean_footskate(bpy.types.Operator):
             return {"CANCELLED"}
         summary = result.summary()
         obj[RESULT_KEY] = summary
+        obj[PLANTS_KEY] = result.ranges()
+        for paw, ranges in result.ranges().items():
+            self.report({"INFO"}, f"{paw} planted on frames {ranges}")
         self.report({"INFO"}, f"{obj.name}: {summary}")
         return {"FINISHED"}
 

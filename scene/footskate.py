@@ -50,6 +50,11 @@ class Cleanup:
     lowered: float = 0.0  # largest lowering of the root
     helpers: tuple = ()  # names of the helper objects kept
 
+    def ranges(self) -> dict:
+        """Per paw bone, its plants as the action's inclusive frame ranges ("1-38, 62-98")."""
+        return {paw: footplant.frame_ranges(plants, self.frame_start)
+                for paw, plants in self.plants.items()}
+
     def summary(self) -> str:
         count = sum(len(p) for p in self.plants.values())
         before = _mean(self.sliding_before.values()) * 100

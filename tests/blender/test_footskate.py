@@ -13,7 +13,7 @@ import bpy
 import numpy as np
 import pytest
 from gait_analogy_extension.gait_analogy import footplant, skeleton, synthetic
-from gait_analogy_extension.operators.footskate import RESULT_KEY
+from gait_analogy_extension.operators.footskate import PLANTS_KEY, RESULT_KEY
 from gait_analogy_extension.scene import animation, armature, files, footskate
 from mathutils import Matrix
 
@@ -121,6 +121,8 @@ def test_hip_dysplasia_paws_stop_sliding(scene):
     slide_before, _ = check_cleanup(obj, "hip dysplasia", pop_bound=8.0)
     assert slide_before > 20.0  # the fixture does slide: ~26 cm/s over the four paws
     assert "paw sliding" in obj[RESULT_KEY]
+    shown = obj[PLANTS_KEY].to_dict()  # the plants as the action's frame numbers (from 1)
+    assert shown["rear_paw_L"] == "1-45, 69-111, 135-177"
 
 
 def test_a_known_slide_is_taken_out(scene):

@@ -112,6 +112,12 @@ def test_hysteresis_and_minimum_duration():
     assert all(p.start != 30 for p in fp.detect_plants(touch, FPS, leg_length=0.5))
 
 
+def test_plants_read_as_frame_ranges():
+    plants = (fp.Plant(0, 38, np.zeros(3)), fp.Plant(61, 98, np.zeros(3)))
+    assert fp.frame_ranges(plants, first=1) == "1-38, 62-98"
+    assert fp.frame_ranges(()) == "none"
+
+
 def test_bad_input_names_the_problem():
     with pytest.raises(GaitAnalogyError, match=r"\(frames, 3\)"):
         fp.detect_plants(np.zeros((10, 2)), FPS, leg_length=0.5)
