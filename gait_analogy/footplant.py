@@ -290,6 +290,27 @@ def bend_directions(root: np.ndarray, middle: np.ndarray, end: np.ndarray) -> np
     return filled / np.linalg.norm(filled, axis=1, keepdims=True)
 
 
+def pole_angles(x_axis: np.ndarray, z_axis: np.ndarray, root: np.ndarray, tip: np.ndarray,
+                pole: np.ndarray) -> np.ndarray:
+    """Blender IK pole angles (frames,) in radians that keep a chain as it is posed.
+
+    Blender's IK turns the chain about the line from its root to its tip until the direction
+    ``cos(a) X + sin(a) Z`` of the chain's top bone (its X and Z axes), seen across that line,
+    points at the pole. For the posed chain that is the angle with
+    ``(X cos a + Z sin a) . n = 0`` and ``(X cos a + Z sin a) . p > 0``, p the pole's direction
+    across the line and n the normal of the plane they span. All inputs (frames, 3), world.
+    """
+    line = np.asarray(tip, dtype=np.float64) - root
+    line /= np.linalg.norm(line, axis=1, keepdims=True)
+    across = np.asarray(pole, dtype=np.float64) - root
+    across -= np.sum(across * line, axis=1, keepdims=True) * line
+    normal = np.cross(line, across)
+    angle = np.arctan2(-np.sum(x_axis * normal, axis=1), np.sum(z_axis * normal, axis=1))
+    up = x_axis * np.cos(angle)[:, None] + z_axis * np.sin(angle)[:, None]
+    angle = np.where(np.sum(up * across, axis=1) < 0, angle + np.pi, angle)
+    return np.angle(np.exp(1j * angle))  # within (-pi, pi], the range Blender accepts
+
+
 def joint_angle(above: np.ndarray, at: np.ndarray, below: np.ndarray) -> np.ndarray:
     """The angle (frames,) in degrees at joint ``at`` between the segments to ``above`` and
     ``below`` (each (frames, 3)): 180 for a straight limb."""

@@ -122,6 +122,7 @@ def clean_footskate(obj, *, paws=None, height=0.06, speed=0.8, min_duration=0.08
     bends = {paw: footplant.bend_directions(heads[:, index[chains[paw][0]]],
                                             heads[:, index[chains[paw][1]]],
                                             tails[:, index[paw]]) for paw in held}
+    axes = _top_axes(obj, {paw: chains[paw] for paw in held}, start, len(heads))
     # Everything is checked: from here on the scene changes.
     remove_helpers(obj)
     action = _own_action(obj, action, result)
@@ -134,7 +135,7 @@ def clean_footskate(obj, *, paws=None, height=0.06, speed=0.8, min_duration=0.08
             chain = chains[paw]
             helpers += _hold(obj, action, paw, chain, result.plants[paw], weights[paw],
                              heads[:, index[chain[0]]], heads[:, index[chain[1]]],
-                             tails[:, index[paw]], bends[paw], reach[paw], start)
+                             tails[:, index[paw]], bends[paw], axes[paw], reach[paw], start)
         _bake(obj, action, chains, start, end)
     except BaseException:
         _remove(obj, action, helpers)
@@ -233,7 +234,8 @@ def _lower_root(obj, action, start, drop):
                               group=root.name)
 
 
-def _hold(obj, action, paw, chain, plants, weights, top, middle, tip, bend, reach, start):
+def _hold(obj, action, paw, chain, plants, weights, top, middle, tip, bend, axes, reach,
+          start):
     """Plant targets, pole and the IK constraint for one paw; returns the helpers made.
 
     Each plant has its own empty (move it to move the plant). The IK constraint aims at one
@@ -267,7 +269,7 @@ def _hold(obj, action, paw, chain, plants, weights, top, middle, tip, bend, reac
         first, last = max(keyed[0] - 1, 0), min(keyed[-1] + 1, len(w) - 1)
         animation.write_curve(target_action, target, f'constraints["{copy.name}"].influence',
                               0, frames[first : last + 1], w[first : last + 1])
-    pole_angles = _pole_angles(obj, chain, top, tip, placed, weights, start)  # before the IK
+    pole_angles = footplant.pole_angles(axes[0], axes[1], top, tip, placed)
     bone = obj.pose.bones[paw]
     constraint = bone.constraints.new("IK")
     constraint.name = CONSTRAINT_NAME
@@ -293,40 +295,22 @@ def _helper(collection, obj, name, display, size):
     return empty
 
 
-def _pole_angles(obj, chain, top, tip, placed, weights, start):
-    """The IK pole angle (radians, (frames,)) that keeps the chain's twist as animated.
-
-    Blender's IK turns the chain about the line from its root to its tip until the direction
-    ``cos(angle) X + sin(angle) Z`` of the top bone (its X and Z axes), seen across that line,
-    points at the pole. On the animation itself that gives, per frame, the angle with
-    ``(X cos a + Z sin a) . n = 0`` and ``(X cos a + Z sin a) . p > 0``, where p is the pole's
-    direction across the line and n the normal of the plane they span. Measured on the frames
-    the IK acts on; the others (influence 0) take their circular mean.
-    """
-    held = np.flatnonzero(weights.sum(axis=0) > 0)
+def _top_axes(obj, chains, start, frames):
+    """World X and Z axes of each chain's top bone per frame: paw -> two (frames, 3) arrays."""
     scene = bpy.context.scene
     current = scene.frame_current
-    top_bone = obj.pose.bones[chain[0]]
     world = np.array(obj.matrix_world.to_3x3())
-    x_axes, z_axes = np.empty((len(held), 3)), np.empty((len(held), 3))
+    tops = {paw: obj.pose.bones[chain[0]] for paw, chain in chains.items()}
+    axes = {paw: (np.empty((frames, 3)), np.empty((frames, 3))) for paw in chains}
     try:
-        for i, frame in enumerate(held):
-            scene.frame_set(int(start + frame))
-            x_axes[i], z_axes[i] = world @ top_bone.x_axis, world @ top_bone.z_axis
+        for frame in range(frames):
+            scene.frame_set(start + frame)
+            for paw, bone in tops.items():
+                axes[paw][0][frame] = world @ bone.x_axis
+                axes[paw][1][frame] = world @ bone.z_axis
     finally:
         scene.frame_set(current)
-    line = tip[held] - top[held]
-    line /= np.linalg.norm(line, axis=1, keepdims=True)
-    across = placed[held] - top[held]
-    across -= np.sum(across * line, axis=1, keepdims=True) * line
-    normal = np.cross(line, across)
-    angle = np.arctan2(-np.sum(x_axes * normal, axis=1), np.sum(z_axes * normal, axis=1))
-    up = x_axes * np.cos(angle)[:, None] + z_axes * np.sin(angle)[:, None]
-    angle = np.where(np.sum(up * across, axis=1) < 0, angle + np.pi, angle)
-    turn = np.exp(1j * angle)
-    angles = np.full(len(weights[0]), np.angle(turn.mean()))
-    angles[held] = np.angle(turn)
-    return angles
+    return axes
 
 
 def _bake(obj, action, chains, start, end):

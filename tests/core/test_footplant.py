@@ -185,6 +185,15 @@ def test_knees_bend_forward_and_elbows_backward():
         assert (sign * bend[:, 0] > 0.5).all()
 
 
+def test_pole_angles_turn_the_top_bone_onto_the_pole():
+    # a bone hanging straight down, X axis forward (+x), Z axis to the left (+y)
+    root, tip = np.zeros((4, 3)), np.tile([0.0, 0.0, -1.0], (4, 1))
+    x_axis, z_axis = np.tile([1.0, 0.0, 0.0], (4, 1)), np.tile([0.0, 1.0, 0.0], (4, 1))
+    poles = np.array([[1.0, 0.0, -0.5], [0.0, 2.0, -0.2], [-1.0, 0.0, 0.3], [1.0, -1.0, -0.5]])
+    angles = np.degrees(fp.pole_angles(x_axis, z_axis, root, tip, poles))
+    np.testing.assert_allclose(angles, [0.0, 90.0, 180.0, -45.0], atol=1e-9)
+
+
 def test_root_drop_brings_targets_into_reach():
     frames = 60
     roots = np.zeros((1, frames, 3))
