@@ -66,12 +66,16 @@ def horizontal_speed(tip: np.ndarray, fps: float) -> np.ndarray:
     tip = _as_positions(tip)
     frames = tip.shape[0]
     window = max(5, int(round(_SMOOTHING_S * fps)) | 1)
-    if frames < window:
-        velocity = np.gradient(tip[:, :2], axis=0) if frames > 1 else np.zeros((frames, 2))
+    xy = tip[:, :2]
+    missing = ~np.isfinite(xy).all(axis=1)
+    if frames < window or missing.all():
+        velocity = np.gradient(xy, axis=0) if frames > 1 else np.zeros((frames, 2))
     else:
-        velocity = savgol_filter(tip[:, :2], window, 2, deriv=1, axis=0, mode="interp")
-        # savgol's edge fit does not propagate NaN; mark every frame whose window has a gap.
-        missing = ~np.isfinite(tip[:, :2]).all(axis=1)
+        # Bridge the gaps for the filter, then mark every frame whose window touches one.
+        known = np.flatnonzero(~missing)
+        frame = np.arange(frames)
+        filled = np.stack([np.interp(frame, known, xy[known, k]) for k in range(2)], axis=1)
+        velocity = savgol_filter(filled, window, 2, deriv=1, axis=0, mode="interp")
         near_gap = maximum_filter1d(missing.astype(np.uint8), window) > 0
         velocity[near_gap] = np.nan
     return np.hypot(velocity[:, 0], velocity[:, 1]) * fps

@@ -91,6 +91,11 @@ def test_known_plants_with_noise_and_a_gap():
     tip[100:104] = np.nan  # a gap in the capture splits the plant, it does not bridge it
     got = [(p.start, p.stop) for p in fp.detect_plants(tip, FPS, leg_length=0.5)]
     assert len(got) == 3 and got[1][1] <= 100 and got[2][0] >= 104, got
+    tip[:3] = tip[-2:] = tip[::23] = np.nan  # gaps at both ends and everywhere
+    got = [(p.start, p.stop) for p in fp.detect_plants(tip, FPS, leg_length=0.5)]
+    assert got and all(np.isfinite(tip[a:b]).all() for a, b in got), got
+    for frames in (1, 2, 4):  # too short for a plant, not an error
+        assert fp.detect_plants(np.zeros((frames, 3)), FPS, leg_length=0.5) == ()
 
 
 def test_hysteresis_and_minimum_duration():
