@@ -1,0 +1,117 @@
+"""Sample captures of the made-up dogs: the appendix-B markers on their skin, as C3D + JSON.
+
+Each marker moves with its segment (``markers.skin_layout``), plus soft-tissue wobble (a slow
+oscillation of the skin over the bone, larger on muscle bellies than on bony landmarks), plus
+Gaussian measurement noise, with a few short gaps where a marker is not seen. The motion comes
+from ``synthetic.walk`` and ``synthetic.apply_condition``, so the true joint angles are known.
+"""
+
+from pathlib import Path
+
+import numpy as np
+
+from . import markers as mk
+from . import skeleton as sk
+from . import synthetic
+from .errors import GaitAnalogyError
+from .motion import Motion
+
+# Muscle-belly and loose-skin markers wobble more than those over bone.
+_SOFT = {"MFEM", "MTIB", "MSCAP", "TRIC", "MHUM", "MRAD", "CLAV", "MANU", "ISCH"}
+
+
+def measurements_of(dog: synthetic.Breed) -> dict:
+    """The made-up dog's measurements in mm: a Labrador's scaled by the femur length (the
+    marker diameter is the protocol's)."""
+    scale = dog.proportions.femur / sk.Proportions().femur
+    return {key: value if key == "marker_diameter" else round(value * scale, 1)
+            for key, value in mk.LABRADOR_MEASUREMENTS.items()}
+
+
+def place_markers(proportions: sk.Proportions, motion: Motion, measurements: dict, *,
+                  wobble_mm: float = 0.5, noise_mm: float = 1.0, gaps: int = 4,
+                  seed: int = 0) -> tuple:
+    """Marker labels (63,) and positions (frames, 63, 3) in metres for ``motion``.
+
+    ``motion`` is a motion of ``skeleton.canine(proportions)``; ``measurements`` in mm.
+    Wobble: per marker and axis a sum of two sines (stride-rate and twice that, random phase)
+    of ``wobble_mm`` peak on bony landmarks and twice that on muscle bellies. Noise:
+    ``noise_mm`` standard deviation per coordinate. ``gaps``: that many markers each lose
+    3 to 8 consecutive frames inside the trial (NaN).
+    """
+    if motion.frames < 40 and gaps:
+        raise GaitAnalogyError("a sample capture with gaps needs at least 40 frames")
+    rng = np.random.default_rng(seed)
+    skeleton = sk.canine(proportions)
+    layout = mk.skin_layout(proportions, measurements)
+    labels = mk.marker_names()
+    positions, rotations = sk.forward_kinematics(skeleton, motion)
+    t = np.arange(motion.frames) / motion.fps
+    out = np.empty((motion.frames, len(labels), 3))
+    for i, label in enumerate(labels):
+        joint, offset = layout[label]
+        j = skeleton.index(joint)
+        amplitude = wobble_mm / 1000.0 * (2.0 if label.split("_")[-1] in _SOFT else 1.0)
+        phases = rng.uniform(0, 2 * np.pi, size=(2, 3))
+        base = 2 * np.pi * t[:, None]
+        wobble = amplitude * 0.5 * (np.sin(base + phases[0]) + np.sin(2 * base + phases[1]))
+        out[:, i] = positions[:, j] + rotations[j].apply(offset + wobble)
+    out += rng.normal(scale=noise_mm / 1000.0, size=out.shape)
+    for i in rng.choice(len(labels), size=gaps, replace=False):
+        length = int(rng.integers(3, 9))
+        start = int(rng.integers(5, motion.frames - length - 5))
+        out[start:start + length, i] = np.nan
+    return labels, out
+
+
+def write_c3d(path, labels, positions_m, rate, *, measurements=None):
+    """Write markers (frames, markers, 3) in metres as a float, millimetre, Z-up C3D file;
+    NaN positions are written as not seen (residual -1). ``measurements`` (mm) go to the
+    PROCESSING group ("ElbowWidth", ...), where Vicon keeps subject measurements.
+
+    (Stands in for ``gait_analogy.c3d.write_c3d`` until that module is on main.)
+    """
+    import ezc3d
+
+    positions = np.asarray(positions_m, dtype=np.float64)
+    frames, count = positions.shape[:2]
+    capture = ezc3d.c3d()
+    point = capture["parameters"]["POINT"]
+    point["RATE"]["value"] = np.array([float(rate)])
+    point["LABELS"]["value"] = list(labels)
+    point["DESCRIPTIONS"]["value"] = [""] * count
+    point["UNITS"]["value"] = ["mm"]
+    for key, value in (measurements or {}).items():
+        name = "".join(part.capitalize() for part in key.split("_"))
+        capture.add_parameter("PROCESSING", name, [float(value)])
+    seen = np.isfinite(positions).all(axis=2).T  # (markers, frames)
+    data = np.ones((4, count, frames))
+    data[:3] = np.where(seen[None], positions.transpose(2, 1, 0) * 1000.0, 0.0)
+    capture["data"]["points"] = data
+    capture["data"]["meta_points"] = {
+        "residuals": np.where(seen, 0.0, -1.0)[np.newaxis],
+        "camera_masks": np.zeros((7, count, frames), dtype=bool),
+    }
+    capture.write(str(path))
+
+
+def write_sample(path, breed_name: str, condition_name=None, *, strides: float = 3.0,
+                 fps: float = 100.0, seed: int = 0, **placement) -> tuple:
+    """Write a sample capture ``path`` (.c3d) and its measurement JSON beside it.
+
+    The dog ``breed_name`` walks ``strides`` strides at ``fps`` (with ``condition_name``
+    applied if given); ``placement`` goes to :func:`place_markers`. Returns the skeleton and
+    the true motion, for comparison with what is rebuilt from the file.
+    """
+    dog = synthetic.breed(breed_name)
+    skeleton = sk.canine(dog.proportions)
+    motion = synthetic.walk(dog, strides=strides, fps=fps)
+    if condition_name is not None:
+        motion = synthetic.apply_condition(motion, synthetic.condition(condition_name))
+    measurements = measurements_of(dog)
+    labels, positions = place_markers(dog.proportions, motion, measurements, seed=seed,
+                                     **placement)
+    path = Path(path)
+    write_c3d(path, labels, positions, motion.fps)
+    mk.write_measurements_json(mk.json_path(path), measurements)
+    return skeleton, motion
