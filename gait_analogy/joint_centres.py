@@ -19,7 +19,7 @@ The rules, each with its source:
   the greater trochanter (GRTRO) and acromion (ACRO) markers by a fixed fraction
   (``markers.PAIRED_CENTRE_FRACTION``, this project's assumption, the regression idea of
   Davis et al. 1991) of the distance between the left and right markers; then held rigid in
-  the pelvis's (ILI, ISCH, SCRM) or the scapula's (DSCAP, MSCAP, ACRO) marker cluster by a
+  the pelvis's (ILI, ISCH, SCRM) or the scapula's (DSCAP, MSCAP, ACRO, CLAV) marker cluster by a
   least-squares rigid fit (Soderkvist & Wedin 1993, "Determining the movements of the skeleton
   using well-configured markers", J Biomech 26:1473-1477), which removes most skin motion.
 - Spine and head joints lie one marker radius under their midline marker: lumbosacral under
@@ -233,7 +233,8 @@ def joint_centres(markers: dict, measurements: dict, rotations=None) -> dict:
             return markers[f"{side}_{name}"]
 
         centres[f"thigh_{side}"] = rigid_attach(pelvic_cluster, hip)
-        scapular = [markers[f"{side}_{n}"] for n in ("DSCAP", "MSCAP", "ACRO")]
+        scapular = [markers[f"{side}_{n}"] for n in ("DSCAP", "MSCAP", "ACRO", "CLAV")
+                    if f"{side}_{n}" in markers]
         centres[f"upper_arm_{side}"] = rigid_attach(scapular, shoulder)
         centres[f"scapula_{side}"] = marker("DSCAP") - sign * radius * lateral
         for first, chain in ((f"thigh_{side}", _HIND), (f"upper_arm_{side}", _FORE)):

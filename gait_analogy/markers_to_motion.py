@@ -235,7 +235,7 @@ def read_markers(path) -> tuple:
         raise GaitAnalogyError(f"{path}: no such file")
     try:
         capture = ezc3d.c3d(str(path))
-    except (RuntimeError, ValueError, IndexError) as error:
+    except (OSError, RuntimeError, ValueError, IndexError) as error:
         raise GaitAnalogyError(f"{path}: not a readable C3D file ({error})") from None
     parameters = capture["parameters"]
     point = parameters["POINT"]
@@ -245,6 +245,8 @@ def read_markers(path) -> tuple:
     if scale is None:
         raise GaitAnalogyError(f"{path}: unknown point units {units!r}")
     data = capture["data"]["points"][:3].transpose(2, 1, 0) * scale
+    count = data.shape[1]  # LABELS may list more names than there are points, or fewer
+    labels = labels[:count] + [f"point_{i + 1}" for i in range(len(labels), count)]
     residuals = capture["data"]["meta_points"]["residuals"][0].T
     data[residuals < 0] = np.nan
     rate = float(point["RATE"]["value"][0])

@@ -1,0 +1,191 @@
+"""Round trip: synthetic joint angles -> appendix-B markers (wobble, noise, gaps) as C3D ->
+rebuilt skeleton and joint angles; and the errors a capture without the protocol gets."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from gait_analogy import GaitAnalogyError, synthetic
+from gait_analogy import markers as mk
+from gait_analogy import markers_to_motion as mm
+from gait_analogy import skeleton as sk
+from gait_analogy import synthetic_markers as sm
+
+CORPUS = Path(__file__).resolve().parents[2] / ".." / "shared" / "c3d-corpus"
+FPS = 100.0
+
+
+def _angle_errors(rebuilt, truth, first):
+    """Per joint RMS error (degrees) over its three angles, and the overall RMS."""
+    reference = truth.values[first:first + rebuilt.frames]
+    per_joint = {}
+    squares = []
+    for name in rebuilt.dof_names:
+        if ".rot_" in name:
+            error = rebuilt.curve(name) - reference[:, truth.index(name)]
+            squares.append(error**2)
+            per_joint.setdefault(name.split(".")[0], []).append(np.mean(error**2))
+    rms = {joint: float(np.sqrt(np.mean(v))) for joint, v in per_joint.items()}
+    return rms, float(np.sqrt(np.mean(squares)))
+
+
+@pytest.mark.parametrize("breed_name, condition_name, fps", [
+    ("labrador", None, FPS),
+    ("german_shepherd", "hip_dysplasia", FPS),
+    ("golden_retriever", "muscular_dystrophy", 60.0),
+])
+def test_round_trip_recovers_joint_angles_and_bone_lengths(tmp_path, breed_name,
+                                                           condition_name, fps):
+    path = tmp_path / f"{breed_name}.c3d"
+    true_skeleton, truth = sm.write_sample(path, breed_name, condition_name, fps=fps, seed=3)
+    skeleton, motion, warnings = mm.motion_from_c3d(path)
+
+    assert motion.dof_names == true_skeleton.dof_names()
+    assert motion.fps == fps
+    assert any("filled short gaps" in w for w in warnings), warnings
+    assert not any("estimated" in w for w in warnings), "the JSON beside was not used"
+    first = 0 if motion.frames == truth.frames else None
+    assert first == 0, f"frames kept {motion.frames} of {truth.frames}: {warnings}"
+    per_joint, overall = _angle_errors(motion, truth, first)
+    worst = max(per_joint, key=per_joint.get)
+    figures = (f"{breed_name}: overall {overall:.2f} deg RMS; worst joint {worst} "
+               f"{per_joint[worst]:.2f} deg; per joint " +
+               ", ".join(f"{j} {e:.2f}" for j, e in per_joint.items()))
+    print(figures)
+    assert overall < 2.0, figures
+    assert per_joint[worst] < 5.0, figures
+
+    true_lengths = true_skeleton.bone_lengths()[1:]
+    lengths = skeleton.bone_lengths()[1:]
+    relative = np.abs(lengths / true_lengths - 1)
+    j = int(np.argmax(relative))
+    bones = f"worst bone {skeleton.joints[j + 1]} off by {100 * relative[j]:.2f} %"
+    print(bones)
+    assert relative.max() < 0.02, bones
+
+    root = np.stack([motion.curve(f"pelvis.loc_{a}") for a in "xyz"], axis=1)
+    true_root = np.stack([truth.curve(f"pelvis.loc_{a}") for a in "xyz"], axis=1)
+    root_error = np.sqrt(np.mean(np.sum((root - true_root) ** 2, axis=1)))
+    assert root_error < 0.005, f"pelvis position {1000 * root_error:.1f} mm RMS"
+
+
+def test_rebuilt_skeleton_reproduces_the_joint_centres():
+    dog = synthetic.breed("labrador")
+    truth = synthetic.walk(dog, strides=2, fps=FPS)
+    labels, positions = sm.place_markers(dog.proportions, truth, sm.measurements_of(dog),
+                                         seed=4)
+    result = mm.rebuild(labels, positions, FPS, measurements=sm.measurements_of(dog))
+    fk, _ = sk.forward_kinematics(result.skeleton, result.motion)
+    measured = np.stack([result.centres[j] for j in result.skeleton.joints], axis=1)
+    residual = np.linalg.norm(fk - measured, axis=2)
+    assert np.sqrt(np.mean(residual**2)) < 0.004, f"{1000 * residual.mean():.1f} mm"
+    steps = np.abs(np.diff(result.motion.values[:, result.motion.rotation_mask()], axis=0))
+    assert steps.max() < 15.0, f"rotation jumps by {steps.max():.1f} deg between frames"
+
+
+def _capture(seed=5, frames_fps=FPS):
+    dog = synthetic.breed("labrador")
+    truth = synthetic.walk(dog, strides=3, fps=frames_fps)
+    labels, positions = sm.place_markers(dog.proportions, truth, sm.measurements_of(dog),
+                                         seed=seed, gaps=0)
+    return list(labels), positions, sm.measurements_of(dog)
+
+
+def test_long_gap_is_reported_by_joint_and_the_rest_is_kept():
+    labels, positions, measurements = _capture()
+    i = labels.index("L_LEPIF")
+    positions[200:260, i] = np.nan  # 0.6 s, far over the 0.2 s that is filled
+    positions[50:55, labels.index("R_MHUM")] = np.nan
+    result = mm.rebuild(labels, positions, FPS, measurements=measurements)
+    text = " | ".join(result.warnings)
+    assert "R_MHUM (1 gap, longest 5 frames = 0.05 s)" in text
+    assert "joint shin_L has no position on 60 frames" in text and "L_LEPIF" in text
+    assert result.first == 0 and result.motion.frames == 200, text
+    assert all(np.isfinite(c).all() for c in result.centres.values())
+
+
+def test_a_capture_missing_everywhere_fails_with_the_joints_named():
+    labels, positions, measurements = _capture()
+    positions[::15, labels.index("R_STYL")] = np.nan  # no stretch of 10 complete frames
+    positions[1::15, labels.index("R_STYL")] = np.nan
+    for frame in range(0, len(positions), 8):
+        positions[frame:frame + 4, labels.index("R_STYL")] = np.nan
+    with pytest.raises(GaitAnalogyError, match="no 10 consecutive frames.*metacarpus_R"):
+        mm.rebuild(labels, positions, FPS, measurements=measurements, max_gap_s=0.01)
+
+
+def test_measurements_from_json_beside_from_parameters_or_estimated(tmp_path):
+    labels, positions, measurements = _capture()
+    path = tmp_path / "rex.c3d"
+    sm.write_c3d(path, labels, positions, FPS)
+    with pytest.raises(GaitAnalogyError) as missing:
+        mk.read_measurements_json(path.with_suffix(".json"))
+    assert "rex.json" in str(missing.value)
+    _, _, warnings = mm.motion_from_c3d(path)
+    estimated = [w for w in warnings if "estimated" in w]
+    assert estimated and "stifle_width" in estimated[0] and "elbow_width" in estimated[0]
+
+    mk.write_measurements_json(path.with_suffix(".json"), measurements)
+    labels_read, _, _, from_file = mm.read_markers(path)
+    assert from_file == {} and labels_read == labels
+    assert not any("estimated" in w for w in mm.motion_from_c3d(path)[2])
+
+    wider = {**measurements, "stifle_width": 90.0}
+    sm.write_c3d(path, labels, positions, FPS, measurements=wider)
+    assert mm.read_markers(path)[3]["stifle_width"] == 90.0
+    result = mm.rebuild(*mm.read_markers(path)[:3], measurements=mm.read_markers(path)[3],
+                        capture_path=path)
+    assert result.measurements["stifle_width"] == 90.0  # the capture's own value wins
+    assert result.measurements["tarsus_width"] == measurements["tarsus_width"]
+
+    path.with_suffix(".json").write_text(json.dumps({"stifle_widht": 60}))
+    with pytest.raises(GaitAnalogyError, match="unknown measurement keys stifle_widht"):
+        mm.motion_from_c3d(path)
+
+
+def test_estimated_measurements_are_near_the_true_ones():
+    labels, positions, measurements = _capture()
+    markers = mk.markers_by_name(labels, positions)
+    estimates = mk.estimate_measurements(markers, mk.MEASUREMENTS)
+    for key, value in estimates.items():
+        assert abs(value / measurements[key] - 1) < 0.25, (key, value, measurements[key])
+
+
+def test_protocol_has_63_markers_in_left_right_pairs():
+    names = mk.marker_names()
+    assert len(names) == len(set(names)) == 63
+    sided = [n for n in names if n[:2] in ("L_", "R_")]
+    assert sorted(n[2:] for n in sided if n.startswith("L_")) == \
+        sorted(n[2:] for n in sided if n.startswith("R_"))
+    assert set(mk.segment_of()) == set(names)
+    assert mk.normal_label("Rex:l_dfp aw") == "L_DFPAW"
+
+
+def test_capture_with_some_protocol_markers_missing_names_them():
+    labels, positions, measurements = _capture()
+    labels[labels.index("L_LEPIF")] = "KNEE"
+    labels[labels.index("WITH")] = "T1"
+    with pytest.raises(GaitAnalogyError, match="lacks 2 .*WITH, L_LEPIF"):
+        mm.rebuild(labels, positions, FPS, measurements=measurements)
+
+
+def test_human_gait_capture_is_refused_clearly():
+    path = CORPUS / "c3d-org" / "Eb015pi.c3d"
+    if not path.is_file():
+        pytest.skip(f"the shared C3D corpus is absent ({path})")
+    with pytest.raises(GaitAnalogyError) as error:
+        mm.motion_from_c3d(path)
+    message = str(error.value)
+    assert "Eb015pi.c3d" in message and "none of the canine protocol's markers" in message
+    assert "L_GRTRO" in message  # says what was expected
+
+
+def test_unreadable_file_names_the_file(tmp_path):
+    path = tmp_path / "broken.c3d"
+    path.write_bytes(b"not a c3d file at all" * 10)
+    with pytest.raises(GaitAnalogyError, match="broken.c3d"):
+        mm.motion_from_c3d(path)
+    with pytest.raises(GaitAnalogyError, match="no such file"):
+        mm.motion_from_c3d(tmp_path / "absent.c3d")
