@@ -13,6 +13,7 @@ synthetic dogs' motions.
 """
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -54,7 +55,7 @@ class Reconstruction:
 
 def rebuild(labels, positions: np.ndarray, rate: float, *, measurements=None,
             capture_path=None, source: str = "the capture", max_gap_s: float = MAX_GAP_S,
-            cutoff_hz: float = CUTOFF_HZ) -> Reconstruction:
+            cutoff_hz: float = CUTOFF_HZ, first_frame: int = 0) -> Reconstruction:
     """Rebuild the skeleton and motion from a capture's markers.
 
     Parameters
@@ -68,6 +69,7 @@ def rebuild(labels, positions: np.ndarray, rate: float, *, measurements=None,
     source : how messages name the capture (its file name).
     max_gap_s : gaps up to this long (s) are filled by a cubic spline.
     cutoff_hz : low-pass cutoff of the marker trajectories (Hz).
+    first_frame : the number messages give the first frame (the capture's or the scene's).
 
     Raises
     ------
@@ -91,7 +93,7 @@ def rebuild(labels, positions: np.ndarray, rate: float, *, measurements=None,
     values, notes = mk.resolve_measurements(markers, measurements or {}, capture_path)
     warnings += notes
     centres = jc.joint_centres(markers, values)
-    first, stop = _complete_stretch(centres, left, rate, source, warnings)
+    first, stop = _complete_stretch(centres, left, rate, source, warnings, first_frame)
     centres = {name: c[first:stop] for name, c in centres.items()}
     markers = {name: m[first:stop] for name, m in markers.items()}
     radius = values["marker_diameter"] / 2000.0
@@ -117,7 +119,7 @@ def _describe_gaps(what, gaps, rate):
     return f"{what}: " + ", ".join(parts)
 
 
-def _complete_stretch(centres, left, rate, source, warnings):
+def _complete_stretch(centres, left, rate, source, warnings, number):
     """The longest run of frames where every joint has a position: (start, stop)."""
     frames = len(next(iter(centres.values())))
     missing = {name: ~np.isfinite(c).all(axis=1) for name, c in centres.items()}
@@ -128,7 +130,7 @@ def _complete_stretch(centres, left, rate, source, warnings):
     for name, gone in sorted(missing.items()):
         if gone.any():
             spans = gp.runs(gone)
-            where = ", ".join(f"{s}-{s + n - 1}" for s, n in spans[:4])
+            where = ", ".join(f"{number + s}-{number + s + n - 1}" for s, n in spans[:4])
             culprits = sorted({g.marker for g in left
                                if any(g.start < s + n and s < g.start + g.length
                                       for s, n in spans)})
@@ -142,8 +144,9 @@ def _complete_stretch(centres, left, rate, source, warnings):
             f"missing most of the time: {', '.join(absent) or 'several joints in turn'}"
         )
     start, length = max(complete_runs, key=lambda run: run[1])
-    warnings.append(f"kept frames {start}-{start + length - 1} of {frames}, the longest "
-                    f"stretch where every joint has a position")
+    warnings.append(f"kept frames {number + start}-{number + start + length - 1} of "
+                    f"{number}-{number + frames - 1}, the longest stretch where every joint "
+                    f"has a position")
     return start, start + length
 
 
@@ -226,8 +229,6 @@ def read_markers(path) -> tuple:
 
     (Stands in for ``gait_analogy.c3d.read_c3d`` until that module is on main.)
     """
-    from pathlib import Path
-
     import ezc3d
 
     path = Path(path)

@@ -107,7 +107,7 @@ def write_sample(path, breed_name: str, condition_name=None, *, strides: float =
     skeleton = sk.canine(dog.proportions)
     motion = synthetic.walk(dog, strides=strides, fps=fps)
     if condition_name is not None:
-        motion = synthetic.apply_condition(motion, synthetic.condition(condition_name))
+        motion = synthetic.apply_condition(motion, synthetic.condition(condition_name), dog)
     measurements = measurements_of(dog)
     labels, positions = place_markers(dog.proportions, motion, measurements, seed=seed,
                                      **placement)

@@ -2,8 +2,8 @@
 
 import bpy
 
-from . import export_bvh, roles, synthesize
+from . import build_armature, export_bvh, roles, synthesize
 
-classes = (*roles.classes, *synthesize.classes, *export_bvh.classes)
+classes = (*roles.classes, *synthesize.classes, *export_bvh.classes, *build_armature.classes)
 
 register, unregister = bpy.utils.register_classes_factory(classes)

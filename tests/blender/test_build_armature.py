@@ -1,0 +1,97 @@
+"""Build armature: a marker collection in, a 23-bone armature with its baked action out."""
+
+import bpy
+import numpy as np
+import pytest
+from gait_analogy_extension.gait_analogy import skeleton, synthetic
+from gait_analogy_extension.gait_analogy import synthetic_markers as sm
+from gait_analogy_extension.scene import animation, armature
+
+FPS = 50
+
+
+def marker_collection(scene, name, labels, positions, first_frame=1):
+    """One empty per marker keyed on the frames it is seen (NaN: no key), as the C3D
+    importer makes them."""
+    collection = bpy.data.collections.new(name)
+    scene.collection.children.link(collection)
+    frames = first_frame + np.arange(len(positions), dtype=np.float64)
+    for i, label in enumerate(labels):
+        empty = bpy.data.objects.new(label, None)
+        collection.objects.link(empty)
+        action = animation.new_action(empty, f"{name}: {label}")
+        for axis in range(3):
+            animation.write_curve(action, empty, "location", axis, frames,
+                                  positions[:, i, axis])
+    return collection
+
+
+def keys_of(collection):
+    out = {}
+    for obj in collection.objects:
+        for fcurve in animation.fcurves(obj.animation_data.action, obj):
+            co = np.empty(2 * len(fcurve.keyframe_points))
+            fcurve.keyframe_points.foreach_get("co", co)
+            out[(obj.name, fcurve.array_index)] = co
+    return out
+
+
+@pytest.fixture
+def labrador_markers(scene):
+    scene.render.fps = FPS
+    dog = synthetic.breed("labrador")
+    motion = synthetic.walk(dog, strides=2, fps=FPS)
+    labels, positions = sm.place_markers(dog.proportions, motion, sm.measurements_of(dog),
+                                         seed=2)
+    positions[30:40, list(labels).index("L_LEPIF")] = np.nan  # 0.2 s: filled
+    collection = marker_collection(scene, "rex", labels, positions, first_frame=11)
+    return dog, motion, collection
+
+
+def test_build_armature_bakes_the_dog_and_leaves_the_markers(scene, labrador_markers):
+    dog, motion, collection = labrador_markers
+    before = keys_of(collection)
+    assert sum(len(k) for (name, _), k in before.items() if name == "L_LEPIF") == 3 * 2 * 90
+    bpy.context.view_layer.active_layer_collection = \
+        bpy.context.view_layer.layer_collection.children["rex"]
+    assert bpy.ops.gait.build_armature.poll()
+    assert bpy.ops.gait.build_armature() == {"FINISHED"}
+
+    obj = bpy.data.objects["rex skeleton"]
+    truth = skeleton.canine(dog.proportions)
+    parents = {b.name: b.parent.name if b.parent else None for b in obj.data.bones}
+    assert parents == {joint: truth.joints[p] if p >= 0 else None
+                       for joint, p in zip(truth.joints, truth.parents, strict=True)}
+    action = obj.animation_data.action
+    assert tuple(action.frame_range) == (11.0, 10.0 + motion.frames)
+
+    names, heads, _ = armature.joint_positions(obj, 11, 10 + motion.frames)
+    expected, _ = skeleton.forward_kinematics(truth, motion)
+    expected = expected[:, [truth.index(name) for name in names]]
+    error = np.linalg.norm(heads - expected, axis=2)
+    assert np.sqrt(np.mean(error**2)) < 0.006, f"{1000 * np.sqrt(np.mean(error**2)):.1f} mm"
+
+    back, _ = armature.read_motion(obj)
+    thigh = back.curve("thigh_L.rot_y") - motion.curve("thigh_L.rot_y")
+    assert np.sqrt(np.mean(thigh**2)) < 2.0
+    assert keys_of(collection).keys() == before.keys()
+    assert all(np.array_equal(keys_of(collection)[k], v) for k, v in before.items())
+    assert "rex skeleton" not in collection.objects
+
+
+def test_a_collection_without_the_protocol_is_refused(scene):
+    rng = np.random.default_rng(0)
+    labels = ["LASI", "RASI", "LKNE", "RKNE"]
+    collection = marker_collection(scene, "human", labels, rng.normal(size=(20, 4, 3)))
+    with pytest.raises(RuntimeError, match="none of the canine protocol's markers"):
+        bpy.ops.gait.build_armature(collection=collection.name)
+    assert not [o for o in bpy.data.objects if o.type == "ARMATURE"]
+
+
+def test_poll_wants_a_marker_collection_and_the_active_one_is_read(scene):
+    assert not bpy.ops.gait.build_armature.poll()
+    marker_collection(scene, "rex", ["L_GRTRO"], np.zeros((5, 1, 3)))
+    assert bpy.ops.gait.build_armature.poll()
+    bpy.context.view_layer.active_layer_collection = bpy.context.view_layer.layer_collection
+    with pytest.raises(RuntimeError, match="holds no marker empties"):
+        bpy.ops.gait.build_armature()
