@@ -1,10 +1,12 @@
-"""Write the bundled sample captures (BVH, through Blender's exporter) into ``samples/``.
+"""Write the bundled sample captures into ``samples/``: BVH (through Blender's exporter) and
+C3D marker captures with their measurement JSON.
 
     python tools/make_samples.py [FOLDER]
 
-Made-up dogs from ``gait_analogy.synthetic``: three strides of a lateral-sequence walk at
-60 fps, with 0.3 degree of joint-angle noise. Fixed seeds: the files come out the same on
-every run.
+Made-up dogs from ``gait_analogy.synthetic``: three strides of a lateral-sequence walk. BVH at
+60 fps, with 0.3 degree of joint-angle noise; C3D at 100 Hz with the 63 appendix-B markers on
+the skin (``gait_analogy.synthetic_markers``: soft-tissue wobble, 1 mm noise, four short gaps)
+and ``<name>.json`` beside each. Fixed seeds: the files come out the same on every run.
 """
 
 import sys
@@ -28,6 +30,7 @@ SAMPLES = {
 }
 FPS = 60.0
 NOISE_DEG = 0.3
+C3D_RATE = 100.0
 
 
 def sample_motion(breed_name, condition_name, seed, *, noise=True):
@@ -52,12 +55,21 @@ def write_bvh(path, skel, motion):
     files.export_bvh(obj, path, motion.fps, motion.frames)
 
 
+def write_capture(path, breed_name, condition_name, seed):
+    """The sample as a C3D marker capture with ``<name>.json`` beside it."""
+    from gait_analogy_extension.gait_analogy import synthetic_markers
+
+    synthetic_markers.write_sample(path, breed_name, condition_name, fps=C3D_RATE, seed=seed)
+
+
 def main(folder):
     batch.load_extension()
     folder.mkdir(parents=True, exist_ok=True)
     for stem, (breed_name, condition_name, seed) in SAMPLES.items():
         write_bvh(folder / f"{stem}.bvh", *sample_motion(breed_name, condition_name, seed))
         print(folder / f"{stem}.bvh")
+        write_capture(folder / f"{stem}.c3d", breed_name, condition_name, seed)
+        print(folder / f"{stem}.c3d")
 
 
 if __name__ == "__main__":

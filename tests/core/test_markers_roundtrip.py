@@ -189,3 +189,33 @@ def test_unreadable_file_names_the_file(tmp_path):
         mm.motion_from_c3d(path)
     with pytest.raises(GaitAnalogyError, match="no such file"):
         mm.motion_from_c3d(tmp_path / "absent.c3d")
+
+
+SAMPLES = sorted((Path(__file__).resolve().parents[2] / "samples").glob("*.c3d"))
+
+
+def _sample_truth(stem):
+    """The true motion of a bundled sample, from its name: breed, condition, number."""
+    for breed_name in synthetic.BREEDS:
+        if stem.startswith(breed_name + "_"):
+            rest = stem[len(breed_name) + 1:].rstrip("_0123456789")
+            condition = None if rest == "healthy" else synthetic.condition(rest)
+            dog = synthetic.breed(breed_name)
+            motion = synthetic.walk(dog, strides=3, fps=100.0)
+            return motion if condition is None else synthetic.apply_condition(motion,
+                                                                             condition, dog)
+    raise AssertionError(f"sample {stem} is not named after a breed")
+
+
+def test_bundled_samples_are_the_five_dogs_and_rebuild_to_their_true_motion():
+    stems = {path.stem for path in SAMPLES}
+    assert {"labrador_healthy", "labrador_hip_dysplasia", "german_shepherd_healthy",
+            "golden_retriever_healthy_1", "golden_retriever_muscular_dystrophy_1"} <= stems
+    for path in SAMPLES:
+        assert path.with_suffix(".json").is_file(), f"{path.name} has no measurement JSON"
+        skeleton, motion, warnings = mm.motion_from_c3d(path)
+        truth = _sample_truth(path.stem)
+        assert motion.frames == truth.frames and motion.fps == 100.0, path.name
+        assert all("filled short gaps" in w for w in warnings), warnings
+        _, overall = _angle_errors(motion, truth, 0)
+        assert overall < 2.0, f"{path.name}: {overall:.2f} deg RMS"
