@@ -86,6 +86,10 @@ def rebuild(labels, positions: np.ndarray, rate: float, *, measurements=None,
     raw = mk.markers_by_name(labels, positions)
     jc.check_protocol(raw, labels, source)
     warnings = []
+    never = sorted(name for name, points in raw.items() if not np.isfinite(points).any())
+    if never:
+        warnings.append(f"markers never seen, left out: {', '.join(never)}")
+        raw = {name: points for name, points in raw.items() if name not in never}
     filled, done, left = gp.fill_gaps(raw, max(1, int(round(max_gap_s * rate))))
     if done:
         warnings.append(_describe_gaps("filled short gaps by cubic spline", done, rate))
@@ -223,9 +227,22 @@ def _motion(skeleton, centres, rotations, rate) -> Motion:
                   root=skeleton.root)
 
 
+# POINT:Y_SCREEN (the axis that points up on screen) -> the rotation that makes it +Z.
+_UP_TO_Z = {"+Y": np.array([[1.0, 0, 0], [0, 0, -1], [0, 1, 0]]),
+            "-Y": np.array([[1.0, 0, 0], [0, 0, 1], [0, -1, 0]]),
+            "-Z": np.diag([1.0, -1.0, -1.0])}
+
+
+def _text(group, name):
+    values = group.get(name, {}).get("value") or [""]
+    return str(values[0]).strip()
+
+
 def read_markers(path) -> tuple:
     """Labels, positions (frames, markers, 3) m with NaN gaps, rate (Hz) and measurements
     (mm, from the PROCESSING / SUBJECT parameters) of a C3D file, read with ezc3d.
+
+    Positions are turned Z-up when POINT:Y_SCREEN says another axis points up.
 
     (Stands in for ``gait_analogy.c3d.read_c3d`` until that module is on main.)
     """
@@ -250,6 +267,9 @@ def read_markers(path) -> tuple:
     labels = labels[:count] + [f"point_{i + 1}" for i in range(len(labels), count)]
     residuals = capture["data"]["meta_points"]["residuals"][0].T
     data[residuals < 0] = np.nan
+    up = _text(point, "Y_SCREEN").upper()
+    if up in _UP_TO_Z:
+        data = data @ _UP_TO_Z[up].T
     rate = float(point["RATE"]["value"][0])
     measurements = {}
     for group in ("PROCESSING", "SUBJECT", "SUBJECTS"):

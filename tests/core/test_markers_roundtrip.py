@@ -219,3 +219,30 @@ def test_bundled_samples_are_the_five_dogs_and_rebuild_to_their_true_motion():
         assert all("filled short gaps" in w for w in warnings), warnings
         _, overall = _angle_errors(motion, truth, 0)
         assert overall < 2.0, f"{path.name}: {overall:.2f} deg RMS"
+
+
+def test_a_y_up_capture_gives_the_same_motion(tmp_path):
+    import ezc3d
+
+    z_up = tmp_path / "z_up.c3d"
+    sm.write_sample(z_up, "labrador", strides=1.5, seed=6)
+    _, reference, _ = mm.motion_from_c3d(z_up)
+    capture = ezc3d.c3d(str(z_up))
+    points = capture["data"]["points"]
+    points[1], points[2] = points[2].copy(), -points[1].copy()  # (x, y, z) -> (x, z, -y)
+    capture["data"]["points"] = points
+    capture.add_parameter("POINT", "Y_SCREEN", ["+Y"])
+    y_up = tmp_path / "y_up.c3d"
+    capture.write(str(y_up))
+    (tmp_path / "y_up.json").write_text(z_up.with_suffix(".json").read_text())
+    _, motion, _ = mm.motion_from_c3d(y_up)
+    assert np.abs(motion.values - reference.values).max() < 1e-3
+
+
+def test_a_marker_never_seen_is_left_out_with_a_warning():
+    labels, positions, measurements = _capture()
+    positions[:, labels.index("L_CLAV")] = np.nan
+    positions[:, labels.index("CRAN")] = np.nan
+    result = mm.rebuild(labels, positions, FPS, measurements=measurements)
+    assert "markers never seen, left out: CRAN, L_CLAV" in result.warnings
+    assert result.motion.frames == len(positions)
