@@ -28,6 +28,7 @@ from .motion import Motion
 MAX_GAP_S = 0.2
 CUTOFF_HZ = 12.0
 MIN_FRAMES = 10
+MIN_THIGH_M, MAX_THIGH_M = 0.03, 1.0  # trochanter to stifle, from a toy breed to a giant
 # Proportions fields and the joint (offset from its parent) or end site that measures them.
 _OFFSET_FIELDS = {"lumbar": "thorax", "thorax": "neck", "neck": "head", "femur": "shin",
                   "tibia": "hock", "metatarsus": "rear_paw", "scapula": "upper_arm",
@@ -90,6 +91,7 @@ def rebuild(labels, positions: np.ndarray, rate: float, *, measurements=None,
     if never:
         warnings.append(f"markers never seen, left out: {', '.join(never)}")
         raw = {name: points for name, points in raw.items() if name not in never}
+    _check_size(raw, source)
     filled, done, left = gp.fill_gaps(raw, max(1, int(round(max_gap_s * rate))))
     if done:
         warnings.append(_describe_gaps("filled short gaps by cubic spline", done, rate))
@@ -111,6 +113,18 @@ def rebuild(labels, positions: np.ndarray, rate: float, *, measurements=None,
     skeleton = _measured_skeleton(canonical, centres, rotations)
     motion = _motion(skeleton, centres, rotations, rate)
     return Reconstruction(skeleton, motion, centres, first, values, tuple(warnings))
+
+
+def _check_size(markers, source):
+    """Raise if the thigh (trochanter to lateral epicondyle) is not dog-sized in metres."""
+    spans = [np.nanmedian(np.linalg.norm(markers[f"{s}_GRTRO"] - markers[f"{s}_LEPIF"], axis=1))
+             for s in mk.SIDES]
+    thigh = float(np.nanmean(spans))
+    if not MIN_THIGH_M <= thigh <= MAX_THIGH_M:
+        raise GaitAnalogyError(
+            f"{source}: the markers L_GRTRO and L_LEPIF are {thigh:.4g} apart, a thigh of a dog "
+            f"is {MIN_THIGH_M}-{MAX_THIGH_M} m: give the markers in metres (Z up)"
+        )
 
 
 def _describe_gaps(what, gaps, rate):

@@ -246,3 +246,19 @@ def test_a_marker_never_seen_is_left_out_with_a_warning():
     result = mm.rebuild(labels, positions, FPS, measurements=measurements)
     assert "markers never seen, left out: CRAN, L_CLAV" in result.warnings
     assert result.motion.frames == len(positions)
+
+
+def test_markers_in_millimetres_are_refused_with_the_reason():
+    labels, positions, measurements = _capture()
+    with pytest.raises(GaitAnalogyError, match="give the markers in metres"):
+        mm.rebuild(labels, positions * 1000.0, FPS, measurements=measurements)
+
+
+def test_walking_another_way_changes_only_the_pelvis():
+    labels, positions, measurements = _capture()
+    turn = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])  # along +Y
+    ahead = mm.rebuild(labels, positions, FPS, measurements=measurements).motion
+    turned = mm.rebuild(labels, positions @ turn.T, FPS, measurements=measurements).motion
+    others = [i for i, n in enumerate(ahead.dof_names) if not n.startswith("pelvis.")]
+    assert np.abs(turned.values[:, others] - ahead.values[:, others]).max() < 1e-6
+    assert np.allclose(turned.curve("pelvis.loc_y"), ahead.curve("pelvis.loc_x"))
