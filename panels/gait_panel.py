@@ -15,6 +15,7 @@ class VIEW3D_PT_gait_analogy(bpy.types.Panel):
     def draw(self, context):
         layout = self.layout
         settings = context.scene.gait_analogy
+        layout.operator("gait.build_armature", icon="OUTLINER_OB_ARMATURE")  # from markers
         for role in ROLES:
             box = layout.box()
             header = box.row()

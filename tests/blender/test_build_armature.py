@@ -3,7 +3,7 @@
 import bpy
 import numpy as np
 import pytest
-from gait_analogy_extension.gait_analogy import skeleton, synthetic
+from gait_analogy_extension.gait_analogy import markers_to_motion, skeleton, synthetic
 from gait_analogy_extension.gait_analogy import synthetic_markers as sm
 from gait_analogy_extension.scene import animation, armature
 
@@ -77,6 +77,22 @@ def test_build_armature_bakes_the_dog_and_leaves_the_markers(scene, labrador_mar
     assert keys_of(collection).keys() == before.keys()
     assert all(np.array_equal(keys_of(collection)[k], v) for k, v in before.items())
     assert "rex skeleton" not in collection.objects
+
+
+def test_measurements_come_from_the_json_beside_the_imported_file(scene, tmp_path):
+    scene.render.fps = 100
+    path = tmp_path / "lab.c3d"
+    sm.write_sample(path, "labrador", strides=1.5, seed=7)
+    reference, _, _ = markers_to_motion.motion_from_c3d(path)
+    labels, positions, _, _ = markers_to_motion.read_markers(path)
+    collection = marker_collection(scene, "lab", labels, positions)
+    for obj in collection.objects:
+        obj["c3d_file"] = str(path)
+    assert bpy.ops.gait.build_armature(collection="lab") == {"FINISHED"}
+    bones = bpy.data.objects["lab skeleton"].data.bones
+    rest = reference.rest_positions()
+    heads = np.array([bones[joint].head_local for joint in reference.joints])
+    assert np.abs(heads - rest).max() < 1e-5  # m: the same measurements (estimates differ)
 
 
 def test_a_collection_without_the_protocol_is_refused(scene):
