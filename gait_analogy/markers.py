@@ -11,7 +11,9 @@ rest frame. The synthetic captures place markers with it and ``joint_centres`` i
 so the two share the constants below.
 
 Measurements (mm) come from the capture's own parameters, else from ``capture.json`` beside
-``capture.c3d``, else they are estimated from the markers (:func:`resolve_measurements`).
+``capture.c3d``, else they are estimated from the markers (:func:`resolve_measurements`). The
+widths place the limb joints (``joint_centres``); the paw lengths are read and kept with the
+others, but no rule needs them, since the digit markers place the toe tips.
 """
 
 import json
@@ -84,14 +86,16 @@ def markers_by_name(labels, positions: np.ndarray) -> dict:
     ``labels`` (markers,) as stored, ``positions`` (frames, markers, 3). Labels outside the
     protocol are left out; a label found twice raises.
     """
-    found = {}
+    found, stored = {}, {}
     protocol = set(marker_names())
     for i, label in enumerate(labels):
         name = normal_label(label)
         if name in protocol:
             if name in found:
-                raise GaitAnalogyError(f"marker {name} appears twice in the capture")
-            found[name] = positions[:, i]
+                raise GaitAnalogyError(
+                    f"marker {name} appears twice in the capture (as {stored[name]!r} and "
+                    f"{label!r}); one dog per capture: remove the other subject's markers")
+            found[name], stored[name] = positions[:, i], label
     return found
 
 

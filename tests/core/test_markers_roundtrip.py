@@ -262,3 +262,11 @@ def test_walking_another_way_changes_only_the_pelvis():
     others = [i for i, n in enumerate(ahead.dof_names) if not n.startswith("pelvis.")]
     assert np.abs(turned.values[:, others] - ahead.values[:, others]).max() < 1e-6
     assert np.allclose(turned.curve("pelvis.loc_y"), ahead.curve("pelvis.loc_x"))
+
+
+def test_two_dogs_in_one_capture_are_refused_by_label():
+    labels, positions, measurements = _capture()
+    labels = [f"Rex:{label}" for label in labels] + ["Max:L_GRTRO"]
+    positions = np.concatenate([positions, positions[:, :1]], axis=1)
+    with pytest.raises(GaitAnalogyError, match="'Rex:L_GRTRO' and 'Max:L_GRTRO'"):
+        mm.rebuild(labels, positions, FPS, measurements=measurements)
