@@ -270,3 +270,27 @@ def test_two_dogs_in_one_capture_are_refused_by_label():
     positions = np.concatenate([positions, positions[:, :1]], axis=1)
     with pytest.raises(GaitAnalogyError, match="'Rex:L_GRTRO' and 'Max:L_GRTRO'"):
         mm.rebuild(labels, positions, FPS, measurements=measurements)
+
+
+def test_case_study_1_from_the_bundled_marker_captures():
+    """Labrador : Labrador with hip dysplasia :: German Shepherd, all three rebuilt from C3D,
+    against the true German Shepherd with hip dysplasia."""
+    from gait_analogy import analogy
+    from gait_analogy.motion import scale_locations
+    from gait_analogy.timewarp import resample
+
+    folder = Path(__file__).resolve().parents[2] / "samples"
+    (lab, healthy, _), (_, affected, _), (gsd, target, _) = (
+        mm.motion_from_c3d(folder / f"{stem}.c3d")
+        for stem in ("labrador_healthy", "labrador_hip_dysplasia", "german_shepherd_healthy"))
+    size = gsd.size() / lab.size()
+    result = analogy.synthesize(scale_locations(healthy, size), scale_locations(affected, size),
+                                target).motion
+    dog = synthetic.breed("german_shepherd")
+    truth = synthetic.apply_condition(synthetic.walk(dog, strides=3, fps=100.0),
+                                      synthetic.condition("hip_dysplasia"), dog)
+    values = resample(result.values, np.linspace(0, result.frames - 1, truth.frames))
+    mask = truth.rotation_mask()
+    error = np.sqrt(np.mean((values[:, mask] - truth.values[:, mask]) ** 2))
+    assert error < 2.5, f"B' from markers: {error:.2f} degrees RMS against the true B'"
+    assert abs(result.duration / truth.duration - 1) < 0.02
