@@ -76,11 +76,16 @@ def lateral_marker_centre(marker, lateral_axis, width_mm, radius_m):
     return marker - (width_mm / 2000.0 + radius_m) * lateral_axis
 
 
-def paired_centres(left, right, fraction):
+def paired_centres(left, right, fraction, outward=None):
     """Left and right centres medial of a pair of markers (frames, 3) by ``fraction`` of the
-    distance between them (hips from GRTRO, shoulders from ACRO)."""
+    distance between them (hips from GRTRO, shoulders from ACRO): along the line between the
+    markers, or along ``outward`` (the left and right segments' lateral unit axes, (frames, 3)
+    each), which follows the bone when the limb is abducted."""
     between = left - right
-    return left - fraction * between, right + fraction * between
+    if outward is None:
+        return left - fraction * between, right + fraction * between
+    distance = fraction * np.linalg.norm(between, axis=-1, keepdims=True)
+    return left - distance * outward[0], right - distance * outward[1]
 
 
 def rigid_attach(cluster: list, point: np.ndarray) -> np.ndarray:
@@ -210,13 +215,20 @@ def joint_centres(markers: dict, measurements: dict, rotations=None) -> dict:
 
     The medial axis of each limb segment comes from its long axis and orienting marker, or,
     given ``rotations`` (segment frames from an earlier pass, see :func:`refine_frames`),
-    from those frames.
+    from those frames; then the hips and shoulders also move medially along the thigh's and
+    scapula's lateral axes rather than along the line between the left and right markers.
     """
     radius = measurements["marker_diameter"] / 2000.0
     lateral, dorsal = trunk_axes(markers)
-    hips = paired_centres(markers["L_GRTRO"], markers["R_GRTRO"], mk.PAIRED_CENTRE_FRACTION)
+    def outward(segment):
+        if rotations is None:
+            return None
+        return rotations[f"{segment}_L"][..., 1], -rotations[f"{segment}_R"][..., 1]
+
+    hips = paired_centres(markers["L_GRTRO"], markers["R_GRTRO"], mk.PAIRED_CENTRE_FRACTION,
+                          outward("thigh"))
     shoulders = paired_centres(markers["L_ACRO"], markers["R_ACRO"],
-                               mk.PAIRED_CENTRE_FRACTION)
+                               mk.PAIRED_CENTRE_FRACTION, outward("scapula"))
     pelvic_cluster = [markers[name] for name in ("SCRM", "L_ILI", "R_ILI", "L_ISCH", "R_ISCH")
                       if name in markers]
     centres = {

@@ -1,6 +1,6 @@
 """From the appendix-B markers to the 23-joint canine skeleton and its joint-angle motion.
 
-Pipeline (:func:`rebuild`): protocol markers -> short gaps filled -> 12 Hz low-pass ->
+Pipeline (:func:`rebuild`): protocol markers -> 12 Hz low-pass -> short gaps filled ->
 measurements (capture, JSON, or estimated) -> joint centres (``joint_centres``) -> the frames
 where every joint has a position -> bone lengths as medians over those frames -> a
 ``skeleton.canine`` of those lengths, whose world-aligned rest pose (limbs straight down,
@@ -25,7 +25,7 @@ from . import skeleton as sk
 from .errors import GaitAnalogyError
 from .motion import Motion
 
-MAX_GAP_S = 0.2
+MAX_GAP_S = 0.1  # s; a spline through a longer gap of a swinging limb errs by degrees
 CUTOFF_HZ = 12.0
 MIN_FRAMES = 10
 MIN_THIGH_M, MAX_THIGH_M = 0.03, 1.0  # trochanter to stifle, from a toy breed to a giant
@@ -92,10 +92,10 @@ def rebuild(labels, positions: np.ndarray, rate: float, *, measurements=None,
         warnings.append(f"markers never seen, left out: {', '.join(never)}")
         raw = {name: points for name, points in raw.items() if name not in never}
     _check_size(raw, source)
-    filled, done, left = gp.fill_gaps(raw, max(1, int(round(max_gap_s * rate))))
+    smooth = {name: gp.lowpass(points, rate, cutoff_hz) for name, points in raw.items()}
+    markers, done, left = gp.fill_gaps(smooth, max(1, int(round(max_gap_s * rate))))
     if done:
         warnings.append(_describe_gaps("filled short gaps by cubic spline", done, rate))
-    markers = {name: gp.lowpass(points, rate, cutoff_hz) for name, points in filled.items()}
     values, notes = mk.resolve_measurements(markers, measurements or {}, capture_path)
     warnings += notes
     centres = jc.joint_centres(markers, values)

@@ -37,7 +37,7 @@ def place_markers(proportions: sk.Proportions, motion: Motion, measurements: dic
     Wobble: per marker and axis a sum of two sines (stride-rate and twice that, random phase)
     of ``wobble_mm`` peak on bony landmarks and twice that on muscle bellies. Noise:
     ``noise_mm`` standard deviation per coordinate. ``gaps``: that many markers each lose
-    3 to 8 consecutive frames inside the trial (NaN).
+    0.03 to 0.08 s of consecutive frames inside the trial (NaN).
     """
     if motion.frames < 40 and gaps:
         raise GaitAnalogyError("a sample capture with gaps needs at least 40 frames")
@@ -58,7 +58,7 @@ def place_markers(proportions: sk.Proportions, motion: Motion, measurements: dic
         out[:, i] = positions[:, j] + rotations[j].apply(offset + wobble)
     out += rng.normal(scale=noise_mm / 1000.0, size=out.shape)
     for i in rng.choice(len(labels), size=gaps, replace=False):
-        length = int(rng.integers(3, 9))
+        length = max(2, int(round(rng.uniform(0.03, 0.08) * motion.fps)))
         start = int(rng.integers(5, motion.frames - length - 5))
         out[start:start + length, i] = np.nan
     return labels, out

@@ -43,7 +43,7 @@ def labrador_markers(scene):
     motion = synthetic.walk(dog, strides=2, fps=FPS)
     labels, positions = sm.place_markers(dog.proportions, motion, sm.measurements_of(dog),
                                          seed=2)
-    positions[30:40, list(labels).index("L_LEPIF")] = np.nan  # 0.2 s: filled
+    positions[30:35, list(labels).index("L_LEPIF")] = np.nan  # 0.1 s: filled
     collection = marker_collection(scene, "rex", labels, positions, first_frame=11)
     return dog, motion, collection
 
@@ -51,7 +51,7 @@ def labrador_markers(scene):
 def test_build_armature_bakes_the_dog_and_leaves_the_markers(scene, labrador_markers):
     dog, motion, collection = labrador_markers
     before = keys_of(collection)
-    assert sum(len(k) for (name, _), k in before.items() if name == "L_LEPIF") == 3 * 2 * 90
+    assert sum(len(k) for (name, _), k in before.items() if name == "L_LEPIF") == 3 * 2 * 95
     bpy.context.view_layer.active_layer_collection = \
         bpy.context.view_layer.layer_collection.children["rex"]
     assert bpy.ops.gait.build_armature.poll()

@@ -96,7 +96,7 @@ def _capture(seed=5, frames_fps=FPS):
 def test_long_gap_is_reported_by_joint_and_the_rest_is_kept():
     labels, positions, measurements = _capture()
     i = labels.index("L_LEPIF")
-    positions[200:260, i] = np.nan  # 0.6 s, far over the 0.2 s that is filled
+    positions[200:260, i] = np.nan  # 0.6 s, far over the 0.1 s that is filled
     positions[50:55, labels.index("R_MHUM")] = np.nan
     result = mm.rebuild(labels, positions, FPS, measurements=measurements)
     text = " | ".join(result.warnings)
