@@ -13,11 +13,11 @@ synthetic dogs' motions.
 """
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from . import c3d
 from . import gaps as gp
 from . import joint_centres as jc
 from . import markers as mk
@@ -241,61 +241,20 @@ def _motion(skeleton, centres, rotations, rate) -> Motion:
                   root=skeleton.root)
 
 
-# POINT:Y_SCREEN (the axis that points up on screen) -> the rotation that makes it +Z.
-_UP_TO_Z = {"+Y": np.array([[1.0, 0, 0], [0, 0, -1], [0, 1, 0]]),
-            "-Y": np.array([[1.0, 0, 0], [0, 0, 1], [0, -1, 0]]),
-            "-Z": np.diag([1.0, -1.0, -1.0])}
-
-
-def _text(group, name):
-    values = group.get(name, {}).get("value") or [""]
-    return str(values[0]).strip()
-
-
 def read_markers(path) -> tuple:
-    """Labels, positions (frames, markers, 3) m with NaN gaps, rate (Hz) and measurements
-    (mm, from the PROCESSING / SUBJECT parameters) of a C3D file, read with ezc3d.
+    """Labels, positions (frames, markers, 3) m Z-up with NaN gaps, rate (Hz), measurements
+    (mm, from the capture's parameters) and the reader's warnings, from a C3D file.
 
-    Positions are turned Z-up when POINT:Y_SCREEN says another axis points up.
-
-    (Stands in for ``gait_analogy.c3d.read_c3d`` until that module is on main.)
+    Read by :func:`gait_analogy.c3d.read_c3d` (in a child process, so a corrupted file cannot
+    take the host down); positions are turned Z-up when POINT:Y_SCREEN says another axis
+    points up.
     """
-    import ezc3d
-
-    path = Path(path)
-    if not path.is_file():
-        raise GaitAnalogyError(f"{path}: no such file")
-    try:
-        capture = ezc3d.c3d(str(path))
-    except (OSError, RuntimeError, ValueError, IndexError) as error:
-        raise GaitAnalogyError(f"{path}: not a readable C3D file ({error})") from None
-    parameters = capture["parameters"]
-    point = parameters["POINT"]
-    labels = list(point["LABELS"]["value"])
-    units = (point.get("UNITS", {}).get("value") or ["mm"])[0].strip().lower()
-    scale = {"mm": 1e-3, "cm": 1e-2, "m": 1.0}.get(units)
-    if scale is None:
-        raise GaitAnalogyError(f"{path}: unknown point units {units!r}")
-    data = capture["data"]["points"][:3].transpose(2, 1, 0) * scale
-    count = data.shape[1]  # LABELS may list more names than there are points, or fewer
-    labels = labels[:count] + [f"point_{i + 1}" for i in range(len(labels), count)]
-    residuals = capture["data"]["meta_points"]["residuals"][0].T
-    data[residuals < 0] = np.nan
-    up = _text(point, "Y_SCREEN").upper()
-    if up in _UP_TO_Z:
-        data = data @ _UP_TO_Z[up].T
-    rate = float(point["RATE"]["value"][0])
-    measurements = {}
-    for group in ("PROCESSING", "SUBJECT", "SUBJECTS"):
-        found = {name.upper().replace("_", ""): entry.get("value")
-                 for name, entry in parameters.get(group, {}).items()
-                 if name != "__METADATA__"}
-        for key in mk.MEASUREMENTS:
-            value = found.get(key.upper().replace("_", ""))
-            if key not in measurements and value is not None and len(value) \
-                    and isinstance(value[0], (int, float, np.floating)):
-                measurements[key] = float(value[0])
-    return labels, data, rate, measurements
+    capture = c3d.read_c3d(path)
+    positions = capture.positions
+    if capture.up_axis not in (None, "+Z"):
+        positions = positions @ c3d.up_axis_rotation(capture.up_axis).T
+    return (list(capture.labels), positions, capture.rate, dict(capture.measurements),
+            tuple(capture.warnings))
 
 
 def motion_from_c3d(path, **options) -> tuple:
@@ -313,7 +272,7 @@ def motion_from_c3d(path, **options) -> tuple:
     Raises GaitAnalogyError naming the file when it cannot be read, lacks the protocol's
     markers, or has no stretch where every joint is seen.
     """
-    labels, positions, rate, measurements = read_markers(path)
+    labels, positions, rate, measurements, notes = read_markers(path)
     result = rebuild(labels, positions, rate, measurements=measurements, capture_path=path,
                      source=str(path), **options)
-    return result.skeleton, result.motion, result.warnings
+    return result.skeleton, result.motion, notes + result.warnings

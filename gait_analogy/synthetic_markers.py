@@ -13,6 +13,7 @@ import numpy as np
 from . import markers as mk
 from . import skeleton as sk
 from . import synthetic
+from .c3d import write_c3d
 from .errors import GaitAnalogyError
 from .motion import Motion
 
@@ -62,37 +63,6 @@ def place_markers(proportions: sk.Proportions, motion: Motion, measurements: dic
         start = int(rng.integers(5, motion.frames - length - 5))
         out[start:start + length, i] = np.nan
     return labels, out
-
-
-def write_c3d(path, labels, positions_m, rate, *, measurements=None):
-    """Write markers (frames, markers, 3) in metres as a float, millimetre, Z-up C3D file;
-    NaN positions are written as not seen (residual -1). ``measurements`` (mm) go to the
-    PROCESSING group ("ElbowWidth", ...), where Vicon keeps subject measurements.
-
-    (Stands in for ``gait_analogy.c3d.write_c3d`` until that module is on main.)
-    """
-    import ezc3d
-
-    positions = np.asarray(positions_m, dtype=np.float64)
-    frames, count = positions.shape[:2]
-    capture = ezc3d.c3d()
-    point = capture["parameters"]["POINT"]
-    point["RATE"]["value"] = np.array([float(rate)])
-    point["LABELS"]["value"] = list(labels)
-    point["DESCRIPTIONS"]["value"] = [""] * count
-    point["UNITS"]["value"] = ["mm"]
-    for key, value in (measurements or {}).items():
-        name = "".join(part.capitalize() for part in key.split("_"))
-        capture.add_parameter("PROCESSING", name, [float(value)])
-    seen = np.isfinite(positions).all(axis=2).T  # (markers, frames)
-    data = np.ones((4, count, frames))
-    data[:3] = np.where(seen[None], positions.transpose(2, 1, 0) * 1000.0, 0.0)
-    capture["data"]["points"] = data
-    capture["data"]["meta_points"] = {
-        "residuals": np.where(seen, 0.0, -1.0)[np.newaxis],
-        "camera_masks": np.zeros((7, count, frames), dtype=bool),
-    }
-    capture.write(str(path))
 
 
 def write_sample(path, breed_name: str, condition_name=None, *, strides: float = 3.0,

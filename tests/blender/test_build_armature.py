@@ -1,5 +1,7 @@
 """Build armature: a marker collection in, a 23-bone armature with its baked action out."""
 
+from pathlib import Path
+
 import bpy
 import numpy as np
 import pytest
@@ -84,7 +86,7 @@ def test_measurements_come_from_the_json_beside_the_imported_file(scene, tmp_pat
     path = tmp_path / "lab.c3d"
     sm.write_sample(path, "labrador", strides=1.5, seed=7)
     reference, _, _ = markers_to_motion.motion_from_c3d(path)
-    labels, positions, _, _ = markers_to_motion.read_markers(path)
+    labels, positions, _, _, _ = markers_to_motion.read_markers(path)
     collection = marker_collection(scene, "lab", labels, positions)
     for obj in collection.objects:
         obj["c3d_file"] = str(path)
@@ -111,3 +113,24 @@ def test_poll_wants_a_marker_collection_and_the_active_one_is_read(scene):
     bpy.context.view_layer.active_layer_collection = bpy.context.view_layer.layer_collection
     with pytest.raises(RuntimeError, match="holds no marker empties"):
         bpy.ops.gait.build_armature()
+
+
+@pytest.mark.parametrize("frame_rate, scene_fps", [("SET", 24), ("KEEP", 50)])
+def test_a_bundled_capture_imported_then_built(scene, frame_rate, scene_fps):
+    scene.render.fps = scene_fps
+    path = Path(__file__).resolve().parents[2] / "samples" / "labrador_hip_dysplasia.c3d"
+    assert bpy.ops.gait.import_c3d(filepath=str(path), frame_rate=frame_rate) == {"FINISHED"}
+    layers = bpy.context.view_layer.layer_collection.children
+    bpy.context.view_layer.active_layer_collection = layers["labrador_hip_dysplasia"]
+    assert bpy.ops.gait.build_armature() == {"FINISHED"}
+    obj = bpy.data.objects["labrador_hip_dysplasia skeleton"]
+    fps = scene.render.fps / scene.render.fps_base
+    assert fps == (100.0 if frame_rate == "SET" else 50.0)
+    motion, _ = armature.read_motion(obj)
+    dog = synthetic.breed("labrador")
+    truth = synthetic.apply_condition(synthetic.walk(dog, strides=3, fps=fps),
+                                      synthetic.condition("hip_dysplasia"), dog)
+    assert abs(motion.frames - truth.frames) <= 1
+    frames = min(motion.frames, truth.frames)
+    error = motion.curve("thigh_L.rot_y")[:frames] - truth.curve("thigh_L.rot_y")[:frames]
+    assert np.sqrt(np.mean(error**2)) < 2.0, f"{np.sqrt(np.mean(error**2)):.2f} deg"

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from gait_analogy import GaitAnalogyError, synthetic
+from gait_analogy import GaitAnalogyError, c3d, synthetic
 from gait_analogy import markers as mk
 from gait_analogy import markers_to_motion as mm
 from gait_analogy import skeleton as sk
@@ -119,7 +119,7 @@ def test_a_capture_missing_everywhere_fails_with_the_joints_named():
 def test_measurements_from_json_beside_from_parameters_or_estimated(tmp_path):
     labels, positions, measurements = _capture()
     path = tmp_path / "rex.c3d"
-    sm.write_c3d(path, labels, positions, FPS)
+    c3d.write_c3d(path, labels, positions, FPS)
     with pytest.raises(GaitAnalogyError) as missing:
         mk.read_measurements_json(path.with_suffix(".json"))
     assert "rex.json" in str(missing.value)
@@ -128,14 +128,15 @@ def test_measurements_from_json_beside_from_parameters_or_estimated(tmp_path):
     assert estimated and "stifle_width" in estimated[0] and "elbow_width" in estimated[0]
 
     mk.write_measurements_json(path.with_suffix(".json"), measurements)
-    labels_read, _, _, from_file = mm.read_markers(path)
+    labels_read, _, _, from_file, _ = mm.read_markers(path)
     assert from_file == {} and labels_read == labels
     assert not any("estimated" in w for w in mm.motion_from_c3d(path)[2])
 
     wider = {**measurements, "stifle_width": 90.0}
-    sm.write_c3d(path, labels, positions, FPS, measurements=wider)
+    c3d.write_c3d(path, labels, positions, FPS, measurements=wider)
     assert mm.read_markers(path)[3]["stifle_width"] == 90.0
-    result = mm.rebuild(*mm.read_markers(path)[:3], measurements=mm.read_markers(path)[3],
+    labels_read, positions_read, rate, from_file, _ = mm.read_markers(path)
+    result = mm.rebuild(labels_read, positions_read, rate, measurements=from_file,
                         capture_path=path)
     assert result.measurements["stifle_width"] == 90.0  # the capture's own value wins
     assert result.measurements["tarsus_width"] == measurements["tarsus_width"]
