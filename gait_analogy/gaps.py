@@ -43,14 +43,17 @@ def fill_gaps(markers: dict, max_gap: int) -> tuple:
         points = np.array(points, dtype=np.float64)
         missing = ~np.isfinite(points).all(axis=1)
         seen = np.flatnonzero(~missing)
+        short = []
         for start, length in runs(missing):
             interior = start > 0 and start + length < len(points)
             if interior and length <= max_gap and len(seen) >= 4:
-                frames = np.arange(start, start + length)
-                points[frames] = CubicSpline(seen, points[seen], axis=0)(frames)
-                done.append(Gap(name, start, length))
+                short.append(Gap(name, start, length))
             else:
                 left.append(Gap(name, start, length))
+        if short:
+            frames = np.concatenate([np.arange(g.start, g.start + g.length) for g in short])
+            points[frames] = CubicSpline(seen, points[seen], axis=0)(frames)
+            done += short
         filled[name] = points
     return filled, done, left
 

@@ -18,7 +18,9 @@ The rules, each with its source:
 - Hip and shoulder from the pelvic and scapular markers (:func:`paired_centres`): medial of
   the greater trochanter (GRTRO) and acromion (ACRO) markers by a fixed fraction
   (``markers.PAIRED_CENTRE_FRACTION``, this project's assumption, the regression idea of
-  Davis et al. 1991) of the distance between the left and right markers; then held rigid in
+  Davis et al. 1991) of the distance between the left and right markers, first along the
+  line between them, then, once the segment frames are known, along the thigh's and the
+  scapula's lateral axes (which stays right when the limb is abducted); then held rigid in
   the pelvis's (ILI, ISCH, SCRM) or the scapula's (DSCAP, MSCAP, ACRO, CLAV) marker cluster by a
   least-squares rigid fit (Soderkvist & Wedin 1993, "Determining the movements of the skeleton
   using well-configured markers", J Biomech 26:1473-1477), which removes most skin motion.
@@ -166,7 +168,7 @@ _FORE = (("forearm", "LEPIH", "elbow_width", "MHUM", "lateral"),
          ("front_paw.end", "LFDIG", "paw_width_front", "DFPAW", "dorsal"))
 REQUIRED = ("SCRM", "TL", "WITH", "EOP", "L_EYE", "R_EYE") + tuple(
     f"{side}_{name}" for side in mk.SIDES
-    for name in ("GRTRO", "DSCAP", "ACRO")
+    for name in ("GRTRO", "DSCAP", "MSCAP", "ACRO")
     + tuple(m for chain in (_HIND, _FORE) for _, lateral, _, orient, _ in chain
             for m in (lateral, orient))
 )

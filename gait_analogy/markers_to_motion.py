@@ -84,9 +84,21 @@ def rebuild(labels, positions: np.ndarray, rate: float, *, measurements=None,
                                f"3); got {positions.shape}")
     if not (np.isfinite(rate) and rate > 0):
         raise GaitAnalogyError(f"{source}: the frame rate must be positive; got {rate}")
+    if positions.shape[0] < MIN_FRAMES:
+        raise GaitAnalogyError(f"{source}: holds {positions.shape[0]} frames; the skeleton "
+                               f"needs at least {MIN_FRAMES}")
     raw = mk.markers_by_name(labels, positions)
-    jc.check_protocol(raw, labels, source)
     warnings = []
+    at_origin = {}
+    for name, points in raw.items():
+        zero = np.all(points == 0.0, axis=1)
+        if zero.any():  # how many writers store a marker that is not seen
+            raw[name] = np.where(zero[:, None], np.nan, points)
+            at_origin[name] = int(zero.sum())
+    if at_origin:
+        warnings.append("positions exactly at the origin taken as not seen: " + ", ".join(
+            f"{name} ({count} frames)" for name, count in sorted(at_origin.items())))
+    jc.check_protocol(raw, labels, source)
     never = sorted(name for name, points in raw.items() if not np.isfinite(points).any())
     if never:
         warnings.append(f"markers never seen, left out: {', '.join(never)}")

@@ -295,3 +295,43 @@ def test_case_study_1_from_the_bundled_marker_captures():
     error = np.sqrt(np.mean((values[:, mask] - truth.values[:, mask]) ** 2))
     assert error < 2.5, f"B' from markers: {error:.2f} degrees RMS against the true B'"
     assert abs(result.duration / truth.duration - 1) < 0.02
+
+
+def test_damaged_captures_give_a_motion_or_a_clear_error():
+    """Truncated, with markers removed, gaps everywhere, a marker stuck at the origin, or
+    centimetres of noise: a finite motion or a GaitAnalogyError, never anything else."""
+    labels, positions, measurements = _capture(seed=8)
+    rng = np.random.default_rng(0)
+    outcomes = set()
+    for trial in range(30):
+        damaged = positions.copy()
+        kind = trial % 5
+        if kind == 0:
+            damaged = damaged[: rng.integers(1, 40)]
+        elif kind == 1:
+            damaged[:, rng.choice(63, rng.integers(1, 10), replace=False)] = np.nan
+        elif kind == 2:
+            damaged[rng.random(damaged.shape[:2]) < rng.uniform(0, 0.4)] = np.nan
+        elif kind == 3:
+            damaged[rng.integers(0, len(damaged)):, rng.integers(0, 63)] = 0.0
+        else:
+            damaged += rng.normal(scale=rng.uniform(0, 0.05), size=damaged.shape)
+        try:
+            result = mm.rebuild(labels, damaged, FPS, measurements=measurements)
+        except GaitAnalogyError as error:
+            assert str(error), "an error without a message"
+            outcomes.add((kind, "error"))
+            continue
+        assert np.isfinite(result.motion.values).all() and result.motion.frames >= 10
+        outcomes.add((kind, "motion"))
+    assert {(0, "error"), (1, "error"), (2, "motion"), (4, "motion")} <= outcomes, outcomes
+
+
+def test_a_marker_stored_at_the_origin_is_a_gap_not_a_position():
+    labels, positions, measurements = _capture()
+    positions[100:103, labels.index("L_LEPIF")] = 0.0
+    result = mm.rebuild(labels, positions, FPS, measurements=measurements)
+    assert "positions exactly at the origin taken as not seen: L_LEPIF (3 frames)" in \
+        result.warnings
+    assert any("L_LEPIF (1 gap, longest 3 frames" in w for w in result.warnings)
+    assert np.linalg.norm(result.centres["shin_L"], axis=1).min() > 0.1
