@@ -172,6 +172,8 @@ REQUIRED = ("SCRM", "TL", "WITH", "EOP", "L_EYE", "R_EYE") + tuple(
     + tuple(m for chain in (_HIND, _FORE) for _, lateral, _, orient, _ in chain
             for m in (lateral, orient))
 )
+
+
 def check_protocol(markers: dict, labels, source: str = "the capture") -> None:
     """Raise unless the capture holds the protocol's markers (at least one frame each)."""
     if not markers:

@@ -129,10 +129,11 @@ def rebuild(labels, positions: np.ndarray, rate: float, *, measurements=None,
 
 def _check_size(markers, source):
     """Raise if the thigh (trochanter to lateral epicondyle) is not dog-sized in metres."""
-    spans = [np.nanmedian(np.linalg.norm(markers[f"{s}_GRTRO"] - markers[f"{s}_LEPIF"], axis=1))
-             for s in mk.SIDES]
-    thigh = float(np.nanmean(spans))
-    if not MIN_THIGH_M <= thigh <= MAX_THIGH_M:
+    spans = np.concatenate([np.linalg.norm(markers[f"{s}_GRTRO"] - markers[f"{s}_LEPIF"], axis=1)
+                            for s in mk.SIDES])
+    spans = spans[np.isfinite(spans)]
+    thigh = float(np.median(spans)) if len(spans) else None
+    if thigh is not None and not MIN_THIGH_M <= thigh <= MAX_THIGH_M:
         raise GaitAnalogyError(
             f"{source}: the markers L_GRTRO and L_LEPIF are {thigh:.4g} apart, a thigh of a dog "
             f"is {MIN_THIGH_M}-{MAX_THIGH_M} m: give the markers in metres (Z up)"
