@@ -220,6 +220,10 @@ def test_bundled_samples_are_the_five_dogs_and_rebuild_to_their_true_motion():
         assert all("filled short gaps" in w for w in warnings), warnings
         _, overall = _angle_errors(motion, truth, 0)
         assert overall < 2.0, f"{path.name}: {overall:.2f} deg RMS"
+        breed_name = next(b for b in synthetic.BREEDS if path.stem.startswith(b))
+        true_lengths = sk.canine(synthetic.breed(breed_name).proportions).bone_lengths()[1:]
+        off = 100 * np.abs(skeleton.bone_lengths()[1:] / true_lengths - 1).max()
+        assert off < 2.0, f"{path.name}: a bone {off:.2f} % off"
 
 
 def test_a_y_up_capture_gives_the_same_motion(tmp_path):
