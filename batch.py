@@ -81,24 +81,14 @@ def _numbered(path, index, count):
     return path if count == 1 else path.with_name(f"{path.stem}_{index + 1}{path.suffix}")
 
 
-def load_input(path):
-    """Bring one motion file into the scene as an armature; returns the object."""
-    from gait_analogy_extension.scene import files
-
-    suffix = Path(path).suffix.lower()
-    if suffix == ".bvh":
-        return files.import_bvh(path)
-    raise BadInput(f"{path}: not a motion file this batch reads (.bvh)")
-
-
 @command("synthesize", "make B' from healthy A, affected A' and target B captures")
 def configure_synthesize(parser):
     parser.add_argument("--healthy", action="append", required=True, metavar="FILE",
-                        help="healthy capture of the first dog (A); repeat for several")
+                        help="healthy capture of the first dog (A, .bvh or .c3d); repeatable")
     parser.add_argument("--affected", action="append", required=True, metavar="FILE",
-                        help="affected capture of the same dog (A'); repeat for several")
+                        help="affected capture of the same dog (A'); repeatable")
     parser.add_argument("--target", action="append", required=True, metavar="FILE",
-                        help="healthy capture of the second dog (B); repeat for several")
+                        help="healthy capture of the second dog (B); repeatable")
     parser.add_argument("--standard-healthy", action="store_true",
                         help="average several healthy captures into one standard")
     parser.add_argument("--standard-affected", action="store_true",
@@ -106,37 +96,83 @@ def configure_synthesize(parser):
     parser.add_argument("--out", metavar="RESULT.blend", help="save the scene with B' here")
     parser.add_argument("--export-bvh", metavar="FILE",
                         help="write B' as BVH (numbered if several)")
+    parser.add_argument("--export-c3d", metavar="FILE",
+                        help="write B' as C3D markers: the target's marker set, or its joints")
+    parser.add_argument("--report", metavar="FILE.json",
+                        help="gait figures of A, A', B, B' as JSON, with a PNG figure beside")
+    parser.add_argument("--no-cleanup", action="store_true",
+                        help="leave B''s footskate as synthesized (no IK cleanup)")
+    parser.add_argument("--paws", default="", metavar="LH=bone,LF=bone,RH=bone,RF=bone",
+                        help="the paw bones, where they are not the limb-chain ends")
     parser.add_argument("--wa", type=float, default=2e6, help="smoothness of a(t), unit-free")
     parser.add_argument("--wb", type=float, default=2.0, help="smoothness of b(t), unit-free")
     return run_synthesize
 
 
 def run_synthesize(args):
-    """Import the inputs, run the synthesis operator, write what was asked for."""
-    from gait_analogy_extension.operators.synthesize import RESULT_KEY
-    from gait_analogy_extension.scene import armature, files
+    """Import the inputs, run the synthesis operator, clean up, write what was asked for."""
+    from gait_analogy_extension.gait_analogy import strides
+    from gait_analogy_extension.operators.synthesize import INPUT_KEYS, RESULT_KEY
+    from gait_analogy_extension.scene import armature, captures, files, gaits
 
     bpy.ops.wm.read_factory_settings(use_empty=True)
     load_extension_state()
-    roles = {role: [load_input(p).name for p in getattr(args, role)]
-             for role in ("healthy", "affected", "target")}
+    markers, roles = {}, {}
+    for role in ("healthy", "affected", "target"):
+        roles[role] = []
+        for path in getattr(args, role):
+            obj, capture_markers = captures.import_motion_file(path)
+            markers[obj.name] = capture_markers
+            roles[role].append(obj.name)
+    paws = strides.parse_paws(args.paws) if args.paws.strip() else None
     before = set(bpy.data.objects)
     run_operator(bpy.ops.gait.synthesize, healthy=",".join(roles["healthy"]),
                  affected=",".join(roles["affected"]), target=",".join(roles["target"]),
                  standard_healthy=args.standard_healthy,
-                 standard_affected=args.standard_affected, wa=args.wa, wb=args.wb)
+                 standard_affected=args.standard_affected, wa=args.wa, wb=args.wb,
+                 paws=args.paws)
     results = [obj for obj in bpy.data.objects if obj not in before and RESULT_KEY in obj]
     for index, obj in enumerate(results):
+        line = f"B' {index + 1}: {obj.name!r} ({obj[RESULT_KEY]})"
+        if not args.no_cleanup:
+            line += ", " + _clean_footskate(obj, paws)
         motion, _ = armature.read_motion(obj)
-        line = f"B' {index + 1}: {obj.name!r} ({obj[RESULT_KEY]}), {motion.frames} frames"
+        line += f", {motion.frames} frames at {motion.fps:g} fps"
+        inputs = {role: bpy.data.objects.get(obj[key]) for role, key in INPUT_KEYS.items()}
         if args.export_bvh:
-            path = _numbered(args.export_bvh, index, len(results))
-            files.export_bvh(obj, path, motion.fps, motion.frames)
+            path = files.export_bvh(obj, _numbered(args.export_bvh, index, len(results)),
+                                    motion.fps, motion.frames)
             line += f", BVH {path}"
+        if args.export_c3d:
+            path = captures.export_c3d(obj, _numbered(args.export_c3d, index, len(results)),
+                                       target_obj=inputs["B"],
+                                       markers=markers[obj[INPUT_KEYS["B"]]])
+            line += f", C3D {path}"
+        if args.report:
+            roles_present = {r: o for r, o in inputs.items() if o is not None} | {"B'": obj}
+            json_path, png_path = gaits.write_report(
+                _numbered(args.report, index, len(results)), roles_present, paws=paws)
+            line += f", report {json_path} and {png_path}"
         print(line)
     if args.out:
         print(f"scene saved: {save_blend(args.out)}")
     return results
+
+
+def _clean_footskate(obj, paws):
+    """Run the footskate cleanup on ``obj``; a sentence saying what it did."""
+    view_layer = bpy.context.view_layer
+    for other in view_layer.objects:
+        other.select_set(other == obj)
+    view_layer.objects.active = obj
+    bones = ",".join(paws.values()) if paws else ""
+    try:
+        run_operator(bpy.ops.gait.clean_footskate, paws=bones)
+    except BadInput as error:
+        print(f"gait-analogy: warning: {obj.name}: footskate not cleaned: {error}",
+              file=sys.stderr)
+        return "footskate not cleaned"
+    return "footskate cleaned"
 
 
 def load_extension_state():
@@ -161,11 +197,12 @@ def run_demo(args):
     samples = ROOT / "samples"
     folder = Path(args.out).resolve()
     healthy, affected, target = (samples / f"{stem}.bvh" for stem in DEMO_INPUTS)
-    demo_args = argparse.Namespace(
-        healthy=[healthy], affected=[affected], target=[target], standard_healthy=False,
-        standard_affected=False, wa=2e6, wb=2.0, out=folder / "german_shepherd_hip_dysplasia.blend",
-        export_bvh=folder / "german_shepherd_hip_dysplasia.bvh",
-    )
+    result = folder / "german_shepherd_hip_dysplasia"
+    demo_args = build_parser().parse_args([
+        "synthesize", "--healthy", str(healthy), "--affected", str(affected),
+        "--target", str(target), "--out", f"{result}.blend", "--export-bvh", f"{result}.bvh",
+        "--report", f"{result}.json",
+    ])
     run_synthesize(demo_args)
     print(f"demo results are in {folder}")
 

@@ -10,6 +10,7 @@ from ..gait_analogy.standard import standard
 from ..scene import armature, gaits
 
 RESULT_KEY = "gait_analogy_result"
+INPUT_KEYS = {"A": "gait_healthy", "A'": "gait_affected", "B": "gait_target"}  # B' properties
 
 
 def _armatures(names, role):
@@ -176,6 +177,9 @@ def _write_result(context, target, healthy_label, affected_label, motion):
     armature.write_motion(obj, motion, name, forward=target.forward)
     obj[armature.FPS_KEY] = motion.fps
     obj[RESULT_KEY] = f"{healthy_label} : {affected_label} :: {target_obj.name}"
+    for key, label in zip(INPUT_KEYS.values(), (healthy_label, affected_label, target_obj.name),
+                          strict=True):
+        obj[key] = label
     return obj
 
 

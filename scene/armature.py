@@ -148,6 +148,12 @@ def forward_frame(obj, root_positions):
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
+def frame_rate(obj):
+    """The armature's frames per second: its capture's own, else the scene's."""
+    render = bpy.context.scene.render
+    return float(obj.get(FPS_KEY, render.fps / render.fps_base))
+
+
 def read_motion(obj, frame_start=None, frame_end=None):
     """The armature's action as a core Motion, one sample per frame.
 
@@ -178,8 +184,7 @@ def read_motion(obj, frame_start=None, frame_end=None):
         rest = Rotation.from_matrix(frame)
         columns.append(sk.euler_from_rotations(rest * basis * rest.inv()))
         names += [f"{bone.name}.rot_{axis}" for axis in "xyz"]
-    render = bpy.context.scene.render
-    fps = float(obj.get(FPS_KEY, render.fps / render.fps_base))
+    fps = frame_rate(obj)
     values = np.concatenate(columns, axis=1)
     return Motion(values, tuple(names), fps=fps, root=root.name), forward
 
@@ -230,27 +235,35 @@ def _continuous_quaternions(quat):
     return quat * signs[:, None]
 
 
-def joint_positions(obj, frame_start, frame_end):
-    """World positions per frame of every bone's head and tail.
+def bone_matrices(obj, frame_start, frame_end):
+    """World matrices of every pose bone per frame: ``(names, (frames, bones, 4, 4))``.
 
-    Returns ``(names, heads, tails)`` with arrays of shape (frames, bones, 3) in metres. The
-    scene's current frame is restored afterwards.
+    The scene's current frame is restored afterwards.
     """
     scene = bpy.context.scene
     current = scene.frame_current
     names = [bone.name for bone in obj.pose.bones]
-    count = frame_end - frame_start + 1
-    heads = np.empty((count, len(names), 3))
-    tails = np.empty((count, len(names), 3))
-    world = obj.matrix_world
+    matrices = np.empty((frame_end - frame_start + 1, len(names), 4, 4))
     try:
         for i, frame in enumerate(range(frame_start, frame_end + 1)):
             scene.frame_set(frame)
+            world = obj.matrix_world
             for b, pose_bone in enumerate(obj.pose.bones):
-                heads[i, b] = world @ pose_bone.head
-                tails[i, b] = world @ pose_bone.tail
+                matrices[i, b] = world @ pose_bone.matrix
     finally:
         scene.frame_set(current)
+    return names, matrices
+
+
+def joint_positions(obj, frame_start, frame_end):
+    """World positions per frame of every bone's head and tail.
+
+    Returns ``(names, heads, tails)`` with arrays of shape (frames, bones, 3) in metres.
+    """
+    names, matrices = bone_matrices(obj, frame_start, frame_end)
+    lengths = np.array([obj.data.bones[name].length for name in names])
+    heads = matrices[..., :3, 3]
+    tails = heads + matrices[..., :3, 1] * lengths[None, :, None]  # a bone points along its Y
     return names, heads, tails
 
 

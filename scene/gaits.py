@@ -14,21 +14,14 @@ def analyse(obj, frame_start=None, frame_end=None, paws=None):
     """
     start, end = armature.frame_span(obj, frame_start, frame_end)
     names, heads, tails = armature.joint_positions(obj, start, end)
-    motion, _ = armature.read_motion(obj, start, end)
-    return strides.analyse(names, _parents(obj, names), heads, tails, motion.fps, override=paws)
+    return strides.analyse(names, _parents(obj, names), heads, tails, armature.frame_rate(obj),
+                           override=paws)
 
 
 def _parents(obj, names):
     """Parent index (into ``names``) of each named bone; -1 for a bone without a parent."""
     bones = obj.data.bones
     return [names.index(bones[n].parent.name) if bones[n].parent else -1 for n in names]
-
-
-def _point_parents(obj, points):
-    """Parents of the points :func:`strides.with_tails` makes: bones, then ``"<bone>.tail"``."""
-    bones = [n for n in points if not n.endswith(".tail")]
-    tails = [points.index(n[: -len(".tail")]) for n in points if n.endswith(".tail")]
-    return _parents(obj, bones) + tails
 
 
 def write_report(path, roles, *, notes=(), paws=None):
@@ -39,17 +32,20 @@ def write_report(path, roles, *, notes=(), paws=None):
     entries, curves, touchdowns, rates = [], {}, {}, {}
     for role, obj in roles.items():
         motion, _ = armature.read_motion(obj)
-        gait = analyse(obj, paws=paws)
-        joint_dofs = metrics.major_joint_dofs(motion, gait.names, _point_parents(obj, gait.names),
-                                              gait.paws)
-        entry = {"role": role, "name": obj.name,
-                 **metrics.gait_figures(gait.tips, motion.fps, gait.footfalls),
-                 "range_of_motion": metrics.range_of_motion(motion, joint_dofs)}
-        entries.append(entry)
+        names, heads, tails = armature.joint_positions(obj, *armature.frame_span(obj))
+        points, parents, positions = strides.with_tails(names, _parents(obj, names), heads,
+                                                        tails)
+        paw_points = strides.find_paws(points, parents, positions, override=paws)
+        tips = positions[:, [paw_points[label] for label in strides.PAW_LABELS]]
+        footfalls = strides.find_footfalls(tips, motion.fps)
+        joint_dofs = metrics.major_joint_dofs(motion, points, parents, paw_points)
+        entries.append({"role": role, "name": obj.name,
+                        **metrics.gait_figures(tips, motion.fps, footfalls),
+                        "range_of_motion": metrics.range_of_motion(motion, joint_dofs)})
         label = f"{role}: {obj.name}"
         dofs = _figure_dofs(motion, joint_dofs)
         curves[label] = {dof: motion.curve(dof) for dof in dofs}
-        touchdowns[label] = gait.footfalls.touchdowns("LH")
+        touchdowns[label] = footfalls.touchdowns("LH")
         rates[label] = motion.fps
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     json_path = report.write_report_json(path, report.make_report(entries, notes))
