@@ -20,7 +20,7 @@ def true_positions(breed_name, condition_name):
     return positions, skel.joints
 
 
-def position_error_cm(bvh_path, truth, joints):
+def position_error_cm(bvh_path, truth, joints, truth_fps=60.0):
     """RMS joint-position error in cm, and the duration ratio, of a B' BVH against the truth."""
     bpy.ops.wm.read_factory_settings(use_empty=True)
     obj = files.import_bvh(bvh_path)
@@ -30,7 +30,8 @@ def position_error_cm(bvh_path, truth, joints):
     flat = heads.reshape(motion.frames, -1)
     same_length = resample(flat, np.linspace(0, motion.frames - 1, truth.shape[0]))
     error = same_length.reshape(truth.shape) - truth
-    return 100 * float(np.sqrt(np.mean(np.sum(error**2, axis=2)))), motion.frames / truth.shape[0]
+    duration_ratio = motion.duration / (truth.shape[0] / truth_fps)
+    return 100 * float(np.sqrt(np.mean(np.sum(error**2, axis=2)))), duration_ratio
 
 
 @pytest.mark.parametrize(
