@@ -8,6 +8,7 @@ from bpy.props import (
     IntProperty,
     IntVectorProperty,
     PointerProperty,
+    StringProperty,
 )
 
 ROLES = ("healthy", "affected", "target")
@@ -22,6 +23,7 @@ class GaitRoleItem(bpy.types.PropertyGroup):
     """One armature chosen for a role."""
 
     armature: PointerProperty(type=bpy.types.Object, poll=_is_armature)
+    gait: StringProperty(name="Gait", description="Footfall pattern and strides found")
 
 
 def _range_property(label):

@@ -4,6 +4,7 @@ import bpy
 from bpy.props import EnumProperty, IntProperty
 
 from ..properties import ROLE_LABELS, ROLES
+from ..scene import gaits
 
 _ROLE_ITEMS = [(role, ROLE_LABELS[role], "") for role in ROLES]
 
@@ -34,7 +35,9 @@ class GAIT_OT_role_add(bpy.types.Operator):
         present = {item.armature for item in items}
         for obj in _animated_armatures(context.selected_objects):
             if obj not in present:
-                items.add().armature = obj
+                item = items.add()
+                item.armature = obj
+                item.gait = gaits.summary(obj)
         return {"FINISHED"}
 
 
@@ -63,4 +66,28 @@ class GAIT_OT_role_remove(bpy.types.Operator):
         return {"FINISHED"}
 
 
-classes = (GAIT_OT_role_add, GAIT_OT_role_remove)
+class GAIT_OT_analyse_gaits(bpy.types.Operator):
+    """Find again the footfall pattern and strides of every chosen armature"""
+
+    bl_idname = "gait.analyse_gaits"
+    bl_label = "Analyse Gaits"
+    bl_options = {"REGISTER"}
+
+    @classmethod
+    def poll(cls, context):
+        settings = context.scene.gait_analogy
+        if not any(len(getattr(settings, role)) for role in ROLES):
+            cls.poll_message_set("No armature chosen yet")
+            return False
+        return True
+
+    def execute(self, context):
+        settings = context.scene.gait_analogy
+        for role in ROLES:
+            for item in getattr(settings, role):
+                if item.armature is not None:
+                    item.gait = gaits.summary(item.armature)
+        return {"FINISHED"}
+
+
+classes = (GAIT_OT_role_add, GAIT_OT_role_remove, GAIT_OT_analyse_gaits)

@@ -1,4 +1,4 @@
-"""The "Gait" tab of the 3D Viewport's sidebar."""
+"""The "Gait" tab of the 3D Viewport's sidebar: captures, the analogy, the result."""
 
 import bpy
 
@@ -14,18 +14,33 @@ class VIEW3D_PT_gait_analogy(bpy.types.Panel):
 
     def draw(self, context):
         layout = self.layout
-        settings = context.scene.gait_analogy
-        layout.operator("gait.build_armature", icon="OUTLINER_OB_ARMATURE")  # from markers
+        captures = layout.column(align=True)
+        captures.label(text="Captures")
+        captures.operator("gait.import_c3d", icon="IMPORT")
+        captures.operator("gait.build_armature", icon="OUTLINER_OB_ARMATURE")
+        self._draw_analogy(layout, context.scene.gait_analogy)
+        result = layout.column(align=True)
+        result.label(text="Result")
+        result.operator("gait.clean_footskate", icon="CON_KINEMATIC")
+        result.operator("gait.export_bvh", icon="EXPORT")
+
+    @staticmethod
+    def _draw_analogy(layout, settings):
+        header = layout.row()
+        header.label(text="Analogy  A : A' :: B : B'")
+        header.operator("gait.analyse_gaits", text="", icon="FILE_REFRESH")
         for role in ROLES:
             box = layout.box()
-            header = box.row()
-            header.label(text=ROLE_LABELS[role])
-            header.operator("gait.role_add", text="", icon="ADD").role = role
+            row = box.row()
+            row.label(text=ROLE_LABELS[role])
+            row.operator("gait.role_add", text="", icon="ADD").role = role
             for index, item in enumerate(getattr(settings, role)):
                 row = box.row(align=True)
                 row.prop(item, "armature", text="")
                 remove = row.operator("gait.role_remove", text="", icon="X")
                 remove.role, remove.index = role, index
+                if item.gait:
+                    box.label(text=item.gait)
             box.prop(settings, f"{role}_range")
         options = layout.column(align=True)
         options.prop(settings, "standard_healthy")
@@ -40,12 +55,11 @@ class VIEW3D_PT_gait_analogy(bpy.types.Panel):
         op.healthy_range, op.affected_range, op.target_range = (
             getattr(settings, f"{r}_range") for r in ROLES
         )
-        op.standard_healthy, op.standard_affected = (settings.standard_healthy,
-                                                     settings.standard_affected)
+        op.standard_healthy = settings.standard_healthy
+        op.standard_affected = settings.standard_affected
         op.wa, op.wb = settings.wa, settings.wb
         if not row.enabled:
             layout.label(text="Choose at least one armature for A, A' and B", icon="INFO")
-        layout.operator("gait.export_bvh", icon="EXPORT")
 
 
 classes = (VIEW3D_PT_gait_analogy,)

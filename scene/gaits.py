@@ -3,6 +3,7 @@
 from pathlib import Path
 
 from ..gait_analogy import metrics, report, strides
+from ..gait_analogy.errors import GaitAnalogyError
 from . import armature
 
 
@@ -16,6 +17,16 @@ def analyse(obj, frame_start=None, frame_end=None, paws=None):
     names, heads, tails = armature.joint_positions(obj, start, end)
     return strides.analyse(names, _parents(obj, names), heads, tails, armature.frame_rate(obj),
                            override=paws)
+
+
+def summary(obj):
+    """One line on an armature's gait for the panel: pattern, strides, frames, or the problem."""
+    try:
+        gait = analyse(obj)
+    except GaitAnalogyError as error:
+        return f"strides not found: {error}"
+    strides_held = float(gait.phase[-1] - gait.phase[0])
+    return f"{gait.pattern.name}, {strides_held:.1f} strides, {gait.phase.size} frames"
 
 
 def _parents(obj, names):

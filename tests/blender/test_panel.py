@@ -37,6 +37,8 @@ def test_roles_are_filled_from_the_selection_and_synthesis_runs_from_them(scene)
     settings = scene.gait_analogy
     assert [chosen(settings, r) for r in ("healthy", "affected", "target")] == [
         ["Lab"], ["Lab HD"], ["Other Lab"]]
+    assert settings.healthy[0].gait.startswith("lateral-sequence walk, 2.0 strides"), (
+        settings.healthy[0].gait)
     bpy.ops.gait.synthesize(healthy="Lab", affected="Lab HD", target="Other Lab")
     assert [o.name for o in bpy.data.objects if RESULT_KEY in o] == ["Other Lab as Lab HD"]
     bpy.ops.gait.role_remove(role="target", index=0)
