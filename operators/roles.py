@@ -14,6 +14,15 @@ def _animated_armatures(objects):
             and o.animation_data.action]
 
 
+def _any_chosen(cls, context):
+    """Poll: some armature is chosen for A, A' or B (else say so on the button)."""
+    settings = context.scene.gait_analogy
+    if not any(len(getattr(settings, role)) for role in ROLES):
+        cls.poll_message_set("No armature chosen yet")
+        return False
+    return True
+
+
 class GAIT_OT_role_add(bpy.types.Operator):
     """Add the selected armatures with actions to a role of the analogy"""
 
@@ -53,11 +62,7 @@ class GAIT_OT_role_remove(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        settings = context.scene.gait_analogy
-        if not any(len(getattr(settings, role)) for role in ROLES):
-            cls.poll_message_set("No armature chosen yet")
-            return False
-        return True
+        return _any_chosen(cls, context)
 
     def execute(self, context):
         items = getattr(context.scene.gait_analogy, self.role)
@@ -75,11 +80,7 @@ class GAIT_OT_analyse_gaits(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        settings = context.scene.gait_analogy
-        if not any(len(getattr(settings, role)) for role in ROLES):
-            cls.poll_message_set("No armature chosen yet")
-            return False
-        return True
+        return _any_chosen(cls, context)
 
     def execute(self, context):
         settings = context.scene.gait_analogy
