@@ -4,6 +4,7 @@ import bpy
 from bpy.props import EnumProperty, IntProperty
 
 from ..properties import ROLE_LABELS, ROLES
+from ..scene import gaits
 
 _ROLE_ITEMS = [(role, ROLE_LABELS[role], "") for role in ROLES]
 
@@ -11,6 +12,15 @@ _ROLE_ITEMS = [(role, ROLE_LABELS[role], "") for role in ROLES]
 def _animated_armatures(objects):
     return [o for o in objects if o.type == "ARMATURE" and o.animation_data
             and o.animation_data.action]
+
+
+def _any_chosen(cls, context):
+    """Poll: some armature is chosen for A, A' or B (else say so on the button)."""
+    settings = context.scene.gait_analogy
+    if not any(len(getattr(settings, role)) for role in ROLES):
+        cls.poll_message_set("No armature chosen yet")
+        return False
+    return True
 
 
 class GAIT_OT_role_add(bpy.types.Operator):
@@ -34,7 +44,9 @@ class GAIT_OT_role_add(bpy.types.Operator):
         present = {item.armature for item in items}
         for obj in _animated_armatures(context.selected_objects):
             if obj not in present:
-                items.add().armature = obj
+                item = items.add()
+                item.armature = obj
+                item.gait = gaits.summary(obj)
         return {"FINISHED"}
 
 
@@ -50,11 +62,7 @@ class GAIT_OT_role_remove(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        settings = context.scene.gait_analogy
-        if not any(len(getattr(settings, role)) for role in ROLES):
-            cls.poll_message_set("No armature chosen yet")
-            return False
-        return True
+        return _any_chosen(cls, context)
 
     def execute(self, context):
         items = getattr(context.scene.gait_analogy, self.role)
@@ -63,4 +71,24 @@ class GAIT_OT_role_remove(bpy.types.Operator):
         return {"FINISHED"}
 
 
-classes = (GAIT_OT_role_add, GAIT_OT_role_remove)
+class GAIT_OT_analyse_gaits(bpy.types.Operator):
+    """Find again the footfall pattern and strides of every chosen armature"""
+
+    bl_idname = "gait.analyse_gaits"
+    bl_label = "Analyse Gaits"
+    bl_options = {"REGISTER"}
+
+    @classmethod
+    def poll(cls, context):
+        return _any_chosen(cls, context)
+
+    def execute(self, context):
+        settings = context.scene.gait_analogy
+        for role in ROLES:
+            for item in getattr(settings, role):
+                if item.armature is not None:
+                    item.gait = gaits.summary(item.armature)
+        return {"FINISHED"}
+
+
+classes = (GAIT_OT_role_add, GAIT_OT_role_remove, GAIT_OT_analyse_gaits)

@@ -20,7 +20,7 @@ def true_positions(breed_name, condition_name):
     return positions, skel.joints
 
 
-def position_error_cm(bvh_path, truth, joints):
+def position_error_cm(bvh_path, truth, joints, truth_fps=60.0):
     """RMS joint-position error in cm, and the duration ratio, of a B' BVH against the truth."""
     bpy.ops.wm.read_factory_settings(use_empty=True)
     obj = files.import_bvh(bvh_path)
@@ -30,7 +30,8 @@ def position_error_cm(bvh_path, truth, joints):
     flat = heads.reshape(motion.frames, -1)
     same_length = resample(flat, np.linspace(0, motion.frames - 1, truth.shape[0]))
     error = same_length.reshape(truth.shape) - truth
-    return 100 * float(np.sqrt(np.mean(np.sum(error**2, axis=2)))), motion.frames / truth.shape[0]
+    duration_ratio = motion.duration / (truth.shape[0] / truth_fps)
+    return 100 * float(np.sqrt(np.mean(np.sum(error**2, axis=2)))), duration_ratio
 
 
 @pytest.mark.parametrize(
@@ -51,6 +52,7 @@ def test_synthesized_dog_matches_the_known_affected_dog(run_batch, tmp_path, hea
                      "--target", inputs[2], "--export-bvh", out, "--out", tmp_path / "r.blend")
     assert done.returncode == 0, done.stderr
     assert out.is_file() and (tmp_path / "r.blend").is_file()
+    assert "Frame Time: 0.016667" in out.read_text(), "B' keeps B's 60 fps"
     assert [p.read_bytes() for p in inputs] == before, "input files must not change"
     truth, joints = true_positions(breed_name, condition)
     error, ratio = position_error_cm(out, truth, joints)
