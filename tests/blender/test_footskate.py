@@ -223,7 +223,8 @@ def test_a_shared_action_is_copied_not_changed_for_the_others(scene):
     twin = make_dog(scene, "Twin", synthetic.walk(BREED, strides=1, fps=FPS))
     shared = obj.animation_data.action
     twin.animation_data.action = shared
-    twin.animation_data.action_slot = obj.animation_data.action_slot
+    if bpy.app.version >= (4, 4, 0):  # layered actions: the twin takes the same slot
+        twin.animation_data.action_slot = obj.animation_data.action_slot
     untouched = snapshot(twin)
     bpy.context.view_layer.objects.active = obj
     assert bpy.ops.gait.clean_footskate() == {"FINISHED"}
