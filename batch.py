@@ -131,8 +131,7 @@ def run_synthesize(args):
     from gait_analogy_extension.operators.synthesize import INPUT_KEYS, RESULT_KEY
     from gait_analogy_extension.scene import armature, captures, files, gaits
 
-    bpy.ops.wm.read_factory_settings(use_empty=True)
-    load_extension_state()
+    empty_scene()
     markers, roles = {}, {}
     for role in ("healthy", "affected", "target"):
         roles[role] = []
@@ -191,6 +190,17 @@ def _clean_footskate(obj, paws):
     return "footskate cleaned"
 
 
+def empty_scene():
+    """Start from Blender's empty factory scene, keeping the preferences.
+
+    Not ``read_factory_settings``: resetting the preferences makes Blender delete the wheels of
+    the extensions they do not enable, which takes scipy, ezc3d and matplotlib away from an
+    installed Gait Analogy that this session runs from its folder.
+    """
+    bpy.ops.wm.read_homefile(use_factory_startup=True, use_empty=True)
+    load_extension_state()
+
+
 def load_extension_state():
     """Re-register after a factory reset, which unregisters add-ons loaded by hand."""
     module = sys.modules[PACKAGE]
@@ -236,8 +246,7 @@ def configure_import(parser):
                         "to the capture's")
 
     def run(args):
-        bpy.ops.wm.read_factory_settings(use_empty=True)
-        load_extension_state()
+        empty_scene()
         run_operator(bpy.ops.gait.import_c3d, filepath=str(args.file.resolve()),
                      scale=args.scale, up_axis=args.up_axis, frame_rate=args.frame_rate)
         print(f"gait-analogy: wrote {save_blend(args.out)}")
