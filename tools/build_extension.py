@@ -29,17 +29,22 @@ WHEELS = ROOT / "wheels"
 BUILD = ROOT / "build"
 PYTHON_VERSION = "3.11"
 
-# Packages whose wheels ship inside the extension (numpy is Blender's own).
-BUNDLED = ("ezc3d", "scipy", "c3d")
+# Packages whose wheels ship inside the extension (numpy is Blender's own): the C3D readers,
+# scipy, and matplotlib for the report figures with what it needs. Names as wheels spell them.
+BUNDLED = (
+    "ezc3d", "scipy", "c3d", "matplotlib", "contourpy", "cycler", "fonttools", "kiwisolver",
+    "packaging", "pillow", "pyparsing", "python_dateutil", "tzdata",
+)  # fmt: skip
 
-# Blender platform -> the pip platform tag to fetch for. pip also accepts older tags of the
-# same family (manylinux_2_28 takes manylinux2014 wheels, macosx_12_0 takes macosx_11_0).
-# Blender 4.2 needs glibc 2.28 and macOS 11.2; scipy's arm64 wheels need macOS 12.
+# Blender platform -> the pip platform tags to fetch for, best first. Blender 4.2 needs glibc
+# 2.28 and macOS 11.2; scipy's arm64 wheels need macOS 12. pip takes older macOS tags of the
+# same machine by itself (macosx_12_0 takes macosx_11_0), but each manylinux tag must be named.
 PIP_PLATFORMS = {
-    "linux-x64": "manylinux_2_28_x86_64",
-    "windows-x64": "win_amd64",
-    "macos-arm64": "macosx_12_0_arm64",
-    "macos-x64": "macosx_11_0_x86_64",
+    "linux-x64": tuple(f"manylinux_2_{minor}_x86_64" for minor in range(28, 16, -1))
+    + ("manylinux2014_x86_64",),
+    "windows-x64": ("win_amd64",),
+    "macos-arm64": ("macosx_12_0_arm64",),
+    "macos-x64": ("macosx_11_0_x86_64",),
 }
 
 
@@ -52,12 +57,17 @@ def bundled_pins(requirements=REQUIREMENTS):
     pins = {}
     for line in requirements.read_text().splitlines():
         match = re.fullmatch(r"\s*([A-Za-z0-9_.-]+)\s*==\s*([^\s;#]+).*", line)
-        if match and match.group(1).lower() in BUNDLED:
-            pins[match.group(1).lower()] = match.group(2)
+        if match and wheel_spelling(match.group(1)) in BUNDLED:
+            pins[wheel_spelling(match.group(1))] = match.group(2)
     missing = [name for name in BUNDLED if name not in pins]
     if missing:
         raise BuildError(f"{requirements}: no '==' pin for {', '.join(missing)}")
     return pins
+
+
+def wheel_spelling(name):
+    """A package name as wheel file names spell it: lower case, ``-`` and ``.`` as ``_``."""
+    return re.sub(r"[-_.]+", "_", name).lower()
 
 
 def wheel_platforms(filename):
@@ -79,9 +89,9 @@ def wheel_platforms(filename):
 
 
 def wheel_name_version(filename):
-    """``(name, version)`` of a wheel file name, the name lower-case."""
+    """``(name, version)`` of a wheel file name, the name as :func:`wheel_spelling` gives it."""
     name, version = Path(filename).name.split("-")[:2]
-    return name.lower(), version
+    return wheel_spelling(name), version
 
 
 def find_wheel(folder, name, version, platform):
@@ -98,7 +108,7 @@ def fetch_wheels(pins, wheels=WHEELS):
     """Fetch the bundled wheels for every platform into ``wheels``; returns their file names."""
     wheels.mkdir(exist_ok=True)
     names = set()
-    for platform, pip_platform in PIP_PLATFORMS.items():
+    for platform, pip_platforms in PIP_PLATFORMS.items():
         missing = [
             f"{name}=={version}"
             for name, version in pins.items()
@@ -109,7 +119,8 @@ def fetch_wheels(pins, wheels=WHEELS):
                 command = [
                     sys.executable, "-m", "pip", "download", "--quiet", "--no-deps",
                     "--only-binary=:all:", "--python-version", PYTHON_VERSION,
-                    "--implementation", "cp", "--platform", pip_platform, "--dest", tmp, *missing,
+                    "--implementation", "cp", "--dest", tmp,
+                    *(f"--platform={tag}" for tag in pip_platforms), *missing,
                 ]  # fmt: skip
                 if subprocess.run(command).returncode != 0:
                     raise BuildError(f"pip could not fetch {' '.join(missing)} for {platform}")

@@ -5,9 +5,9 @@
 
 Run by test_install_extension.py in a subprocess whose Blender user folders are empty
 temporary ones and whose Python sees only bpy and numpy, as in a Blender install: scipy,
-ezc3d and c3d can come only from the wheels inside the zip. RUNS.json lists the operators to
-call through the installed extension: ``[{"operator": "gait.x", "args": {...}, "adds":
-{"objects": 1}}]``; in a string argument ``{corpus}`` becomes the CORPUS folder and
+ezc3d, c3d and matplotlib can come only from the wheels inside the zip. RUNS.json lists the
+operators to call through the installed extension: ``[{"operator": "gait.x", "args": {...},
+"adds": {"objects": 1}}]``; in a string argument ``{corpus}`` becomes the CORPUS folder and
 ``{samples}`` the installed extension's sample captures.
 """
 
@@ -20,7 +20,7 @@ import bpy
 
 REPO = "user_default"
 MODULE = f"bl_ext.{REPO}.gait_analogy"
-BUNDLED = ("scipy", "ezc3d", "c3d")
+BUNDLED = ("scipy", "ezc3d", "c3d", "matplotlib", "PIL")  # as imported
 
 
 def run_operator(idname, args):

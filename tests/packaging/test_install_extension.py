@@ -2,7 +2,8 @@
 
 Three Blender sessions (subprocesses) share one empty temporary user folder, so the developer's
 own preferences and extensions are never read or touched, and their Python sees only bpy and
-numpy (as in a Blender install): scipy, ezc3d and c3d must come from the wheels in the zip.
+numpy (as in a Blender install): scipy, ezc3d, c3d and matplotlib must come from the wheels in
+the zip.
 The first installs the zip and uses it (installed_extension.py install), the second runs the
 installed batch.py, the third uninstalls.
 """
@@ -18,7 +19,7 @@ import pytest
 
 HERE = Path(__file__).resolve().parent
 CORPUS = HERE.parents[2] / "shared" / "c3d-corpus"
-BUNDLED = ("scipy", "ezc3d", "c3d")
+BUNDLED = ("scipy", "ezc3d", "c3d", "matplotlib", "PIL")  # as imported
 
 # Operators called through the installed extension, in order: bl_idname, keyword arguments
 # ({samples} = the installed extension's sample captures, {corpus} = the shared C3D corpus) and
@@ -83,6 +84,8 @@ def installed(built_zips, tmp_path_factory):
     batch = Path(report["package_file"]).with_name("batch.py")
     report["demo"] = blender(batch, "demo", "--out", tmp / "demo").stdout
     report["demo_files"] = sorted(path.name for path in (tmp / "demo").iterdir())
+    site = user / "extensions" / ".local" / "lib" / "python3.11" / "site-packages"
+    report["site_after_demo"] = sorted(path.name for path in site.iterdir())
     blender(check, "uninstall", tmp / "uninstall.json")
     report["uninstalled"] = json.loads((tmp / "uninstall.json").read_text())
     return report | {"user": str(user)}
@@ -138,9 +141,11 @@ def test_installed_batch_runs_the_demo_with_the_bundled_wheels(installed):
     # extensions' site-packages.
     # The same B' as the in-session gait.synthesize run on the same samples.
     assert f"{installed['runs'][3]['frames']} frames" in installed["demo"]
+    # The run leaves the installed extension's wheels in place for the next session.
+    assert set(BUNDLED) <= set(installed["site_after_demo"])
+    # The report figure is drawn by the bundled matplotlib.
     assert installed["demo_files"] == [
-        "german_shepherd_hip_dysplasia.blend",
-        "german_shepherd_hip_dysplasia.bvh",
+        f"german_shepherd_hip_dysplasia.{suffix}" for suffix in ("blend", "bvh", "json", "png")
     ]
 
 
@@ -149,6 +154,7 @@ def test_uninstalls_without_leftovers(installed):
     assert uninstalled["uninstall"] == ["FINISHED"]
     assert not uninstalled["left"]
     assert not [name for name in uninstalled["wheels_left"] if name.startswith(BUNDLED)]
+    assert uninstalled["wheels_left"] == []
 
 
 def test_operators_run_through_the_installed_extension(installed):

@@ -49,7 +49,7 @@ def test_manifest_fields(manifest):
 
 def test_manifest_wheels_are_the_pinned_bundle_for_every_platform(build_tool, manifest):
     pins = build_tool.bundled_pins()
-    assert set(pins) == {"scipy", "ezc3d", "c3d"}
+    assert {"scipy", "ezc3d", "c3d", "matplotlib"} <= set(pins) == set(build_tool.BUNDLED)
     wheels = [Path(entry).name for entry in manifest["wheels"]]
     assert not [name for name in wheels if name.lower().startswith("numpy")]  # Blender's own
     for platform in PLATFORMS:
@@ -58,8 +58,8 @@ def test_manifest_wheels_are_the_pinned_bundle_for_every_platform(build_tool, ma
             pins.items()
         ), platform
         for name in fitting:
-            python_tag = name.split("-")[-3]
-            assert python_tag in ("cp311", "py3"), name
+            python_tags = name.split("-")[-3].split(".")
+            assert "cp311" in python_tags or "py3" in python_tags, name
 
 
 def test_wheel_platforms_reads_wheel_tags(build_tool):
