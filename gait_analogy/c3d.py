@@ -3,7 +3,7 @@
 Reading happens in a child process (``c3d_child.py``, run with the host's own Python), so that
 a corrupted file that makes a C++ reader die with a signal gives a :class:`GaitAnalogyError`
 here instead of taking Blender down. The pure-Python ``c3d`` package (with numpy for the data
-section) reads first: it is 3 to 4 times faster than ezc3d on long captures, has no 65,535-frame
+section) reads first: it is 2 to 4 times faster than ezc3d on long captures, has no 65,535-frame
 limit and reads MIPS files and float ``ANALOG:OFFSET``, which ezc3d 1.7.2 refuses; ezc3d reads
 what the ``c3d`` package refuses (it insists that header and parameters agree). Both give the
 same :class:`MarkerCapture` for the same file.

@@ -14,7 +14,7 @@ SOURCE and writes TARGET, an ``.npz`` archive holding
 BACKEND is ``c3d`` (the pure-Python ``c3d`` package for parameters, numpy for the data
 section), ``ezc3d`` or ``auto`` (``c3d``, then ezc3d for a file the ``c3d`` package refuses,
 such as one whose header and parameters disagree). The ``c3d`` path goes first because it is
-3 to 4 times faster than ezc3d on long captures, has no 65,535-frame limit (ezc3d 1.7.2 stops
+2 to 4 times faster than ezc3d on long captures, has no 65,535-frame limit (ezc3d 1.7.2 stops
 there) and reads Intel, DEC and MIPS files. Exit status 0 on success; 3 with a one-line reason
 on stderr when no backend can read the file; each refusal is printed to stderr as it happens,
 so that the parent can tell what was tried if ezc3d then dies. Only numpy and the backend are

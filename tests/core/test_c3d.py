@@ -1,5 +1,6 @@
 """gait_analogy.c3d on the real files of ../shared/c3d-corpus and on files written here."""
 
+import struct
 import subprocess
 import sys
 from pathlib import Path
@@ -59,11 +60,9 @@ def test_variants_of_one_trial_give_the_same_positions(name):
     assert capture.labels == reference.labels
     assert capture.rate == reference.rate and capture.first_frame == reference.first_frame
     assert np.array_equal(capture.valid, reference.valid)
-    # integer storage has a step of POINT:SCALE = 0.0833 mm
-    difference = np.nanmax(np.abs(capture.positions - reference.positions))
-    assert difference <= 0.0834e-3
-    if name in ("Eb015vi", "Eb015si", "TESTDPI"):  # integer storage too: the same numbers
-        assert difference == 0.0
+    # the float files hold the integer files' values (multiples of POINT:SCALE = 0.0833 mm)
+    # exactly, so every variant gives the same numbers
+    np.testing.assert_array_equal(capture.positions, reference.positions)
     assert capture.events == reference.events
 
 
@@ -196,6 +195,20 @@ def test_captures_longer_than_65535_frames_keep_every_frame(tmp_path):
     with pytest.raises(GaitAnalogyError, match="at most 65535 frames"):
         read_c3d(path, backend="ezc3d")
     np.testing.assert_allclose(capture.positions[-5:], positions[-5:], atol=1e-7)
+
+
+def test_ezc3d_reads_what_the_c3d_package_refuses(tmp_path):
+    path = tmp_path / "walk.c3d"
+    positions = walk()
+    write_c3d(path, ["A", "B", "C", "D", "E"], positions, 120.0)
+    data = bytearray(path.read_bytes())
+    data[20:24] = struct.pack("<f", 119.0)  # header rate no longer POINT:RATE
+    path.write_bytes(bytes(data))
+    with pytest.raises(GaitAnalogyError, match="inconsistent frame rate"):
+        read_c3d(path, backend="c3d")
+    capture = read_c3d(path)
+    assert capture.reader == "ezc3d" and capture.rate == 120.0
+    np.testing.assert_allclose(capture.positions, positions, atol=1e-7)
 
 
 def test_truncated_file_imports_what_is_there_with_a_warning(tmp_path):
