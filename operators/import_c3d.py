@@ -95,30 +95,33 @@ class GAIT_OT_import_c3d(bpy.types.Operator, ImportHelper):
         scene = context.scene
         paths = self.paths()
         wm = context.window_manager
-        try:
-            captures = []
-            for path in paths:
+        captures, failures = [], []
+        for path in paths:
+            try:
                 captures.append(read_c3d(
                     path, report=lambda text, name=path.name: self.report(
                         {"WARNING"}, f"{name}: {text}")))
-            if self.frame_rate == "SET" and captures:
-                rate = captures[0].rate
-                scene.render.fps = max(int(round(rate)), 1)
-                scene.render.fps_base = scene.render.fps / rate
-            fps = scene.render.fps / scene.render.fps_base
-            total = sum(len(c.labels) for c in captures)
-            spans, done = [], 0
-            wm.progress_begin(0, max(total, 1))
-            try:
-                for capture in captures:
-                    spans.append(self.build(scene, capture, fps,
-                                            lambda n, base=done: wm.progress_update(base + n)))
-                    done += len(capture.labels)
-            finally:
-                wm.progress_end()
-        except GaitAnalogyError as error:
-            self.report({"ERROR"}, str(error))
+            except GaitAnalogyError as error:
+                failures.append(str(error))
+        if not captures:  # one bad file, or only bad files: an error, nothing changed
+            self.report({"ERROR"}, " ".join(failures))
             return {"CANCELLED"}
+        for failure in failures:  # the other files are imported
+            self.report({"WARNING"}, f"Not imported: {failure}")
+        if self.frame_rate == "SET":
+            rate = captures[0].rate
+            scene.render.fps = max(int(round(rate)), 1)
+            scene.render.fps_base = scene.render.fps / rate
+        fps = scene.render.fps / scene.render.fps_base
+        spans, done = [], 0
+        wm.progress_begin(0, max(sum(len(c.labels) for c in captures), 1))
+        try:
+            for capture in captures:
+                spans.append(self.build(scene, capture, fps,
+                                        lambda n, base=done: wm.progress_update(base + n)))
+                done += len(capture.labels)
+        finally:
+            wm.progress_end()
         spans = [s for s in spans if s is not None]
         if self.set_frame_range and spans:
             scene.frame_start = int(np.floor(min(s[0] for s in spans)))

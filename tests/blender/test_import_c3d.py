@@ -127,6 +127,14 @@ def test_a_bad_file_is_an_error_and_changes_nothing(scene):
     assert len(bpy.data.collections) == 0 and len(bpy.data.objects) == 0
 
 
+@needs_corpus
+def test_dropped_files_import_even_if_one_of_them_is_bad(scene):
+    good, bad = CORPUS / "c3d-org" / "Eb015pi.c3d", CORPUS / "c3d-org" / "bad_parameter_section.c3d"
+    assert bpy.ops.gait.import_c3d(directory=str(good.parent), files=[
+        {"name": bad.name}, {"name": good.name}]) == {"FINISHED"}
+    assert [c.name for c in bpy.data.collections] == ["Eb015pi"]
+
+
 def test_events_become_timeline_markers(scene, tmp_path):
     path = tmp_path / "trot.c3d"
     positions = np.random.default_rng(1).uniform(0, 1, (200, 2, 3))
