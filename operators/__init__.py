@@ -2,9 +2,9 @@
 
 import bpy
 
-from . import import_c3d, synthesize
+from . import export_bvh, import_c3d, roles, synthesize
 
-classes = (*synthesize.classes, *import_c3d.classes)
+classes = (*roles.classes, *synthesize.classes, *export_bvh.classes, *import_c3d.classes)
 
 _register_classes, _unregister_classes = bpy.utils.register_classes_factory(classes)
 
