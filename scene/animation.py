@@ -86,7 +86,14 @@ def write_curve(action, id_owner, data_path, index, frames, values, *, group=Non
     fcurve.keyframe_points.foreach_set("co", co.ravel())
     # an enum takes a list faster than a numpy array (3x, measured on 5.0)
     fcurve.keyframe_points.foreach_set("interpolation", [_INTERPOLATION[interpolation]] * count)
-    fcurve.update()
+    if interpolation != "BEZIER" and (np.diff(co[:, 0]) > 0).all():
+        # keys already in time order that no Bezier segment joins: handles on the keys
+        # themselves, instead of update() (sort and handle fit, 5 times slower: 0.9 s against
+        # 0.16 s for 189 curves of 20,000 keys); Blender refits them when a key is edited
+        fcurve.keyframe_points.foreach_set("handle_left", co.ravel())
+        fcurve.keyframe_points.foreach_set("handle_right", co.ravel())
+    else:
+        fcurve.update()
     return fcurve
 
 

@@ -44,6 +44,11 @@ def test_eb015pi_markers_as_empties_with_gaps(scene):
         assert len(keys) == seen.sum()  # one key per seen frame, none at a gap
         np.testing.assert_allclose(keys[:, 0], 1 + np.flatnonzero(seen))
         np.testing.assert_allclose(keys[:, 1], capture.positions[seen, index, 2], atol=1e-6)
+        # linear between neighbouring keys (the midpoint of a gap's two ends is elsewhere)
+        middle = animation.sample_curve(fcurves[("location", 2)], keys[:-1, 0] + 0.5)
+        halves = (keys[:-1, 1] + keys[1:, 1]) / 2
+        next_frame = np.diff(keys[:, 0]) == 1
+        np.testing.assert_allclose(middle[next_frame], halves[next_frame], atol=1e-6)
         if not seen.all():
             gapped += 1
             hide = fcurves[("hide_viewport", 0)]
