@@ -148,6 +148,7 @@ def _run_child(path, backend, timeout):
                 [sys.executable, "-P", str(CHILD), backend, str(path), str(target)],
                 capture_output=True,
                 text=True,
+                errors="replace",
                 timeout=timeout,
                 env=env,
                 stdin=subprocess.DEVNULL,
