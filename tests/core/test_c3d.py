@@ -113,6 +113,11 @@ def test_dance_with_float_analog_offset():
     assert capture.positions.shape == (499, 40, 3)
     assert capture.rate == pytest.approx(65.05, abs=0.01)
     assert capture.valid.mean() > 0.9
+    # X is up in its data (the floor at 0, a dancer's head at 1.77 m), although POINT:Y_SCREEN
+    # says +Z: the user picks the up axis
+    assert capture.up_axis == "+Z"
+    assert np.nanmin(capture.positions[..., 0]) > 0.0
+    assert 1.6 < np.nanmax(capture.positions[..., 0]) < 2.0
 
 
 @needs_corpus
