@@ -9,7 +9,7 @@ then each measurement runs in a fresh process (so peak memory is its own):
 - operator: ``bpy.ops.gait.import_c3d`` end to end.
 
 Peak memory is the largest resident set of the measuring process and of its reader child.
-Usage: ``python benchmarks/import_c3d.py [--seconds 10 100 1000]``.
+Usage: ``python benchmarks/import_c3d.py [--seconds 10 100 1000] [--repeat 3]``.
 """
 
 import argparse
@@ -96,15 +96,23 @@ def measure(kind, path):
             "keys": int(capture.valid.sum()) * 3, "peak_mb": peak_mb()}
 
 
-def run(kind, path):
-    done = subprocess.run([sys.executable, __file__, "--measure", kind, str(path)],
-                          capture_output=True, text=True, check=True)
-    return json.loads(done.stdout.strip().splitlines()[-1])
+def run(kind, path, repeat):
+    """The measurement in ``repeat`` fresh processes; per figure the smallest (on a shared
+    machine the least disturbed run)."""
+    runs = []
+    for _ in range(repeat):
+        done = subprocess.run([sys.executable, __file__, "--measure", kind, str(path)],
+                              capture_output=True, text=True, check=True)
+        runs.append(json.loads(done.stdout.strip().splitlines()[-1]))
+    return {key: min(r[key] for r in runs) if isinstance(runs[0][key], float) else runs[0][key]
+            for key in runs[0]}
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, nargs="+", default=[10, 100, 1000])
+    parser.add_argument("--repeat", type=int, default=1,
+                        help="runs of each measurement; the smallest figures are printed")
     parser.add_argument("--measure", nargs=2, metavar=("KIND", "PATH"), help=argparse.SUPPRESS)
     parser.add_argument("--write", nargs=2, metavar=("SECONDS", "PATH"), help=argparse.SUPPRESS)
     args = parser.parse_args()
@@ -124,10 +132,8 @@ def main():
             # written in a child: a process's peak memory passes on to the processes it starts
             subprocess.run([sys.executable, __file__, "--write", f"{seconds}", str(path)],
                            check=True)
-            ezc3d_alone = run("ezc3d", path)
-            read = run("read", path)
-            scene = run("scene", path)
-            operator = run("operator", path)
+            ezc3d_alone, read, scene, operator = (
+                run(kind, path, args.repeat) for kind in ("ezc3d", "read", "scene", "operator"))
             row = (f"{seconds:g} s", f"{read['frames']}", f"{path.stat().st_size / 1e6:.0f}",
                    f"{ezc3d_alone['seconds']:.2f} ({ezc3d_alone['frames']} frames)",
                    f"{ezc3d_alone['peak_mb']:.0f}", f"{read['seconds']:.2f}", read["reader"],
