@@ -140,7 +140,10 @@ def _run_child(path, backend, timeout):
     """Run the reader child on ``path``; returns (points, meta) or raises GaitAnalogyError
     (also when the child is killed by a signal or runs past ``timeout`` seconds)."""
     env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join(p for p in sys.path if p)
+    env["PYTHONPATH"] = os.pathsep.join(p for p in sys.path if p)  # ezc3d, c3d from wheels
+    # the child does no linear algebra: one BLAS thread keeps its address space (capped by the
+    # child) small on machines with many cores
+    env["OPENBLAS_NUM_THREADS"] = env["OMP_NUM_THREADS"] = "1"
     with tempfile.TemporaryDirectory(prefix="gait-c3d-") as folder:
         target = Path(folder) / "capture.npz"
         try:
