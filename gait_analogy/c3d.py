@@ -3,7 +3,7 @@
 Reading happens in a child process (``c3d_child.py``, run with the host's own Python), so that
 a corrupted file that makes a C++ reader die with a signal gives a :class:`GaitAnalogyError`
 here instead of taking Blender down. The pure-Python ``c3d`` package (with numpy for the data
-section) reads first: it is 3 to 4 times faster than ezc3d on long captures, has no 65,535-frame
+section) reads first: it is 2 to 4 times faster than ezc3d on long captures, has no 65,535-frame
 limit and reads MIPS files and float ``ANALOG:OFFSET``, which ezc3d 1.7.2 refuses; ezc3d reads
 what the ``c3d`` package refuses (it insists that header and parameters agree). Both give the
 same :class:`MarkerCapture` for the same file.
@@ -140,7 +140,10 @@ def _run_child(path, backend, timeout):
     """Run the reader child on ``path``; returns (points, meta) or raises GaitAnalogyError
     (also when the child is killed by a signal or runs past ``timeout`` seconds)."""
     env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join(p for p in sys.path if p)
+    env["PYTHONPATH"] = os.pathsep.join(p for p in sys.path if p)  # ezc3d, c3d from wheels
+    # the child does no linear algebra: one BLAS thread keeps its address space (capped by the
+    # child) small on machines with many cores
+    env["OPENBLAS_NUM_THREADS"] = env["OMP_NUM_THREADS"] = "1"
     with tempfile.TemporaryDirectory(prefix="gait-c3d-") as folder:
         target = Path(folder) / "capture.npz"
         try:
@@ -148,6 +151,7 @@ def _run_child(path, backend, timeout):
                 [sys.executable, "-P", str(CHILD), backend, str(path), str(target)],
                 capture_output=True,
                 text=True,
+                errors="replace",
                 timeout=timeout,
                 env=env,
                 stdin=subprocess.DEVNULL,

@@ -44,6 +44,11 @@ def test_eb015pi_markers_as_empties_with_gaps(scene):
         assert len(keys) == seen.sum()  # one key per seen frame, none at a gap
         np.testing.assert_allclose(keys[:, 0], 1 + np.flatnonzero(seen))
         np.testing.assert_allclose(keys[:, 1], capture.positions[seen, index, 2], atol=1e-6)
+        # linear between neighbouring keys (the midpoint of a gap's two ends is elsewhere)
+        middle = animation.sample_curve(fcurves[("location", 2)], keys[:-1, 0] + 0.5)
+        halves = (keys[:-1, 1] + keys[1:, 1]) / 2
+        next_frame = np.diff(keys[:, 0]) == 1
+        np.testing.assert_allclose(middle[next_frame], halves[next_frame], atol=1e-6)
         if not seen.all():
             gapped += 1
             hide = fcurves[("hide_viewport", 0)]
@@ -125,6 +130,14 @@ def test_a_bad_file_is_an_error_and_changes_nothing(scene):
     with pytest.raises(RuntimeError, match="bad_parameter_section.c3d: not a readable C3D"):
         bpy.ops.gait.import_c3d(filepath=str(path))
     assert len(bpy.data.collections) == 0 and len(bpy.data.objects) == 0
+
+
+@needs_corpus
+def test_dropped_files_import_even_if_one_of_them_is_bad(scene):
+    good, bad = CORPUS / "c3d-org" / "Eb015pi.c3d", CORPUS / "c3d-org" / "bad_parameter_section.c3d"
+    assert bpy.ops.gait.import_c3d(directory=str(good.parent), files=[
+        {"name": bad.name}, {"name": good.name}]) == {"FINISHED"}
+    assert [c.name for c in bpy.data.collections] == ["Eb015pi"]
 
 
 def test_events_become_timeline_markers(scene, tmp_path):
