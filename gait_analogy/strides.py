@@ -565,7 +565,7 @@ def footfall_pattern(footfalls: Footfalls) -> FootfallPattern:
     symmetric = _circular(hind - 0.5) <= _PHASE_TOLERANCE and _circular(fore - 0.5) <= (
         _PHASE_TOLERANCE
     )
-    name = _symmetric_name(lags["LF"], duty) if symmetric else _asymmetric_name(hind, fore, lags)
+    name = _symmetric_name(lags["LF"], duty) if symmetric else _asymmetric_name(hind, fore)
     order = tuple(sorted(PAW_LABELS, key=lambda p: lags[p]))
     return FootfallPattern(name, bool(symmetric), lags, order, duty, period / footfalls.fps)
 
@@ -589,7 +589,7 @@ def _symmetric_name(lateral, duty):
     return "diagonal-sequence walk" if duty >= 0.5 else "diagonal-sequence amble"
 
 
-def _asymmetric_name(hind, fore, lags):
+def _asymmetric_name(hind, fore):
     hind_together = _circular(hind) <= _PHASE_TOLERANCE / 1.5
     fore_together = _circular(fore) <= _PHASE_TOLERANCE / 1.5
     if hind_together and fore_together:

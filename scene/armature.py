@@ -140,7 +140,7 @@ def _basis_rotations(pose_bone, curves, frames):
     return Rotation.from_euler(mode.lower(), euler[:, order])
 
 
-def forward_frame(obj, root_positions):
+def forward_frame(root_positions):
     """F (3x3): turns the direction of travel (or the armature's +X) onto +X about Z."""
     travel = root_positions[-1, :2] - root_positions[0, :2]
     heading = np.arctan2(travel[1], travel[0]) if np.hypot(*travel) >= _MIN_TRAVEL_M else 0.0
@@ -174,7 +174,7 @@ def read_motion(obj, frame_start=None, frame_end=None):
                         frames)
     rest_root = np.array(root.matrix_local.to_3x3())
     root_positions = np.array(root.head_local) + location @ rest_root.T
-    forward = forward_frame(obj, root_positions)
+    forward = forward_frame(root_positions)
     frames_of = bone_rest_frames(obj, forward)
     columns = [root_positions @ forward.T]
     names = [f"{root.name}.loc_{axis}" for axis in "xyz"]
