@@ -4,6 +4,7 @@ import bpy
 import numpy as np
 import pytest
 from gait_analogy_extension.gait_analogy import skeleton, synthetic
+from gait_analogy_extension.gait_analogy.timewarp import resample
 from gait_analogy_extension.operators.synthesize import RESULT_KEY, GAIT_OT_synthesize
 from gait_analogy_extension.scene import animation, armature
 
@@ -105,3 +106,37 @@ def test_frame_ranges_choose_the_frames_that_correspond(scene):
     motion, _ = armature.read_motion(made)
     assert target.animation_data.action.frame_range[1] >= 2 * stride
     assert abs(motion.frames / stride - 1.10) < 0.05, motion.frames
+
+
+def joint_error_cm(obj, truth_motion, breed):
+    """RMS joint-position error (cm) of an armature against a true motion, time-normalized."""
+    skel = skeleton.canine(breed.proportions)
+    truth, _ = skeleton.forward_kinematics(skel, truth_motion)
+    motion, _ = armature.read_motion(obj)
+    names, heads, _ = armature.joint_positions(obj, *armature.frame_span(obj))
+    heads = heads[:, [names.index(j) for j in skel.joints]].reshape(motion.frames, -1)
+    times = np.linspace(0, motion.frames - 1, truth_motion.frames)
+    heads = resample(heads, times).reshape(truth.shape)
+    return 100 * float(np.sqrt(np.mean(np.sum((heads - truth) ** 2, axis=2))))
+
+
+@pytest.mark.parametrize(("a_strides", "a2_strides"), [(4.2, 3.7), (1.6, 1.5)])
+def test_captures_of_any_start_phase_and_length_are_matched_by_strides(scene, a_strides,
+                                                                      a2_strides):
+    """A, A' and B start at different phases; B' spans all of B, repeating A's strides if short."""
+    lab, gsd = synthetic.breed("labrador"), synthetic.breed("german_shepherd")
+    hip_dysplasia = synthetic.condition("hip_dysplasia")
+    healthy = synthetic.walk(lab, strides=a_strides, phase=0.3)
+    affected = synthetic.apply_condition(synthetic.walk(lab, strides=a2_strides, phase=0.55),
+                                         hip_dysplasia, lab)
+    target = synthetic.walk(gsd, strides=2.6, phase=0.7)
+    for name, motion, breed in (("A", healthy, lab), ("A'", affected, lab), ("B", target, gsd)):
+        armature.create_armature(scene.collection, name, skeleton.canine(breed.proportions),
+                                 motion)
+    bpy.ops.gait.synthesize(healthy="A", affected="A'", target="B")
+    b_prime = next(o for o in bpy.data.objects if RESULT_KEY in o)
+    truth = synthetic.apply_condition(target, hip_dysplasia, gsd)
+    frames = armature.read_motion(b_prime)[0].frames
+    assert abs(frames - truth.frames) <= 2, (frames, truth.frames)
+    error = joint_error_cm(b_prime, truth, gsd)
+    assert error < 2.0, f"B' is {error:.2f} cm RMS from the true affected dog"
