@@ -31,6 +31,7 @@ from scipy.signal import savgol_filter
 
 from .errors import GaitAnalogyError
 from .skeleton import PAWS
+from .strides import lowest_chain_ends, with_tails
 
 CHAIN_BONES = 4  # the paw and three bones above it: thigh..rear_paw, upper_arm..front_paw
 _SMOOTHING_S = 0.1  # window of the Savitzky-Golay speed estimate (s)
@@ -220,7 +221,8 @@ def limb_chains(names, parents, heads, tails, *, paws=None, bones: int = CHAIN_B
         Rest positions of each bone's head and tail (m, Z up).
     paws : sequence of str, optional
         The paw bones. Without it: the canine skeleton's paws if the names have them, else
-        the four chain-ending bones whose tails are lowest at rest.
+        the four chain-ending bones whose tails are lowest at rest
+        (:func:`strides.lowest_chain_ends`, toes of one foot counting as one).
     bones : int
         Chain length, the paw included; shorter where the chain above the paw branches or
         ends (a bone with several children is shared by limbs and never included).
@@ -244,14 +246,10 @@ def limb_chains(names, parents, heads, tails, *, paws=None, bones: int = CHAIN_B
     elif all(p in names for p in PAWS):
         paws = list(PAWS)
     else:
-        leaves = [i for i in range(len(names)) if not children[i] and parents[i] >= 0]
-        if len(leaves) < 4:
-            raise GaitAnalogyError(
-                f"cannot find four paws: the armature has {len(leaves)} chain-ending bones; "
-                "name the paw bones explicitly"
-            )
-        low = sorted(leaves, key=lambda i: np.asarray(tails)[i, 2])[:4]
-        paws = [names[i] for i in sorted(low)]
+        points, point_parents, positions = with_tails(names, parents, np.asarray(heads)[None],
+                                                      np.asarray(tails)[None])
+        ends = lowest_chain_ends(points, point_parents, positions)
+        paws = [names[point_parents[end]] for end in sorted(ends)]
     chains = {}
     for paw in paws:
         chain = [names.index(paw)]

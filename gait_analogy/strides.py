@@ -341,6 +341,28 @@ def find_paws(
             f"joint positions must be (frames, {len(names)}, 3); got {positions.shape}"
         )
     up = np.asarray(up, dtype=np.float64) / np.linalg.norm(up)
+    chosen = lowest_chain_ends(names, parents, positions, up=up)
+    rest = positions[0]
+    extent = np.linalg.norm(rest.max(0) - rest.min(0))
+    forward = _forward(positions, chosen, up, extent)
+    left = np.cross(up, forward)
+    relative = (positions[:, chosen] - positions.mean(axis=1, keepdims=True)).mean(axis=0)
+    order = np.argsort(relative @ forward)
+    paws = {}
+    for pair, kind in ((order[:2], "H"), (order[2:], "F")):
+        right, left_paw = sorted(pair, key=lambda i: float(relative[i] @ left))
+        paws["R" + kind], paws["L" + kind] = chosen[right], chosen[left_paw]
+    return {label: paws[label] for label in PAW_LABELS}
+
+
+def lowest_chain_ends(names, parents, positions: np.ndarray, *, up=(0.0, 0.0, 1.0)) -> list:
+    """The four chain ends (joints without children) nearest the ground: joint indices.
+
+    ``positions`` (frames, joints, 3), one frame (a rest pose) or a motion. Chain ends closer
+    together than 8 % of the skeleton's extent count as one paw (toes of one foot), the lowest
+    standing for it. Raises GaitAnalogyError when there are fewer than four.
+    """
+    up = np.asarray(up, dtype=np.float64) / np.linalg.norm(up)
     ends = np.array(_chain_ends(parents))
     heights = np.percentile(positions[:, ends] @ up, 10, axis=0)
     rest = positions[0]
@@ -353,22 +375,12 @@ def find_paws(
         if all(d > 0.08 * extent for d in apart):
             chosen.append(int(end))
         if len(chosen) == 4:
-            break
-    if len(chosen) < 4:
-        found = ", ".join(names[c] for c in chosen) or "none"
-        raise GaitAnalogyError(
-            f"the armature has only {len(chosen)} separate chain ends near the ground ({found}); "
-            "a dog needs four paws: name them explicitly (LH=bone,LF=bone,RH=bone,RF=bone)"
-        )
-    forward = _forward(positions, chosen, up, extent)
-    left = np.cross(up, forward)
-    relative = (positions[:, chosen] - positions.mean(axis=1, keepdims=True)).mean(axis=0)
-    order = np.argsort(relative @ forward)
-    paws = {}
-    for pair, kind in ((order[:2], "H"), (order[2:], "F")):
-        right, left_paw = sorted(pair, key=lambda i: float(relative[i] @ left))
-        paws["R" + kind], paws["L" + kind] = chosen[right], chosen[left_paw]
-    return {label: paws[label] for label in PAW_LABELS}
+            return chosen
+    found = ", ".join(names[c] for c in chosen) or "none"
+    raise GaitAnalogyError(
+        f"the armature has only {len(chosen)} separate chain ends near the ground ({found}); "
+        "a dog needs four paws: name them explicitly (LH=bone,LF=bone,RH=bone,RF=bone)"
+    )
 
 
 def _chain_ends(parents):
