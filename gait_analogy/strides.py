@@ -110,16 +110,17 @@ def find_footfalls(
 
     A paw counts as landing when it is low and slow and as lifting when it is high or fast
     (hysteresis). Low and high are 4 % and 8 % of ``size`` above the paw's own ground level
-    (the 5th percentile of its height), or a quarter and a half of its usual clearance (the
-    95th percentile) if that is more; slow and fast are 0.2 and 0.4 ``size``/s plus a quarter
-    and a half of the dog's speed, or a quarter and a half of the way from the paw's slow to
-    its fast speeds (10th and 90th percentiles) if that is more. A paw whose ground level is
-    more than 8 % of ``size`` above the lowest paw's never lands (a limb carried). Each
-    stance's ends are then moved to where the paw, for at least ``min_swing``, leaves the
-    position it had at its slowest frame near that end by more than 1.5 % of ``size`` (or
-    4.5 standard deviations of the noise left on the lightly smoothed tips, if that is more;
-    plus the drift of a paw that slides), so that the stance and swing durations do not depend
-    on the thresholds. Made for overground walks (on a treadmill the paws do not stop).
+    (its median height over its slowest 30 % of frames), or a quarter and a half of its usual
+    clearance (the 95th percentile) if that is more; slow and fast are 0.2 and 0.4 ``size``/s
+    plus a quarter and a half of the dog's speed, or a quarter and a half of the way from the
+    paw's slow to its fast speeds (10th and 90th percentiles) if that is more. A paw whose
+    ground level is more than 8 % of ``size`` above the lowest paw's never lands (a limb
+    carried). Each stance's ends are then moved to where the paw, for at least ``min_swing``,
+    leaves the position it had at its slowest frame near that end by more than 1.5 % of
+    ``size`` (or 4.5 standard deviations of the noise left on the lightly smoothed tips, if that
+    is more; plus the drift of a paw that slides), so that the stance and swing durations do
+    not depend on the thresholds. Made for overground walks (on a treadmill the paws do not
+    stop).
     """
     tips = _checked_tips(paw_tips, fps)
     frames = tips.shape[0]
@@ -138,7 +139,10 @@ def find_footfalls(
     fine_sigma = 0.75 * sigma
     fine = _smooth(tips, fine_sigma)
     noise *= _gain(fine_sigma)
-    ground = np.percentile(smooth[:, :, 2], 5, axis=0)
+    # Ground level: the paw's height where it is slowest (its plants), not its lowest point, so
+    # a paw that dips below the floor in swing (an edited or synthesized motion) still lands.
+    slowest = horizontal <= np.percentile(horizontal, 30, axis=0)
+    ground = np.array([np.median(smooth[slowest[:, p], p, 2]) for p in range(4)])
     min_frames = max(2, int(round(min_stance * fps)))
     min_swing_frames = max(2, int(round(min_swing * fps)))
     contact = np.zeros((frames, 4), dtype=bool)

@@ -56,6 +56,20 @@ def test_noise_and_gaps_do_not_move_the_footfalls():
             assert np.abs(a - b).max() / fps <= 0.04  # seconds
 
 
+def test_a_paw_that_dips_below_the_floor_in_swing_still_lands():
+    """An edited motion (a synthesized B') may sink a swinging paw; its plants still count."""
+    fps = 60.0
+    paws = tips(LAB, strides=3, fps=fps, phase=0.2)
+    clean = st.find_footfalls(paws, fps)
+    sunk = paws.copy()
+    lifted = sunk[:, :, 2] > 0.005
+    sunk[:, :, 2] = np.where(lifted, -0.6 * sunk[:, :, 2], sunk[:, :, 2] + 0.015)
+    found = st.find_footfalls(sunk, fps)
+    for label in st.PAW_LABELS:
+        assert found.touchdowns(label).shape == clean.touchdowns(label).shape, label
+        assert np.abs(found.touchdowns(label) - clean.touchdowns(label)).max() <= 2, label
+
+
 def test_a_paw_with_too_little_data_is_refused():
     paws = tips(LAB, strides=2)
     paws[: len(paws) * 2 // 3, 2] = np.nan
