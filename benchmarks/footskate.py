@@ -26,8 +26,7 @@ def run(frames):
     from gait_analogy_extension.gait_analogy import skeleton, synthetic
     from gait_analogy_extension.scene import armature, footskate
 
-    bpy.ops.wm.read_factory_settings(use_empty=True)
-    batch.load_extension_state()
+    batch.empty_scene()
     scene = bpy.context.scene
     scene.render.fps = FPS
     dog = synthetic.breed("labrador")

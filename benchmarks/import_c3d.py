@@ -73,10 +73,8 @@ def measure(kind, path):
 
     import batch
 
-    bpy.ops.wm.read_factory_settings(use_empty=True)
-    extension = batch.load_extension()
-    if not hasattr(bpy.types, "GAIT_OT_import_c3d"):
-        extension.register()
+    batch.load_extension()
+    batch.empty_scene()
     scene = bpy.context.scene
     scene.render.fps = int(RATE)
     if kind == "operator":

@@ -43,15 +43,7 @@ from scipy.linalg import solveh_banded
 
 from . import timewarp
 from .errors import GaitAnalogyError
-from .motion import (
-    Motion,
-    from_analysis_space,
-    pose_features,
-    reorder,
-    same_dofs,
-    to_analysis_space,
-    unwrap_rotations,
-)
+from .motion import Motion, analysed_together, from_analysis_space, pose_features
 
 REFERENCE_FPS = 60.0
 _PRIOR_A = 1e-6
@@ -182,9 +174,8 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     should already be carried onto B's proportions (:func:`motion.scale_locations`). B' has
     B's frame rate and DOF order.
     """
-    names = same_dofs(target, healthy, affected)
-    motions = [unwrap_rotations(reorder(m, names)) for m in (healthy, affected, target)]
-    (a_motion, _), (a2_motion, _), (b_motion, travel) = map(to_analysis_space, motions)
+    (b_motion, travel), (a_motion, _), (a2_motion, _) = analysed_together(target, healthy,
+                                                                           affected)
     b_features = pose_features(b_motion)
     healthy_alignment = timewarp.align(pose_features(a_motion), b_features, max_slope=max_slope)
     affected_alignment = timewarp.align(pose_features(a2_motion), b_features,

@@ -188,6 +188,13 @@ def from_analysis_space(motion: Motion, travel: Travel) -> Motion:
     return motion.with_values(values)
 
 
+def analysed_together(*motions: Motion) -> list:
+    """Motions with the same DOFs, each in the first one's DOF order, unwrapped and in
+    analysis space: a list of ``(motion, travel)`` (see :func:`to_analysis_space`)."""
+    names = same_dofs(*motions)
+    return [to_analysis_space(unwrap_rotations(reorder(m, names))) for m in motions]
+
+
 def _rotation(angle: float) -> np.ndarray:
     c, s = np.cos(angle), np.sin(angle)
     return np.array([[c, -s], [s, c]])

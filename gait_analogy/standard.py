@@ -10,23 +10,14 @@ import numpy as np
 
 from . import timewarp
 from .errors import GaitAnalogyError
-from .motion import (
-    Motion,
-    from_analysis_space,
-    pose_features,
-    reorder,
-    same_dofs,
-    to_analysis_space,
-    unwrap_rotations,
-)
+from .motion import Motion, analysed_together, from_analysis_space, pose_features
 
 
 def standard(motions: list, /, *, max_slope: int = 2) -> Motion:
     """The standard of ``motions`` (Motions with the same DOFs), at the reference's frame rate."""
     if not motions:
         raise GaitAnalogyError("a standard needs at least one motion")
-    names = same_dofs(*motions)
-    analysed = [to_analysis_space(unwrap_rotations(reorder(m, names))) for m in motions]
+    analysed = analysed_together(*motions)
     order = np.argsort([m.duration for m, _ in analysed])
     reference, travel = analysed[order[len(order) // 2]]
     reference_features = pose_features(reference)

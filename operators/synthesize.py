@@ -147,22 +147,23 @@ def _matched(source, target, explicit, notes):
         missing = source if source.gait is None else target
         notes.append(f"{missing.obj.name}: strides not found ({missing.gait_error}); its frames "
                      "are used as they are")
-        return source.obj.name, source.motion
+        return source.obj, source.motion
     strides.check_compatible(source.gait.pattern, target.gait.pattern, source.obj.name,
                              target.obj.name)
     if explicit:
-        return source.obj.name, source.motion
+        return source.obj, source.motion
     name = source.obj.name
     _, segments, cut_notes = strides.match_ranges(target.gait.phase, {name: source.gait.phase},
                                                   target_name=target.obj.name)
     notes.extend(cut_notes)
-    return name, strides.take(source.motion, segments[name])
+    return source.obj, strides.take(source.motion, segments[name])
 
 
 def _normalized(pairs, target_size, as_standard):
-    """(label, motion) pairs carried onto the target's proportions (thesis sec. 3.2)."""
-    scaled = [(name, scale_locations(m, target_size / armature.rest_size(bpy.data.objects[name])))
-              for name, m in pairs]
+    """(label, motion) pairs from (armature, motion) pairs, the motions carried onto the
+    target's proportions (thesis sec. 3.2)."""
+    scaled = [(obj.name, scale_locations(m, target_size / armature.rest_size(obj)))
+              for obj, m in pairs]
     if as_standard and len(scaled) > 1:
         label = "standard(" + "+".join(name for name, _ in scaled) + ")"
         return [(label, standard([m for _, m in scaled]))]

@@ -50,7 +50,7 @@ def write_bvh(path, skel, motion):
     """Build the armature in a fresh scene and export it with Blender's BVH exporter."""
     from gait_analogy_extension.scene import armature, files
 
-    bpy.ops.wm.read_factory_settings(use_empty=True)
+    batch.empty_scene()
     obj = armature.create_armature(bpy.context.scene.collection, Path(path).stem, skel, motion)
     files.export_bvh(obj, path, motion.fps, motion.frames)
 

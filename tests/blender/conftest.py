@@ -11,6 +11,5 @@ batch.load_extension()  # test modules import from gait_analogy_extension
 def scene():
     import bpy
 
-    bpy.ops.wm.read_factory_settings(use_empty=True)
-    batch.load_extension_state()
+    batch.empty_scene()
     return bpy.context.scene

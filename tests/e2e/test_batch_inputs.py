@@ -7,6 +7,7 @@ import numpy as np
 from gait_analogy_extension.gait_analogy import c3d, skeleton, synthetic
 from gait_analogy_extension.scene import armature, files
 
+import batch
 from tests.e2e.conftest import SAMPLES
 from tests.e2e.test_batch_synthesize import position_error_cm, true_positions
 
@@ -48,7 +49,7 @@ def test_no_cleanup_leaves_the_synthesized_footskate(run_batch, tmp_path):
 
 
 def write_gait(path, footfall):
-    bpy.ops.wm.read_factory_settings(use_empty=True)
+    batch.empty_scene()
     dog = synthetic.breed("labrador")
     motion = synthetic.walk(dog, strides=3, footfall=footfall)
     obj = armature.create_armature(bpy.context.scene.collection, path.stem,

@@ -1,12 +1,13 @@
 """batch.py synthesize on the bundled sample dogs, checked against the known B'."""
 
-import bpy
+
 import numpy as np
 import pytest
 from gait_analogy_extension.gait_analogy import skeleton, synthetic
 from gait_analogy_extension.gait_analogy.timewarp import resample
 from gait_analogy_extension.scene import armature, files
 
+import batch
 from tests.e2e.conftest import SAMPLES
 
 
@@ -22,7 +23,7 @@ def true_positions(breed_name, condition_name):
 
 def position_error_cm(bvh_path, truth, joints, truth_fps=60.0):
     """RMS joint-position error in cm, and the duration ratio, of a B' BVH against the truth."""
-    bpy.ops.wm.read_factory_settings(use_empty=True)
+    batch.empty_scene()
     obj = files.import_bvh(bvh_path)
     motion, _ = armature.read_motion(obj)
     names, heads, _ = armature.joint_positions(obj, 1, motion.frames)
