@@ -221,10 +221,13 @@ def read_c3d_package(path, header):
         warnings.simplefilter("ignore")
         try:
             reader = c3d.Reader(handle)
-            markers = reader.point_used
+            # The package gives header and parameter words in their file dtype (uint16), where
+            # numpy 2 keeps arithmetic (NEP 50) and overflows: sizes are Python ints from here.
+            markers = int(reader.point_used)
             scale = float(reader.point_scale)
-            analog_words = reader.analog_used * reader.analog_per_frame
-            declared = reader.last_frame - reader.first_frame + 1
+            analog_words = int(reader.analog_used) * int(reader.analog_per_frame)
+            declared = int(reader.last_frame) - int(reader.first_frame) + 1
+            data_block = int(reader.header.data_block)
             parameters = {}
             for group_name, group in reader.group_items():
                 if not isinstance(group_name, str) or group_name.upper() not in GROUPS:
@@ -236,7 +239,7 @@ def read_c3d_package(path, header):
             raise Unreadable(f"c3d package: {error}") from None
         word = 4 if scale < 0 else 2
         frame_words = 4 * markers + analog_words
-        start = (reader.header.data_block - 1) * 512
+        start = (data_block - 1) * 512
         handle.seek(0, 2)
         room = max(handle.tell() - start, 0) // (frame_words * word) if frame_words else 0
         frames = max(min(declared, room), 0)

@@ -202,6 +202,17 @@ def test_captures_longer_than_65535_frames_keep_every_frame(tmp_path):
     np.testing.assert_allclose(capture.positions[-5:], positions[-5:], atol=1e-7)
 
 
+def test_data_sections_of_more_than_65535_words_are_read_whole(tmp_path):
+    # 300 markers x 120 frames: 144,000 words, past what the header's 16-bit words can count
+    # (numpy 2 keeps their arithmetic in uint16).
+    positions = walk(frames=120, markers=300)
+    path = tmp_path / "wide.c3d"
+    write_c3d(path, [f"M{i}" for i in range(300)], positions, 100.0)
+    capture = read_c3d(path, backend="c3d")
+    assert capture.positions.shape == (120, 300, 3) and capture.warnings == ()
+    np.testing.assert_allclose(capture.positions, positions, atol=1e-7)
+
+
 def test_ezc3d_reads_what_the_c3d_package_refuses(tmp_path):
     path = tmp_path / "walk.c3d"
     positions = walk()
