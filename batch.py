@@ -128,8 +128,8 @@ def configure_synthesize(parser):
 def run_synthesize(args):
     """Import the inputs, run the synthesis operator, clean up, write what was asked for."""
     from gait_analogy_extension.gait_analogy import strides
-    from gait_analogy_extension.operators.synthesize import INPUT_KEYS, RESULT_KEY
     from gait_analogy_extension.scene import armature, captures, files, gaits
+    from gait_analogy_extension.scene.synthesis import INPUT_KEYS, RESULT_KEY
 
     empty_scene()
     markers, roles = {}, {}

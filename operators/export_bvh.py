@@ -5,7 +5,7 @@ from bpy.props import StringProperty
 from bpy_extras.io_utils import ExportHelper
 
 from ..gait_analogy.errors import GaitAnalogyError
-from ..scene import armature, files
+from .guard import all_or_nothing
 from .polls import active_animated_armature
 
 
@@ -23,14 +23,16 @@ class GAIT_OT_export_bvh(bpy.types.Operator, ExportHelper):
     def poll(cls, context):
         return active_animated_armature(cls, context, "export")
 
+    @all_or_nothing
     def execute(self, context):
+        from ..scene import armature, files  # bring scipy: imported when first used
+
         obj = context.active_object
         try:
             motion, _ = armature.read_motion(obj)
             files.export_bvh(obj, self.filepath, motion.fps, motion.frames)
-        except (GaitAnalogyError, OSError) as error:
-            self.report({"ERROR"}, str(error))
-            return {"CANCELLED"}
+        except OSError as error:
+            raise GaitAnalogyError(f"{self.filepath}: {error}") from None
         self.report({"INFO"}, f"Exported {obj.name} to {self.filepath}")
         return {"FINISHED"}
 

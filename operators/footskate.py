@@ -9,8 +9,7 @@ Headless, as the last step of a synthesis::
 import bpy
 from bpy.props import BoolProperty, FloatProperty, StringProperty
 
-from ..gait_analogy.errors import GaitAnalogyError
-from ..scene import footskate
+from .guard import all_or_nothing
 from .polls import active_animated_armature
 
 RESULT_KEY = "gait_footskate"  # object property: the last cleanup's summary
@@ -60,18 +59,16 @@ class GAIT_OT_clean_footskate(bpy.types.Operator):
             return False
         return True
 
+    @all_or_nothing
     def execute(self, context):
+        from ..scene import footskate  # brings scipy: imported when first used
+
         obj = context.active_object
         paws = [name for name in self.paws.split(",") if name.strip()] or None
-        try:
-            result = footskate.clean_footskate(
-                obj, paws=paws, height=self.height, speed=self.speed,
-                min_duration=self.min_duration, blend=self.blend,
-                keep_helpers=self.keep_helpers,
-            )
-        except GaitAnalogyError as error:
-            self.report({"ERROR"}, str(error))
-            return {"CANCELLED"}
+        result = footskate.clean_footskate(
+            obj, paws=paws, height=self.height, speed=self.speed,
+            min_duration=self.min_duration, blend=self.blend, keep_helpers=self.keep_helpers,
+        )
         summary = result.summary()
         obj[RESULT_KEY] = summary
         obj[PLANTS_KEY] = result.ranges()

@@ -7,16 +7,15 @@ markers. Warnings about a file (frames declared and found, markers never seen, m
 are reported, not hidden.
 """
 
+import math
 from pathlib import Path
 
 import bpy
-import numpy as np
 from bpy.props import BoolProperty, CollectionProperty, EnumProperty, FloatProperty, StringProperty
 from bpy_extras.io_utils import ImportHelper
 
 from ..gait_analogy import GaitAnalogyError
-from ..gait_analogy.c3d import read_c3d, up_axis_rotation
-from ..scene import markers
+from .guard import all_or_nothing
 
 UP_AXES = (
     ("AUTO", "From File", "Use POINT:Y_SCREEN, the axis the capture software shows upward "
@@ -91,7 +90,10 @@ class GAIT_OT_import_c3d(bpy.types.Operator, ImportHelper):
             return [Path(self.directory) / item.name for item in self.files if item.name]
         return [Path(self.filepath)]
 
+    @all_or_nothing
     def execute(self, context):
+        from ..gait_analogy.c3d import read_c3d  # numpy: imported when first used
+
         scene = context.scene
         paths = self.paths()
         wm = context.window_manager
@@ -124,8 +126,8 @@ class GAIT_OT_import_c3d(bpy.types.Operator, ImportHelper):
             wm.progress_end()
         spans = [s for s in spans if s is not None]
         if self.set_frame_range and spans:
-            scene.frame_start = int(np.floor(min(s[0] for s in spans)))
-            scene.frame_end = max(int(np.ceil(max(s[1] for s in spans))), scene.frame_start)
+            scene.frame_start = math.floor(min(s[0] for s in spans))
+            scene.frame_end = max(math.ceil(max(s[1] for s in spans)), scene.frame_start)
         for capture in captures:
             self.report({"INFO"}, f"{Path(capture.source).name}: {len(capture.labels)} markers, "
                         f"{capture.frame_count} frames at {capture.rate:g} Hz, "
@@ -134,6 +136,9 @@ class GAIT_OT_import_c3d(bpy.types.Operator, ImportHelper):
 
     def build(self, scene, capture, fps, progress):
         """Build one file's collection and events; returns its (first, last) scene frame."""
+        from ..gait_analogy.c3d import up_axis_rotation
+        from ..scene import markers
+
         up = (capture.up_axis or "+Z") if self.up_axis == "AUTO" else self.up_axis
         start = scene.frame_start if self.frame_start == "SCENE" else None
         frames = markers.scene_frames(capture, fps, start=start)

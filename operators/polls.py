@@ -14,3 +14,8 @@ def active_animated_armature(cls, context, purpose):
         cls.poll_message_set(f"The active armature has no action to {purpose}")
         return False
     return True
+
+
+def marker_empties(collection):
+    """The empties of ``collection``: one per marker in a marker collection."""
+    return [obj for obj in collection.objects if obj.type == "EMPTY"]

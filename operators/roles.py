@@ -4,7 +4,6 @@ import bpy
 from bpy.props import EnumProperty, IntProperty
 
 from ..properties import ROLE_LABELS, ROLES
-from ..scene import gaits
 
 _ROLE_ITEMS = [(role, ROLE_LABELS[role], "") for role in ROLES]
 
@@ -40,6 +39,8 @@ class GAIT_OT_role_add(bpy.types.Operator):
         return True
 
     def execute(self, context):
+        from ..scene import gaits  # brings scipy: imported when first used
+
         items = getattr(context.scene.gait_analogy, self.role)
         present = {item.armature for item in items}
         for obj in _animated_armatures(context.selected_objects):
@@ -83,6 +84,8 @@ class GAIT_OT_analyse_gaits(bpy.types.Operator):
         return _any_chosen(cls, context)
 
     def execute(self, context):
+        from ..scene import gaits
+
         settings = context.scene.gait_analogy
         for role in ROLES:
             for item in getattr(settings, role):

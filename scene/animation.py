@@ -1,6 +1,7 @@
 """The one place that knows how Blender stores animation, for Blender 4.2 LTS up to 5.x.
 
-Blender 4.4 introduced layered actions: F-curves live in a channelbag per action slot, and
+Blender 4.2 keeps an action's F-curves in ``Action.fcurves``. Blender 4.4 introduced layered
+actions: F-curves live in a channelbag per action slot, on a keyframe strip of a layer, and
 ``Action.fcurves`` is gone in 5.0. Everything else in the extension reads and writes F-curves
 through these functions.
 """
@@ -31,17 +32,28 @@ def new_action(id_owner, name, *, share=None):
 
 
 def _channelbag(action, id_owner, create):
-    from bpy_extras import anim_utils
+    """The channelbag of ``id_owner``'s slot in ``action`` (layered actions), or None.
 
+    With ``create`` the action's first layer, its keyframe strip and the channelbag are made
+    where missing: the strip's ``channelbag(slot, ensure=True)`` of Blender 4.4 and newer, not
+    5.0's ``anim_utils`` helpers, which 4.4 and 4.5 do not have.
+    """
     anim = id_owner.animation_data
     slot = anim.action_slot if anim is not None and anim.action == action else None
     if slot is None:
         slot = action.slots[0] if len(action.slots) else None
     if slot is None:
         return None
-    if create:
-        return anim_utils.action_ensure_channelbag_for_slot(action, slot)
-    return anim_utils.action_get_channelbag_for_slot(action, slot)
+    if not len(action.layers):
+        if not create:
+            return None
+        action.layers.new("Layer")
+    strips = action.layers[0].strips
+    if not len(strips):
+        if not create:
+            return None
+        strips.new(type="KEYFRAME")
+    return strips[0].channelbag(slot, ensure=create)
 
 
 def fcurves(action, id_owner):

@@ -3,9 +3,9 @@
 import bpy
 import pytest
 from gait_analogy_extension.gait_analogy import skeleton, synthetic
-from gait_analogy_extension.operators.synthesize import RESULT_KEY
 from gait_analogy_extension.properties import chosen
 from gait_analogy_extension.scene import armature
+from gait_analogy_extension.scene.synthesis import RESULT_KEY
 
 import batch
 

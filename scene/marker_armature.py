@@ -1,0 +1,110 @@
+"""A marker collection read back from the scene, and the dog's armature built from it.
+
+A marker collection holds one empty per marker, named by its label (the C3D importer makes
+one per file, keeping the label in the empty's ``c3d_label`` property and the file in
+``c3d_file``), with ``location`` keyed on every frame the marker is seen. The empties are
+only read: the armature and its action are new.
+"""
+
+import re
+from pathlib import Path
+
+import numpy as np
+
+from ..gait_analogy import markers_to_motion
+from ..gait_analogy.errors import GaitAnalogyError
+from . import animation, armature
+
+_DUPLICATE_SUFFIX = re.compile(r"\.\d{3}$")  # Blender's ".001" for a repeated object name
+_GAP_FACTOR = 1.5  # keys further apart than this times their usual spacing bound a gap
+
+
+def _label(obj):
+    return str(obj.get("c3d_label") or _DUPLICATE_SUFFIX.sub("", obj.name))
+
+
+def _location_curves(obj):
+    anim = obj.animation_data
+    if anim is None or anim.action is None:
+        return None
+    curves = {fc.array_index: fc for fc in animation.fcurves(anim.action, obj)
+              if fc.data_path == "location"}
+    return curves if len(curves) == 3 else None
+
+
+def _keyed_frames(fcurve):
+    keys = np.empty(2 * len(fcurve.keyframe_points))
+    fcurve.keyframe_points.foreach_get("co", keys)
+    return keys[0::2]
+
+
+def read_marker_collection(name, marker_empties):
+    """Labels, positions (frames, markers, 3) in scene units with NaN where a marker has no
+    key, the first scene frame sampled, and the empties read, from the marker empties of the
+    collection ``name``.
+
+    Every whole scene frame from the first to the last key of any marker is sampled; a frame
+    between two keys further apart than 1.5 times the marker's usual key spacing is a gap.
+    """
+    empties = [(obj, _location_curves(obj)) for obj in marker_empties]
+    empties = [(obj, curves) for obj, curves in empties if curves is not None]
+    if not empties:
+        raise GaitAnalogyError(
+            f"collection {name!r} has no empties with animated locations (import "
+            f"a C3D capture first: one empty per marker)")
+    keyed = {obj.name: _keyed_frames(curves[0]) for obj, curves in empties}
+    first = int(np.ceil(min(k.min() for k in keyed.values() if len(k))))
+    last = int(np.floor(max(k.max() for k in keyed.values() if len(k))))
+    frames = np.arange(first, last + 1, dtype=np.float64)
+    positions = np.full((len(frames), len(empties), 3), np.nan)
+    for i, (obj, curves) in enumerate(empties):
+        keys = np.sort(keyed[obj.name])
+        if len(keys) < 2:
+            continue
+        spacing = np.median(np.diff(keys))
+        after = np.clip(np.searchsorted(keys, frames, side="right"), 1, len(keys) - 1)
+        inside = (frames >= keys[0] - 1e-6) & (frames <= keys[-1] + 1e-6)
+        bridged = keys[after] - keys[after - 1] <= _GAP_FACTOR * spacing + 1e-6
+        on_key = np.isclose(keys[after - 1], frames) | np.isclose(keys[after], frames)
+        seen = inside & (bridged | on_key)
+        for axis in range(3):
+            positions[seen, i, axis] = animation.sample_curve(curves[axis], frames[seen])
+    labels = [_label(obj) for obj, _ in empties]
+    return labels, positions, first, [obj for obj, _ in empties]
+
+
+def _capture_file(empties):
+    """The C3D file the markers came from (``c3d_file`` of the empties), or None."""
+    for obj in empties:
+        path = obj.get("c3d_file")
+        if path and Path(str(path)).is_file():
+            return Path(str(path))
+    return None
+
+
+def build_armature(scene, name, marker_empties):
+    """A new armature with the dog's skeleton and its motion baked from ``marker_empties``, the
+    empties of the marker collection ``name``; the empties are only read.
+
+    Returns ``(obj, result)``: the armature and the :class:`markers_to_motion.Reconstruction`,
+    with its warnings.
+    """
+    labels, positions, first, empties = read_marker_collection(name, marker_empties)
+    rate = scene.render.fps / scene.render.fps_base
+    path = _capture_file(empties)
+    measurements = {}
+    if path is not None and path.suffix.lower() == ".c3d":
+        measurements = markers_to_motion.read_markers(path)[3]
+    result = markers_to_motion.rebuild(
+        labels, positions * scene.unit_settings.scale_length, rate,
+        measurements=measurements, capture_path=path,
+        source=f"marker collection {name!r}", first_frame=first)
+    start = scene.frame_start
+    scene.frame_start = first + result.first  # create_armature keys from frame_start
+    try:
+        obj = armature.create_armature(scene.collection, f"{name} skeleton",
+                                       result.skeleton, result.motion)
+    finally:
+        scene.frame_start = start
+    obj[armature.FPS_KEY] = rate
+    return obj, result

@@ -1,0 +1,140 @@
+"""B' armatures from healthy (A), affected (A') and target (B) armatures: gait.synthesize's work.
+
+Each B' is a new armature with B's bones and its own action; the inputs are only read.
+"""
+
+import bpy
+
+from ..gait_analogy import analogy, strides
+from ..gait_analogy.errors import GaitAnalogyError
+from ..gait_analogy.motion import same_dofs, scale_locations
+from ..gait_analogy.standard import standard
+from . import armature, gaits
+
+RESULT_KEY = "gait_analogy_result"
+INPUT_KEYS = {"A": "gait_healthy", "A'": "gait_affected", "B": "gait_target"}  # B' properties
+ROLES = ("healthy", "affected", "target")
+
+
+def synthesize(collection, names, *, ranges, standards, weights, max_slope=2, paws="",
+               notes=None, progress=None):
+    """Make every B' of the analogy; returns the new armature objects, linked into
+    ``collection``.
+
+    ``names``: per role of :data:`ROLES`, armature names, comma-separated; ``ranges``: per role,
+    (first, last) frame or (0, 0) for all; ``standards``: per role "healthy" and "affected",
+    whether several motions are averaged into one; ``weights``: :class:`analogy.Weights`;
+    ``paws``: "LH=bone,..." or empty. Notes on what was cut or repeated are appended to
+    ``notes``; ``progress(done, total)`` is called as results are made.
+    """
+    notes = [] if notes is None else notes
+    paw_bones = strides.parse_paws(paws) if paws.strip() else None
+    inputs = {role: [_Input(obj, ranges[role], paw_bones)
+                     for obj in _armatures(names[role], role)]
+              for role in ROLES}
+    jobs = []
+    for target in inputs["target"]:
+        _check_bones(target, inputs["healthy"] + inputs["affected"])
+        size = armature.rest_size(target.obj)
+        chosen = {}
+        for role in ("healthy", "affected"):
+            matched = [_matched(source, target, tuple(ranges[role]) != (0, 0), notes)
+                       for source in inputs[role]]
+            chosen[role] = _normalized(matched, size, standards[role])
+        jobs += [(target, a, a2) for a in chosen["healthy"] for a2 in chosen["affected"]]
+    results = []
+    for done, (target, a, a2) in enumerate(jobs):
+        synthesis = analogy.synthesize(a[1], a2[1], target.motion, weights=weights,
+                                       max_slope=max_slope)
+        results.append(_write_result(collection, target, a[0], a2[0], synthesis.motion))
+        if progress is not None:
+            progress(done + 1, len(jobs))
+    return results
+
+
+def _armatures(names, role):
+    """The armature objects named in a comma-separated list; raises for missing ones."""
+    found = []
+    for name in (n.strip() for n in names.split(",")):
+        if not name:
+            continue
+        obj = bpy.data.objects.get(name)
+        if obj is None or obj.type != "ARMATURE":
+            raise GaitAnalogyError(f"{role} {name!r} is not an armature in this file")
+        if obj.animation_data is None or obj.animation_data.action is None:
+            raise GaitAnalogyError(f"{role} armature {name!r} has no action")
+        found.append(obj)
+    if not found:
+        raise GaitAnalogyError(f"choose at least one {role} armature")
+    return found
+
+
+def _check_bones(target, others):
+    for other in others:
+        try:
+            same_dofs(target.motion, other.motion)
+        except GaitAnalogyError as error:
+            raise GaitAnalogyError(
+                f"armatures {target.obj.name!r} and {other.obj.name!r} do not share their "
+                f"bones: {error}"
+            ) from None
+
+
+class _Input:
+    """An input armature: its motion over the chosen frames, and its gait where it has one."""
+
+    def __init__(self, obj, frame_range, paws):
+        self.obj = obj
+        start, end = (None, None) if tuple(frame_range) == (0, 0) else frame_range
+        self.motion, self.forward = armature.read_motion(obj, start, end)
+        try:
+            self.gait = gaits.analyse(obj, start, end, paws)
+        except GaitAnalogyError as error:
+            self.gait, self.gait_error = None, str(error)
+
+
+def _matched(source, target, explicit, notes):
+    """The source's motion cut to the gait phases where the target starts and ends.
+
+    Refuses a source whose footfall pattern does not fit the target's. Frames the user chose
+    (``explicit``), or motions whose strides cannot be found, are taken as they are.
+    """
+    if source.gait is None or target.gait is None:
+        missing = source if source.gait is None else target
+        notes.append(f"{missing.obj.name}: strides not found ({missing.gait_error}); its frames "
+                     "are used as they are")
+        return source.obj, source.motion
+    strides.check_compatible(source.gait.pattern, target.gait.pattern, source.obj.name,
+                             target.obj.name)
+    if explicit:
+        return source.obj, source.motion
+    name = source.obj.name
+    _, segments, cut_notes = strides.match_ranges(target.gait.phase, {name: source.gait.phase},
+                                                  target_name=target.obj.name)
+    notes.extend(cut_notes)
+    return source.obj, strides.take(source.motion, segments[name])
+
+
+def _normalized(pairs, target_size, as_standard):
+    """(label, motion) pairs from (armature, motion) pairs, the motions carried onto the
+    target's proportions (thesis sec. 3.2)."""
+    scaled = [(obj.name, scale_locations(m, target_size / armature.rest_size(obj)))
+              for obj, m in pairs]
+    if as_standard and len(scaled) > 1:
+        label = "standard(" + "+".join(name for name, _ in scaled) + ")"
+        return [(label, standard([m for _, m in scaled]))]
+    return scaled
+
+
+def _write_result(collection, target, healthy_label, affected_label, motion):
+    """A new armature with B's bones and the synthesized motion; the inputs stay as they are."""
+    target_obj = target.obj
+    name = f"{target_obj.name} as {affected_label}"
+    obj = armature.copy_armature(target_obj, name, collection)
+    armature.write_motion(obj, motion, name, forward=target.forward)
+    obj[armature.FPS_KEY] = motion.fps
+    obj[RESULT_KEY] = f"{healthy_label} : {affected_label} :: {target_obj.name}"
+    for key, label in zip(INPUT_KEYS.values(), (healthy_label, affected_label, target_obj.name),
+                          strict=True):
+        obj[key] = label
+    return obj
