@@ -5,6 +5,7 @@ from bpy.props import StringProperty
 from bpy_extras.io_utils import ExportHelper
 
 from ..gait_analogy.errors import GaitAnalogyError
+from ..scene import bvh_addon
 from .guard import all_or_nothing
 from .polls import active_animated_armature
 
@@ -21,6 +22,10 @@ class GAIT_OT_export_bvh(bpy.types.Operator, ExportHelper):
 
     @classmethod
     def poll(cls, context):
+        problem = bvh_addon.disabled("export")
+        if problem is not None:
+            cls.poll_message_set(problem)
+            return False
         return active_animated_armature(cls, context, "export")
 
     @all_or_nothing

@@ -7,6 +7,7 @@ import bpy
 from mathutils import Matrix
 
 from ..gait_analogy.errors import GaitAnalogyError
+from . import bvh_addon
 from .armature import FPS_KEY
 
 
@@ -40,6 +41,7 @@ def import_bvh(path):
     path = Path(path)
     if not path.is_file():
         raise GaitAnalogyError(f"{path}: no such file")
+    _require_addon(path, "import")
     fps = bvh_frame_rate(path)
     before = set(bpy.data.objects)
     try:
@@ -58,6 +60,12 @@ def import_bvh(path):
     return obj
 
 
+def _require_addon(path, direction):
+    problem = bvh_addon.disabled(direction)
+    if problem is not None:
+        raise GaitAnalogyError(f"{path}: cannot {direction} it: {problem}")
+
+
 def set_scene_rate(scene, fps):
     """Set the scene's frame rate to ``fps`` (any positive rate, via fps_base)."""
     whole = max(1, int(round(fps)))
@@ -74,6 +82,7 @@ def export_bvh(obj, path, fps, frame_count):
     Blender's Z-up to Y-up is exported (the pose, stored relative to each bone's rest, turns with
     it) and removed again; ``obj`` is not changed.
     """
+    _require_addon(path, "export")
     scene = bpy.context.scene
     set_scene_rate(scene, fps)
     view_layer = bpy.context.view_layer
