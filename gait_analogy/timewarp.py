@@ -8,6 +8,14 @@ continuous, causal (monotone) and its slope stays within [1 / max_slope, max_slo
 is charged ``(di + dj) * distance``, so every path from the first frame pair to the last has
 the same total weight and no step shape is favoured.
 
+Up to a million frame pairs (1,000 x 1,000 frames) the whole grid is searched. Beyond, the
+motions are first pooled over 4 frames and aligned (recursively, the same way), and the full
+resolution search keeps to a band of 128 frames either side of that coarse path, so time and
+memory grow with the frames, not their square; the band is doubled wherever the best path in
+it comes near its edge. On long sample walks and on real captures the banded path is the one
+the full search finds (``tests/core/test_timewarp.py``). Each source frame is one vectorised
+step over its band; the step taken into each cell is recovered afterwards in bulk.
+
 Warping follows the thesis's three cases for each target frame:
 
 - one source frame to one target frame: copy;
@@ -23,7 +31,10 @@ from scipy.interpolate import CubicSpline
 
 from .errors import GaitAnalogyError
 
-_BLOCK_ROWS = 256
+_BLOCK_ROWS = 256  # source frames whose distances are computed at once
+_FULL_SEARCH_PAIRS = 1_000_000
+_POOLED_FRAMES = 4  # frames per frame of the coarse alignment
+_BAND_RADIUS = 128  # frames searched either side of the coarse alignment's cells
 
 
 @dataclass(frozen=True)
@@ -51,7 +62,8 @@ class Alignment:
         return self.source_time.shape[0]
 
 
-def align(source: np.ndarray, target: np.ndarray, /, *, max_slope: int = 2) -> Alignment:
+def align(source: np.ndarray, target: np.ndarray, /, *, max_slope: int = 2,
+          search: str = "auto") -> Alignment:
     """Align ``source`` (n, d) to ``target`` (m, d) pose features; first and last frames meet.
 
     Parameters
@@ -61,6 +73,12 @@ def align(source: np.ndarray, target: np.ndarray, /, *, max_slope: int = 2) -> A
     max_slope : int
         The largest number of frames of one motion that may pass while the other advances by
         one (2 allows half speed to double speed).
+    search : {"auto", "full", "banded"}
+        "full" searches every frame pair (time and memory grow with n * m); "banded" searches
+        a band of frames around a coarse alignment of the motions pooled over a few frames
+        (time and memory grow with n + m; the band is widened until the best path in it
+        keeps clear of its edges). "auto" searches fully up to a million frame pairs
+        (1,000 x 1,000 frames), banded beyond.
 
     Examples
     --------
@@ -75,6 +93,8 @@ def align(source: np.ndarray, target: np.ndarray, /, *, max_slope: int = 2) -> A
     n, m = source.shape[0], target.shape[0]
     if max_slope < 2:
         raise GaitAnalogyError(f"max_slope must be at least 2; got {max_slope}")
+    if search not in ("auto", "full", "banded"):
+        raise GaitAnalogyError(f"search must be 'auto', 'full' or 'banded'; got {search!r}")
     if n < 2 or m < 2:
         raise GaitAnalogyError(f"cannot align motions of {n} and {m} frames")
     if not (m - 1) <= max_slope * (n - 1) or not (n - 1) <= max_slope * (m - 1):
@@ -82,8 +102,15 @@ def align(source: np.ndarray, target: np.ndarray, /, *, max_slope: int = 2) -> A
             f"motions of {n} and {m} frames differ in length by more than the slope limit "
             f"{max_slope}; choose frame ranges that hold the same strides"
         )
-    choice = _accumulate(source, target, max_slope)
-    path = _backtrack(choice, max_slope)
+    full = search == "full" or (search == "auto" and n * m <= _FULL_SEARCH_PAIRS)
+    if full or min(n, m) < 2 * _POOLED_FRAMES:
+        path = _search(source, target, np.zeros(n, dtype=np.int64), m, max_slope)
+    else:
+        path = _banded_search(source, target, max_slope)
+    if path is None:
+        raise GaitAnalogyError(
+            "no alignment within the slope limit joins the first and last frames"
+        )
     source_time, span = _dense_correspondence(path, m)
     return Alignment(path=path, source_time=source_time, span=span)
 
@@ -95,52 +122,160 @@ def _steps(max_slope: int) -> list:
     ]
 
 
-def _accumulate(source, target, max_slope):
-    """Accumulated cost by rows; returns the chosen step per cell, (n, m) int8 (-1 unreachable)."""
+def _banded_search(source, target, max_slope):
+    """The best path within a band around the alignment of the pooled motions, (steps, 2).
+
+    The coarse alignment takes one more frame per step than ``max_slope`` only where pooling
+    rounds the lengths beyond the limit. The band is doubled until the path found keeps
+    ``max_slope`` frames clear of its inner edges; at the full width this is the full search.
+    """
+    pooled_source, pooled_target = _pool(source), _pool(target)
+    n_c, m_c = pooled_source.shape[0], pooled_target.shape[0]
+    within = max(n_c - 1, m_c - 1) <= max_slope * (min(n_c, m_c) - 1)
+    coarse = align(pooled_source, pooled_target,
+                   max_slope=max_slope if within else max_slope + 1).path
+    n, m = source.shape[0], target.shape[0]
+    radius = _BAND_RADIUS
+    while True:
+        lo, width = _band_around(coarse, n, m, radius)
+        path = _search(source, target, lo, width, max_slope)
+        if width == m or (path is not None and _clear_of_edges(path, lo, width, m, max_slope)):
+            return path
+        radius *= 2
+
+
+def _pool(features):
+    """Means of consecutive groups of ``_POOLED_FRAMES`` frames (the last may be shorter)."""
+    starts = np.arange(0, features.shape[0], _POOLED_FRAMES)
+    counts = np.diff(np.r_[starts, features.shape[0]])[:, None]
+    return np.add.reduceat(features, starts, axis=0) / counts
+
+
+def _band_around(coarse_path, n, m, radius):
+    """Band of the full grid around a path of the pooled grid: (lo (n,) int64, width).
+
+    Each source frame i searches target frames lo[i] .. lo[i] + width - 1: the frames of the
+    pooled cells the path crosses, widened by ``radius`` target frames on each side.
+    """
+    f = _POOLED_FRAMES
+    rows, columns = coarse_path[:, 0], coarse_path[:, 1]
+    pooled_rows = rows[-1] + 1
+    lo = np.full(pooled_rows, m, dtype=np.int64)
+    hi = np.full(pooled_rows, -1, dtype=np.int64)
+    np.minimum.at(lo, rows, columns * f)
+    np.maximum.at(hi, rows, columns * f + f - 1)
+    # pooled rows a (k, 1) step passes over: between their neighbours
+    lo = np.minimum.accumulate(lo[::-1])[::-1]
+    hi = np.maximum.accumulate(hi)
+    lo = np.clip(np.repeat(lo, f)[:n] - radius, 0, m - 1)
+    hi = np.clip(np.repeat(hi, f)[:n] + radius, 0, m - 1)
+    width = int((hi - lo).max()) + 1
+    return np.minimum(lo, m - width), width
+
+
+def _clear_of_edges(path, lo, width, m, margin):
+    """True if no cell of ``path`` lies within ``margin`` frames of an inner band edge."""
+    i, j = path[:, 0], path[:, 1]
+    near_low = (j - lo[i] < margin) & (lo[i] > 0)
+    near_high = (lo[i] + width - 1 - j < margin) & (lo[i] + width < m)
+    return not (near_low | near_high).any()
+
+
+def _search(source, target, lo, width, max_slope):
+    """Slope-limited DP over the band ``lo`` (n,), ``width``; the best path, or None.
+
+    ``lo`` is non-decreasing; source frame i searches target frames lo[i] + (0 .. width - 1).
+    The steps (1, k) and (k, 1) have the same weight, so each row takes the diagonal, then per
+    k the cheaper of those two predecessors plus the weighted distance. The first step of least
+    cost wins a tie, as in a cell-by-cell search.
+    """
     n, m = source.shape[0], target.shape[0]
     steps = _steps(max_slope)
-    depth = max_slope + 1
-    cost = np.full((depth, m), np.inf)  # ring buffer of the last rows
-    choice = np.full((n, m), -1, dtype=np.int8)
+    top = max_slope  # rows of inf before frame 0, where (k, 1) steps would start
+    lo_rows = np.r_[np.zeros(top, dtype=np.int64), lo]
+    shift = max(int((lo_rows[di:] - lo_rows[:-di]).max()) for di in range(1, max_slope + 1))
+    pad = max_slope  # inf cells left of every band row, and ``shift`` more on its right
+    cost = np.full((top + n, pad + width + shift), np.inf)
+    cost[top, pad] = 0.0
+    distance = _band_distances(source, target, lo, width)
+    # per stored row r and step (di, dj): where the predecessor cells start in row r - di
+    starts = {step: (pad + lo_rows[top:] - lo_rows[top - step[0]: top + n - step[0]]
+                     - step[1]).tolist() for step in steps}
+    diagonal = starts[(1, 1)]
+    sides = [(k, starts[(1, k)], starts[(k, 1)]) for k in range(2, max_slope + 1)]
+    weights = np.arange(2, max_slope + 2, dtype=np.float64)[:, None, None]
+    scratch = np.empty(width)
+    for block_start in range(0, n, _BLOCK_ROWS):
+        weighted = weights * distance[block_start: block_start + _BLOCK_ROWS]
+        for offset in range(1 if block_start == 0 else 0, weighted.shape[1]):
+            i = block_start + offset
+            r = i + top
+            row = cost[r, pad: pad + width]
+            start = diagonal[i]
+            np.add(cost[r - 1, start: start + width], weighted[0, offset], out=row)
+            for k, along, down in sides:
+                a, d = along[i], down[i]
+                np.minimum(cost[r - 1, a: a + width], cost[r - k, d: d + width], out=scratch)
+                scratch += weighted[k - 1, offset]
+                np.minimum(row, scratch, out=row)
+    if not np.isfinite(cost[top + n - 1, pad + m - 1 - lo[n - 1]]):
+        return None
+    choice = _choices(cost[top:], distance, lo, pad, steps)
+    return _backtrack(choice, lo.tolist(), m, steps)
+
+
+def _band_distances(source, target, lo, width):
+    """Squared pose distances of each source frame i to target frames lo[i] + (0 .. width - 1)."""
+    n = source.shape[0]
+    offsets = np.arange(width)
+    distance = np.empty((n, width))
     target_sq = np.einsum("ij,ij->i", target, target)
     for block_start in range(0, n, _BLOCK_ROWS):
-        block = source[block_start : block_start + _BLOCK_ROWS]
-        distance = (
-            np.einsum("ij,ij->i", block, block)[:, None] + target_sq[None, :] - 2 * block @ target.T
-        )
-        np.maximum(distance, 0.0, out=distance)
-        for offset, row_distance in enumerate(distance):
-            i = block_start + offset
-            row = np.full(m, np.inf)
-            if i == 0:
-                row[0] = 0.0
-                choice[0, 0] = 0
-            else:
-                best = np.full(m, np.inf)
-                for k, (di, dj) in enumerate(steps):
-                    if di > i:
-                        continue
-                    previous = cost[(i - di) % depth]
-                    candidate = np.full(m, np.inf)
-                    candidate[dj:] = previous[:-dj] + (di + dj) * row_distance[dj:]
-                    better = candidate < best
-                    best[better] = candidate[better]
-                    choice[i, better] = k
-                row = best
-            cost[i % depth] = row
-    if choice[n - 1, m - 1] < 0:
-        raise GaitAnalogyError(
-            "no alignment within the slope limit joins the first and last frames"
-        )
+        block = source[block_start: block_start + _BLOCK_ROWS]
+        block_lo = lo[block_start: block_start + _BLOCK_ROWS]
+        first, last = int(block_lo[0]), int(block_lo[-1])
+        products = block @ target[first: last + width].T
+        if first == last:  # a block of the full grid, or of a band standing still
+            block_target_sq = target_sq[first: first + width]
+        else:
+            columns = (block_lo - first)[:, None] + offsets
+            products = np.take_along_axis(products, columns, axis=1)
+            block_target_sq = target_sq[block_lo[:, None] + offsets]
+        out = distance[block_start: block_start + block.shape[0]]
+        np.multiply(products, -2.0, out=out)
+        out += block_target_sq
+        out += np.einsum("ij,ij->i", block, block)[:, None]
+        np.maximum(out, 0.0, out=out)
+    return distance
+
+
+def _choices(cost, distance, lo, pad, steps):
+    """The step into each band cell of least accumulated cost: (n, width) int8 step indices,
+    the first such step where several tie."""
+    n, width = distance.shape
+    windows = np.lib.stride_tricks.sliding_window_view(cost, width, axis=1)
+    choice = np.zeros((n, width), dtype=np.int8)
+    candidate = np.empty((_BLOCK_ROWS, width))
+    for block_start in range(1, n, _BLOCK_ROWS):
+        block = slice(block_start, min(block_start + _BLOCK_ROWS, n))
+        rows = np.arange(block.start, block.stop)
+        best = cost[block, pad: pad + width]
+        out = candidate[: rows.shape[0]]
+        for k in range(len(steps) - 1, -1, -1):
+            di, dj = steps[k]
+            previous = np.maximum(rows - di, 0)
+            np.multiply(distance[block], di + dj, out=out)
+            out += windows[previous, pad + lo[rows] - lo[previous] - dj]
+            out[rows < di] = np.inf
+            np.putmask(choice[block], out == best, k)
     return choice
 
 
-def _backtrack(choice, max_slope):
-    steps = _steps(max_slope)
-    i, j = choice.shape[0] - 1, choice.shape[1] - 1
+def _backtrack(choice, lo, m, steps):
+    i, j = choice.shape[0] - 1, m - 1
     path = [(i, j)]
     while i > 0 or j > 0:
-        di, dj = steps[choice[i, j]]
+        di, dj = steps[choice[i, j - lo[i]]]
         i, j = i - di, j - dj
         path.append((i, j))
     return np.array(path[::-1], dtype=np.int64)
@@ -152,15 +287,17 @@ def _dense_correspondence(path, target_frames):
     span = np.full((target_frames, 2), -1, dtype=np.int64)
     source_time[0] = 0.0
     span[0] = (0, 0)
-    for (i0, j0), (i1, j1) in zip(path[:-1], path[1:], strict=True):
-        if j1 - j0 == 1:
-            span[j1] = (i0 + 1, i1)
-            source_time[j1] = 0.5 * (i0 + 1 + i1)
-        else:
-            skipped = np.arange(j0 + 1, j1)
-            source_time[skipped] = i0 + (skipped - j0) / (j1 - j0)
-            span[j1] = (i1, i1)
-            source_time[j1] = i1
+    (i0, j0), (i1, j1) = path[:-1].T, path[1:].T
+    dj = j1 - j0
+    one = dj == 1  # (1, 1) or (k, 1): gathers source frames i0 + 1 .. i1
+    span[j1[one], 0], span[j1[one], 1] = i0[one] + 1, i1[one]
+    source_time[j1[one]] = 0.5 * (i0[one] + 1 + i1[one])
+    many = ~one  # (1, k): copies i1 at j1, interpolates the target frames skipped
+    span[j1[many], 0], span[j1[many], 1] = i1[many], i1[many]
+    source_time[j1[many]] = i1[many]
+    for skipped in range(1, int(dj.max())):
+        step = dj > skipped
+        source_time[j0[step] + skipped] = i0[step] + skipped / dj[step]
     return source_time, span
 
 

@@ -3,8 +3,9 @@
 import numpy as np
 import pytest
 
-from gait_analogy import timewarp
+from gait_analogy import synthetic, timewarp
 from gait_analogy.errors import GaitAnalogyError
+from gait_analogy.motion import analysed_together, pose_features
 
 
 def sine(frames, cycles=3.0):
@@ -70,3 +71,77 @@ def test_limit_slope_keeps_a_curve_within_its_limits():
     limited = timewarp.limit_slope(wobbly, 2)
     steps = np.diff(limited)
     assert steps.min() >= 0.5 - 1e-12 and steps.max() <= 2 + 1e-12
+
+
+def features(*motions):
+    """Pose features of motions analysed together, as the analogy aligns them."""
+    return [pose_features(motion) for motion, _ in analysed_together(*motions)]
+
+
+def long_walk(name, condition=None, *, strides, seed=0):
+    """A sample dog (as in samples/, 0.3 degree and 1 mm of noise) walking ``strides``."""
+    breed = synthetic.breed(name)
+    motion = synthetic.walk(breed, strides=strides)
+    if condition:
+        motion = synthetic.apply_condition(motion, synthetic.condition(condition), breed)
+    return synthetic.add_noise(motion, degrees=0.3, metres=0.001, seed=seed)
+
+
+def assert_banded_equals_full(source, target):
+    full = timewarp.align(source, target, search="full")
+    banded = timewarp.align(source, target, search="banded")
+    assert np.array_equal(banded.path, full.path), (
+        f"banded and full alignments differ at {np.sum(banded.source_time != full.source_time)}"
+        f" of {target.shape[0]} frames, by up to "
+        f"{np.abs(banded.source_time - full.source_time).max():.0f} frames")
+    return full
+
+
+@pytest.mark.parametrize("healthy, affected, target", [
+    (("labrador", None), ("labrador", "hip_dysplasia"), ("german_shepherd", None)),
+    (("golden_retriever", None), ("golden_retriever", "muscular_dystrophy"), ("labrador", None)),
+])
+def test_the_banded_search_finds_the_full_path_on_long_sample_walks(healthy, affected, target):
+    b, a, a_prime = features(long_walk(*target, strides=30, seed=1),
+                             long_walk(*healthy, strides=30, seed=2),
+                             long_walk(*affected, strides=30, seed=3))
+    assert b.shape[0] > 1500
+    assert_banded_equals_full(a, b)
+    assert_banded_equals_full(a_prime, b)
+
+
+@pytest.mark.parametrize("source, target", [
+    (("D1_047z_KAN01_005", 0, None), ("D1_053_KAN01_001", 0, None)),
+    (("D1_053_KAN01_001", 0, 3000), ("D1_053_KAN01_001", 1336, None)),
+    (("D1_008_KAN01_001", 0, None), ("D1_047z_KAN01_005", 500, 1600)),
+])
+def test_the_banded_search_finds_the_full_path_on_real_captures(dog_capture, source, target):
+    (s_name, s_start, s_stop), (t_name, t_start, t_stop) = source, target
+    source_motion = dog_capture(s_name)
+    target_motion = dog_capture(t_name)
+    target_features, source_features = features(
+        target_motion.crop(t_start, t_stop or target_motion.frames),
+        source_motion.crop(s_start, s_stop or source_motion.frames))
+    assert_banded_equals_full(source_features, target_features)
+
+
+def test_the_banded_search_recovers_a_real_time_warp(dog_capture):
+    """A real capture played back at a varying speed (0.65 to 1.55 times) is realigned to
+    itself within half a frame (median) and 1.5 frames (95th percentile)."""
+    target = features(dog_capture("D1_053_KAN01_001").crop(0, 2400))[0]
+    frames = np.arange(1600)
+    warp = frames * 1.1 + 50 * np.sin(2 * np.pi * frames / 700)
+    assert 0.6 < np.diff(warp).min() and np.diff(warp).max() < 1.6
+    source = timewarp.resample(target, warp)
+    alignment = assert_banded_equals_full(source, target[: int(warp[-1]) + 1])
+    true_source_time = np.interp(np.arange(alignment.target_frames), warp, frames)
+    error = np.abs(alignment.source_time - true_source_time)
+    assert np.median(error) < 0.5 and np.percentile(error, 95) < 1.5 and error.max() < 3
+
+
+def test_the_banded_search_keeps_to_the_slope_limit_at_the_length_limit():
+    """Lengths where only steps of the slope limit fit: the band still holds that path."""
+    target = features(long_walk("labrador", strides=40))[0][:1999]
+    source = target[::2]
+    alignment = assert_banded_equals_full(source, target)
+    assert np.all(np.diff(alignment.path, axis=0) == (1, 2))
