@@ -151,7 +151,7 @@ def run_synthesize(args):
         line = f"B' {index + 1}: {obj.name!r} ({obj[RESULT_KEY]})"
         if not args.no_cleanup:
             line += ", " + _clean_footskate(obj, paws)
-        motion, _ = armature.read_motion(obj)
+        motion = armature.read_motion(obj)
         line += f", {motion.frames} frames at {motion.fps:g} fps"
         inputs = {role: bpy.data.objects.get(obj[key]) for role, key in INPUT_KEYS.items()}
         if args.export_bvh:

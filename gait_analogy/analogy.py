@@ -41,7 +41,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg import solveh_banded
 
-from . import timewarp
+from . import pose_space, timewarp
 from .errors import GaitAnalogyError
 from .motion import Motion, analysed_together, from_analysis_space, pose_features
 
@@ -153,7 +153,7 @@ class Synthesis:
     """The result B' with what produced it, for reports and checks.
 
     ``healthy_alignment`` and ``affected_alignment`` map A and A' onto B's frames; ``fit`` holds
-    a(t), b(t) per DOF on B's frames; ``timing`` is B's frames expressed in B' frames
+    a(t), b(t) per DOF on B's frames, in pose space; ``timing`` is B's frames expressed in B' frames
     (frames_B,), strictly increasing, the curve S_B->B' of eq. 10 before inversion.
     """
 
@@ -172,10 +172,15 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
 
     The motions are taken as they are (crop them to corresponding strides first). A and A'
     should already be carried onto B's proportions (:func:`motion.scale_locations`). B' has
-    B's frame rate and DOF order.
+    B's frame rate and DOF order. Curves are fitted and aligned in pose space
+    (:mod:`pose_space`): A and A' about A's mean pose, B about its own.
     """
     (b_motion, travel), (a_motion, _), (a2_motion, _) = analysed_together(target, healthy,
                                                                            affected)
+    b_reference, a_reference = pose_space.reference(b_motion), pose_space.reference(a_motion)
+    b_motion = pose_space.to_pose_space(b_motion, b_reference)
+    a_motion = pose_space.to_pose_space(a_motion, a_reference)
+    a2_motion = pose_space.to_pose_space(a2_motion, a_reference)
     b_features = pose_features(b_motion)
     healthy_alignment = timewarp.align(pose_features(a_motion), b_features, max_slope=max_slope)
     affected_alignment = timewarp.align(pose_features(a2_motion), b_features,
@@ -189,6 +194,7 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
                     fps=b_motion.fps, weights=weights, max_slope=max_slope)
     frames = timewarp.invert(timing)
     result = b_motion.with_values(timewarp.resample(aligned_result, frames))
+    result = pose_space.from_pose_space(result, b_reference)
     return Synthesis(
         motion=from_analysis_space(result, travel),
         healthy_alignment=healthy_alignment,

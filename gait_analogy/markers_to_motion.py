@@ -251,7 +251,8 @@ def _motion(skeleton, centres, rotations, rate) -> Motion:
             local = np.einsum("fji,fjk->fik", rotations[skeleton.joints[parent]], local)
         columns.append(sk.euler_from_rotations(Rotation.from_matrix(local)))
     return Motion(np.concatenate(columns, axis=1), skeleton.dof_names(), fps=float(rate),
-                  root=skeleton.root)
+                  root=skeleton.root, joint_parents=skeleton.joint_parents(),
+                  size=skeleton.reach())
 
 
 def read_markers(path) -> tuple:

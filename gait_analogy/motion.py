@@ -6,20 +6,30 @@ Conventions used throughout the core:
 - A DOF is named ``"<joint>.<channel>"`` with channel ``loc_x``, ``loc_y``, ``loc_z`` (metres)
   or ``rot_x``, ``rot_y``, ``rot_z`` (degrees, Euler angles, one rotation order for the whole
   skeleton).
+- A rotation is relative to the joint's parent (``joint_parents``), in frames aligned with the
+  armature at rest (as in BVH): the rig's own rest pose and axes, whatever they are.
 - The world is Z-up. The ``root`` joint's ``loc_x`` and ``loc_y`` are its horizontal travel in
-  the room; :func:`to_analysis_space` turns them into a velocity in the direction of travel so
-  that an analogy does not depend on where, or which way, the dog walked.
+  the room; :func:`to_analysis_space` turns them into a velocity in the direction of travel and
+  takes the heading out of the root's rotation, so that an analogy does not depend on where,
+  or which way, the dog walked.
+- ``size`` is a length that stands for the subject (the median reach from the root to the
+  ends of its chains, :func:`skeleton.reach`; 1.0 m for a Labrador), in the units of the
+  locations; distances that
+  matter (pose distances, thresholds) are taken relative to it, so no unit is assumed.
 """
 
 from dataclasses import dataclass, replace
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
+from . import skeleton as sk
 from .errors import GaitAnalogyError
 
 ROTATION_CHANNELS = ("rot_x", "rot_y", "rot_z")
 LOCATION_CHANNELS = ("loc_x", "loc_y", "loc_z")
-_MIN_TRAVEL_M = 0.05
+DEFAULT_SIZE = 1.0  # metres: a Labrador's reach, for motions that do not say
+_STRAIGHT = 0.5  # displacement / path length above which the travel gives the heading
 
 
 @dataclass(frozen=True)
@@ -38,6 +48,8 @@ class Motion:
     dof_names: tuple
     fps: float
     root: str = "pelvis"
+    joint_parents: tuple = ()  # (joint, parent) pairs; the root's parent is ""
+    size: float = DEFAULT_SIZE
 
     def __post_init__(self):
         values = np.asarray(self.values, dtype=np.float64)
@@ -51,6 +63,8 @@ class Motion:
             raise GaitAnalogyError("motion DOF names must be unique")
         if not self.fps > 0:
             raise GaitAnalogyError(f"frame rate must be positive; got {self.fps}")
+        if not self.size > 0:
+            raise GaitAnalogyError(f"subject size must be positive; got {self.size}")
         object.__setattr__(self, "values", values)
         object.__setattr__(self, "dof_names", tuple(self.dof_names))
 
@@ -93,17 +107,18 @@ class Motion:
         return np.array([n.rsplit(".", 1)[-1] in LOCATION_CHANNELS for n in self.dof_names])
 
 
-CM_PER_M = 100.0
+LOCATION_WEIGHT = 100.0  # degrees that one subject size of location weighs in pose distances
 
 
 def pose_features(motion: Motion) -> np.ndarray:
-    """Curves (frames, dofs) for pose distances: rotations in degrees, locations in cm.
+    """Curves (frames, dofs) for pose distances: rotations in degrees, locations in sizes.
 
-    One degree weighs as much as one centimetre (or cm/s for the root's travel in analysis
-    space), so the large limb motions that set a gait's phase dominate the distance, as they
-    do in Kovar and Gleicher's point-cloud distance.
+    A location (or the root's travel speed in analysis space, per second) of one subject
+    ``size`` weighs like 100 degrees: one centimetre of a Labrador like one degree, whatever
+    the file's unit, so the large limb motions that set a gait's phase dominate the distance,
+    as they do in Kovar and Gleicher's point-cloud distance.
     """
-    return motion.values * np.where(motion.location_mask(), CM_PER_M, 1.0)
+    return motion.values * np.where(motion.location_mask(), LOCATION_WEIGHT / motion.size, 1.0)
 
 
 def unwrap_rotations(motion: Motion) -> Motion:
@@ -133,18 +148,19 @@ def reorder(motion: Motion, names: tuple) -> Motion:
 
 
 def scale_locations(motion: Motion, factor: float) -> Motion:
-    """Scale every location channel by ``factor`` (subject normalization, thesis sec. 3.2)."""
+    """Scale every location channel, and the size, by ``factor`` (subject normalization,
+    thesis sec. 3.2)."""
     values = motion.values.copy()
     values[:, motion.location_mask()] *= factor
-    return motion.with_values(values)
+    return replace(motion, values=values, size=motion.size * factor)
 
 
 @dataclass(frozen=True)
 class Travel:
     """Where and which way a motion travelled: what :func:`to_analysis_space` took out.
 
-    ``start`` is the root's horizontal position at frame 0 (metres, shape (2,)); ``heading``
-    the direction of travel, radians from +X towards +Y.
+    ``start`` is the root's horizontal position at frame 0 (shape (2,), the motion's units);
+    ``heading`` the direction of travel, radians from +X towards +Y.
     """
 
     start: np.ndarray
@@ -155,36 +171,74 @@ def _horizontal_columns(motion: Motion):
     return motion.index(f"{motion.root}.loc_x"), motion.index(f"{motion.root}.loc_y")
 
 
+def _root_rotation_columns(motion: Motion):
+    names = [f"{motion.root}.rot_{axis}" for axis in "xyz"]
+    return [motion.index(n) for n in names] if names[0] in motion.dof_names else None
+
+
+def heading(motion: Motion) -> float:
+    """The direction the dog travelled, radians from +X towards +Y, taken from the root.
+
+    The direction from the first to the last frame where the path is fairly straight (the
+    displacement at least half the path's length); otherwise the mean of the travel direction
+    as seen from the root's own frame, turned by the root's rotation, so that a dog that walks
+    a circle still has the heading its body mostly faced. 0 for a root that never moves.
+    """
+    xy = motion.values[:, list(_horizontal_columns(motion))]
+    steps = np.diff(xy, axis=0)
+    path = float(np.sum(np.hypot(steps[:, 0], steps[:, 1])))
+    displacement = xy[-1] - xy[0]
+    if path > 0 and np.hypot(*displacement) >= _STRAIGHT * path:
+        return float(np.arctan2(displacement[1], displacement[0]))
+    columns = _root_rotation_columns(motion)
+    if path == 0 or columns is None:
+        return 0.0
+    root = sk.rotations_from_euler(motion.values[:, columns])
+    velocity = np.column_stack([steps, np.zeros(len(steps))])
+    forward_in_root = root[:-1].inv().apply(velocity).sum(axis=0)
+    facing = root.apply(forward_in_root).sum(axis=0)
+    return float(np.arctan2(facing[1], facing[0]))
+
+
+def _turned_root(motion: Motion, values: np.ndarray, angle: float) -> None:
+    """Turn the root's rotation in ``values`` by ``angle`` (radians) about the vertical."""
+    columns = _root_rotation_columns(motion)
+    if columns is None or angle == 0.0:
+        return
+    turn = Rotation.from_rotvec([0.0, 0.0, angle])
+    values[:, columns] = sk.euler_from_rotations(turn * sk.rotations_from_euler(values[:, columns]))
+
+
 def to_analysis_space(motion: Motion) -> tuple:
-    """Replace the root's horizontal position by its velocity along and across the travel.
+    """Take out where and which way the dog walked.
 
     Returns ``(motion, travel)``: in the returned motion ``root.loc_x`` is the forward speed
-    and ``root.loc_y`` the leftward speed (m/s), both in the frame of the overall direction of
-    travel; :func:`from_analysis_space` with ``travel`` undoes it. A motion that hardly moves
-    (under 5 cm from first to last frame) keeps the room's X axis as its heading.
+    and ``root.loc_y`` the leftward speed (units per second), both in the frame of the
+    :func:`heading`, and the root's rotation is turned by minus the heading;
+    :func:`from_analysis_space` with ``travel`` undoes it.
     """
-    ix, iy = _horizontal_columns(motion)
-    xy = motion.values[:, [ix, iy]]
     if motion.frames < 2:
         raise GaitAnalogyError("a motion needs at least 2 frames")
-    displacement = xy[-1] - xy[0]
-    heading = 0.0
-    if np.hypot(*displacement) >= _MIN_TRAVEL_M:
-        heading = float(np.arctan2(displacement[1], displacement[0]))
+    ix, iy = _horizontal_columns(motion)
+    xy = motion.values[:, [ix, iy]]
+    angle = heading(motion)
     velocity = np.diff(xy, axis=0, append=xy[-1:] + (xy[-1:] - xy[-2:-1])) * motion.fps
     values = motion.values.copy()
-    values[:, [ix, iy]] = velocity @ _rotation(-heading).T
-    return motion.with_values(values), Travel(start=xy[0].copy(), heading=heading)
+    values[:, [ix, iy]] = velocity @ _rotation(-angle).T
+    _turned_root(motion, values, -angle)
+    return motion.with_values(values), Travel(start=xy[0].copy(), heading=angle)
 
 
 def from_analysis_space(motion: Motion, travel: Travel) -> Motion:
-    """Integrate the root's velocity back into a position that starts at ``travel.start``."""
+    """Integrate the root's velocity back into a position that starts at ``travel.start`` and
+    turn the root back to the heading."""
     ix, iy = _horizontal_columns(motion)
     velocity = motion.values[:, [ix, iy]] @ _rotation(travel.heading).T
     steps = velocity[:-1] / motion.fps
     xy = travel.start + np.vstack([np.zeros((1, 2)), np.cumsum(steps, axis=0)])
     values = motion.values.copy()
     values[:, [ix, iy]] = xy
+    _turned_root(motion, values, travel.heading)
     return motion.with_values(values)
 
 

@@ -14,12 +14,15 @@ of the 23 joints (the thesis counts 78 with translations on six more joints).
 """
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from .errors import GaitAnalogyError
-from .motion import Motion
+
+if TYPE_CHECKING:
+    from .motion import Motion
 
 EULER_ORDER = "zxy"  # extrinsic Z, X, then Y == Blender's 'ZXY' mode; X (abduction) in the middle
 _XYZ_TO_ORDER = [2, 0, 1]  # columns (rot_x, rot_y, rot_z) -> the order of EULER_ORDER
@@ -78,11 +81,41 @@ class Skeleton:
         """A length that stands for the subject's size: the sum of its bone lengths (m)."""
         return float(self.bone_lengths().sum())
 
+    def reach(self) -> float:
+        """The subject's size as :func:`reach` measures it (m)."""
+        ends = {self.index(j): v for j, v in self.end_sites.items()}
+        return reach(self.parents, self.offsets, ends)
+
+    def joint_parents(self) -> tuple:
+        """(joint, parent) pairs, the root's parent "" (as :class:`motion.Motion` holds them)."""
+        return tuple((j, self.joints[p] if p >= 0 else "") for j, p in zip(self.joints,
+                                                                           self.parents,
+                                                                           strict=True))
+
     def with_offsets(self, offsets: np.ndarray) -> "Skeleton":
         return Skeleton(self.joints, self.parents, np.asarray(offsets, float), self.end_sites)
 
 
-def forward_kinematics(skeleton: Skeleton, motion: Motion) -> tuple:
+def reach(parents, offsets: np.ndarray, end_sites: dict) -> float:
+    """A length for a subject's size from its rest offsets alone: the median, over the ends of
+    its chains (an end site, else a joint without children), of the path length from the root.
+
+    ``parents`` (joints,) parent indices, -1 for the root; ``offsets`` (joints, 3); ``end_sites``
+    joint index -> (3,) offset. In the offsets' units: about 0.7 for a Labrador in metres
+    (paws, head), whatever the rig or its rest pose.
+    """
+    offsets = np.asarray(offsets, dtype=np.float64)
+    length = np.zeros(len(parents))
+    for j, parent in enumerate(parents):
+        if parent >= 0:
+            length[j] = length[parent] + np.linalg.norm(offsets[j])
+    has_child = {p for p in parents if p >= 0}
+    ends = [length[j] + np.linalg.norm(end_sites[j]) if j in end_sites else length[j]
+            for j in range(len(parents)) if j in end_sites or j not in has_child]
+    return float(np.median(ends)) if ends else 0.0
+
+
+def forward_kinematics(skeleton: Skeleton, motion: "Motion") -> tuple:
     """World joint positions (frames, joints, 3) and rotations (list of Rotation per joint)."""
     frames = motion.frames
     root_position = np.stack([motion.curve(f"{skeleton.root}.loc_{a}") for a in "xyz"], axis=1)

@@ -1,14 +1,14 @@
 """A "standard" motion of one condition from several captures (thesis sec. 5.3, future work).
 
-The captures are aligned in time to the one of median length, their curves warped onto it
-and averaged, and the average played back on the mean clock: frame j of the reference is
-placed at the mean, over the captures, of the times its corresponding frames occur. The
-standard therefore has the captures' mean pose and their mean rhythm.
+The captures are aligned in time to the one of median length, their curves (in pose space
+about its mean pose) warped onto it and averaged, and the average played back on the mean
+clock: frame j of the reference is placed at the mean, over the captures, of the times its
+corresponding frames occur. The standard therefore has the captures' mean pose and rhythm.
 """
 
 import numpy as np
 
-from . import timewarp
+from . import pose_space, timewarp
 from .errors import GaitAnalogyError
 from .motion import Motion, analysed_together, from_analysis_space, pose_features
 
@@ -20,6 +20,9 @@ def standard(motions: list, /, *, max_slope: int = 2) -> Motion:
     analysed = analysed_together(*motions)
     order = np.argsort([m.duration for m, _ in analysed])
     reference, travel = analysed[order[len(order) // 2]]
+    mean_pose = pose_space.reference(reference)
+    analysed = [(pose_space.to_pose_space(m, mean_pose), t) for m, t in analysed]
+    reference = pose_space.to_pose_space(reference, mean_pose)
     reference_features = pose_features(reference)
     warped, clocks = [], []
     for motion, _ in analysed:
@@ -32,4 +35,4 @@ def standard(motions: list, /, *, max_slope: int = 2) -> Motion:
     mean_clock = timewarp.limit_slope(mean_clock * reference.fps, max_slope)
     frames = timewarp.invert(mean_clock - mean_clock[0])
     result = reference.with_values(timewarp.resample(mean_values, frames))
-    return from_analysis_space(result, travel)
+    return from_analysis_space(pose_space.from_pose_space(result, mean_pose), travel)

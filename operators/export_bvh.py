@@ -26,7 +26,7 @@ class GAIT_OT_export_bvh(bpy.types.Operator, ExportHelper):
     def execute(self, context):
         obj = context.active_object
         try:
-            motion, _ = armature.read_motion(obj)
+            motion = armature.read_motion(obj)
             files.export_bvh(obj, self.filepath, motion.fps, motion.frames)
         except (GaitAnalogyError, OSError) as error:
             self.report({"ERROR"}, str(error))

@@ -130,7 +130,7 @@ class _Input:
     def __init__(self, obj, frame_range, paws):
         self.obj = obj
         start, end = (None, None) if tuple(frame_range) == (0, 0) else frame_range
-        self.motion, self.forward = armature.read_motion(obj, start, end)
+        self.motion = armature.read_motion(obj, start, end)
         try:
             self.gait = gaits.analyse(obj, start, end, paws)
         except GaitAnalogyError as error:
@@ -175,7 +175,7 @@ def _write_result(context, target, healthy_label, affected_label, motion):
     target_obj = target.obj
     name = f"{target_obj.name} as {affected_label}"
     obj = armature.copy_armature(target_obj, name, context.scene.collection)
-    armature.write_motion(obj, motion, name, forward=target.forward)
+    armature.write_motion(obj, motion, name)
     obj[armature.FPS_KEY] = motion.fps
     obj[RESULT_KEY] = f"{healthy_label} : {affected_label} :: {target_obj.name}"
     for key, label in zip(INPUT_KEYS.values(), (healthy_label, affected_label, target_obj.name),

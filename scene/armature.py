@@ -1,11 +1,12 @@
 """Armatures to and from core motions.
 
-The core describes a pose with world-aligned rest frames (as BVH does): joint j's rotation R_j
-turns its children in the frame its parent has at rest, Z-up, the dog facing +X. Blender keeps
-each pose bone's rotation in the bone's own rest frame B_j (Y along the bone). The two are
-related by ``R_j = (F B_j) basis_j (F B_j)^-1``, where F turns the armature's forward direction
-onto +X. Reading converts every bone, whatever its rotation mode, to the core's Euler angles;
-writing keys quaternions, which never flip or lock.
+The core describes a pose with rest frames aligned with the armature (as BVH does): joint j's
+rotation R_j turns its children in the frame its parent has at rest, in armature space (Z-up).
+Blender keeps each pose bone's rotation in the bone's own rest frame B_j (Y along the bone);
+the two are related by ``R_j = B_j basis_j B_j^-1``. Nothing is turned towards the direction
+of travel here: the core takes the heading out of the root alone (``motion.to_analysis_space``).
+Reading converts every bone, whatever its rotation mode, to the core's Euler angles; writing
+keys quaternions, which never flip or lock.
 """
 
 import bpy
@@ -18,7 +19,6 @@ from ..gait_analogy.errors import GaitAnalogyError
 from ..gait_analogy.motion import Motion
 from . import animation
 
-_MIN_TRAVEL_M = 0.05
 FPS_KEY = "gait_analogy_fps"  # object property: a capture's own frame rate, if not the scene's
 _TAIL_LENGTH_M = 0.05
 
@@ -87,13 +87,27 @@ def root_bone(obj):
     return roots[0]
 
 
-def bone_rest_frames(obj, forward):
-    """Per bone name: (F B) as a 3x3 numpy array and the rest head in core coordinates."""
-    return {
-        bone.name: (forward @ np.array(bone.matrix_local.to_3x3()),
-                    forward @ np.array(bone.head_local))
-        for bone in obj.data.bones
-    }
+def bone_rest_frames(obj):
+    """Per bone name: B, its rest frame in armature space, as a 3x3 numpy array."""
+    return {bone.name: np.array(bone.matrix_local.to_3x3()) for bone in obj.data.bones}
+
+
+def joint_parents(obj):
+    """(bone, parent) pairs of the armature, the top bones' parent "" (as Motion holds them)."""
+    return tuple((bone.name, bone.parent.name if bone.parent else "") for bone in obj.data.bones)
+
+
+def reach(obj):
+    """The armature's size as ``skeleton.reach`` measures it, in its own units: the median
+    path length from the top bone's head to the tips of the bones that end a chain."""
+    bones = list(obj.data.bones)
+    index = {bone.name: k for k, bone in enumerate(bones)}
+    parents = [index[b.parent.name] if b.parent else -1 for b in bones]
+    offsets = [np.array(b.head_local - b.parent.head_local) if b.parent else np.zeros(3)
+               for b in bones]
+    ends = {k: np.array(b.tail_local - b.head_local) for k, b in enumerate(bones)
+            if not b.children}
+    return sk.reach(parents, np.array(offsets), ends)
 
 
 def frame_span(obj, frame_start=None, frame_end=None):
@@ -140,14 +154,6 @@ def _basis_rotations(pose_bone, curves, frames):
     return Rotation.from_euler(mode.lower(), euler[:, order])
 
 
-def forward_frame(root_positions):
-    """F (3x3): turns the direction of travel (or the armature's +X) onto +X about Z."""
-    travel = root_positions[-1, :2] - root_positions[0, :2]
-    heading = np.arctan2(travel[1], travel[0]) if np.hypot(*travel) >= _MIN_TRAVEL_M else 0.0
-    c, s = np.cos(-heading), np.sin(-heading)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
 def frame_rate(obj):
     """The armature's frames per second: its capture's own, else the scene's."""
     render = bpy.context.scene.render
@@ -157,10 +163,9 @@ def frame_rate(obj):
 def read_motion(obj, frame_start=None, frame_end=None):
     """The armature's action as a core Motion, one sample per frame.
 
-    DOFs: the top bone's ``loc_x, loc_y, loc_z`` (armature space, metres, turned so the dog
-    travels along +X) and ``rot_x, rot_y, rot_z`` of every bone (degrees, world-aligned rest
-    frames, the core's Euler order). Returns ``(motion, forward)`` with F, the 3x3 turn that
-    :func:`write_motion` needs to undo it.
+    DOFs: the top bone's ``loc_x, loc_y, loc_z`` (armature space, the armature's units) and
+    ``rot_x, rot_y, rot_z`` of every bone (degrees, rest frames aligned with the armature, the
+    core's Euler order), with the bones' hierarchy and the armature's :func:`reach` as size.
     """
     if obj is None or obj.type != "ARMATURE":
         raise GaitAnalogyError(f"{getattr(obj, 'name', obj)!r} is not an armature")
@@ -173,32 +178,26 @@ def read_motion(obj, frame_start=None, frame_end=None):
     location = _channel(curves, f'pose.bones["{root.name}"].location', 3, pose_root.location,
                         frames)
     rest_root = np.array(root.matrix_local.to_3x3())
-    root_positions = np.array(root.head_local) + location @ rest_root.T
-    forward = forward_frame(root_positions)
-    frames_of = bone_rest_frames(obj, forward)
-    columns = [root_positions @ forward.T]
+    columns = [np.array(root.head_local) + location @ rest_root.T]
     names = [f"{root.name}.loc_{axis}" for axis in "xyz"]
-    for bone in obj.data.bones:
-        frame, _ = frames_of[bone.name]
-        basis = _basis_rotations(obj.pose.bones[bone.name], curves, frames)
+    for bone_name, frame in bone_rest_frames(obj).items():
+        basis = _basis_rotations(obj.pose.bones[bone_name], curves, frames)
         rest = Rotation.from_matrix(frame)
         columns.append(sk.euler_from_rotations(rest * basis * rest.inv()))
-        names += [f"{bone.name}.rot_{axis}" for axis in "xyz"]
-    fps = frame_rate(obj)
+        names += [f"{bone_name}.rot_{axis}" for axis in "xyz"]
     values = np.concatenate(columns, axis=1)
-    return Motion(values, tuple(names), fps=fps, root=root.name), forward
+    return Motion(values, tuple(names), fps=frame_rate(obj), root=root.name,
+                  joint_parents=joint_parents(obj), size=max(reach(obj), 1e-9))
 
 
-def write_motion(obj, motion, action_name, forward=None):
+def write_motion(obj, motion, action_name):
     """Key ``motion`` (core DOFs, see :func:`read_motion`) onto ``obj`` as a new action.
 
     Rotations are keyed as quaternions on every frame from the scene's start frame; the root's
-    location too. ``forward`` is the F that :func:`read_motion` returned (identity if None).
-    Returns the action.
+    location too. Returns the action.
     """
-    forward = np.eye(3) if forward is None else np.asarray(forward)
     root = root_bone(obj)
-    frames_of = bone_rest_frames(obj, forward)
+    frames_of = bone_rest_frames(obj)
     action = animation.new_action(obj, action_name)
     first = bpy.context.scene.frame_start
     frames = first + np.arange(motion.frames, dtype=np.float64)
@@ -207,8 +206,7 @@ def write_motion(obj, motion, action_name, forward=None):
             continue
         pose_bone = obj.pose.bones[bone.name]
         pose_bone.rotation_mode = "QUATERNION"
-        frame, _ = frames_of[bone.name]
-        rest = Rotation.from_matrix(frame)
+        rest = Rotation.from_matrix(frames_of[bone.name])
         angles = np.stack([motion.curve(f"{bone.name}.rot_{a}") for a in "xyz"], axis=1)
         quat = (rest.inv() * sk.rotations_from_euler(angles) * rest).as_quat()
         quat = _continuous_quaternions(quat)[:, [3, 0, 1, 2]]
@@ -216,10 +214,8 @@ def write_motion(obj, motion, action_name, forward=None):
         for index in range(4):
             animation.write_curve(action, obj, path, index, frames, quat[:, index],
                                   group=bone.name)
-    _, rest_head = frames_of[root.name]
     position = np.stack([motion.curve(f"{root.name}.loc_{a}") for a in "xyz"], axis=1)
-    root_frame, _ = frames_of[root.name]
-    location = (position - rest_head) @ root_frame  # (F B)^-1 (p - head), row-wise
+    location = (position - np.array(root.head_local)) @ frames_of[root.name]  # B^-1 (p - head)
     path = f'pose.bones["{root.name}"].location'
     for index in range(3):
         animation.write_curve(action, obj, path, index, frames, location[:, index],

@@ -42,7 +42,7 @@ def write_report(path, roles, *, notes=(), paws=None):
     """
     entries, curves, touchdowns, rates = [], {}, {}, {}
     for role, obj in roles.items():
-        motion, _ = armature.read_motion(obj)
+        motion = armature.read_motion(obj)
         names, heads, tails = armature.joint_positions(obj, *armature.frame_span(obj))
         points, parents, positions = strides.with_tails(names, _parents(obj, names), heads,
                                                         tails)

@@ -17,7 +17,7 @@ def test_an_armature_plays_the_motion_it_was_built_from(scene):
     positions, _ = skeleton.forward_kinematics(skel, motion)
     expected = positions[:, [skel.index(n) for n in names]]
     assert np.abs(heads - expected).max() < 1e-5
-    back, _ = armature.read_motion(obj)
+    back = armature.read_motion(obj)
     order = [back.index(n) for n in motion.dof_names]
     assert np.abs(back.values[:, order] - motion.values).max() < 0.5  # degrees, metres
 

@@ -73,7 +73,7 @@ def test_build_armature_bakes_the_dog_and_leaves_the_markers(scene, labrador_mar
     error = np.linalg.norm(heads - expected, axis=2)
     assert np.sqrt(np.mean(error**2)) < 0.006, f"{1000 * np.sqrt(np.mean(error**2)):.1f} mm"
 
-    back, _ = armature.read_motion(obj)
+    back = armature.read_motion(obj)
     thigh = back.curve("thigh_L.rot_y") - motion.curve("thigh_L.rot_y")
     assert np.sqrt(np.mean(thigh**2)) < 2.0
     assert keys_of(collection).keys() == before.keys()
@@ -126,7 +126,7 @@ def test_a_bundled_capture_imported_then_built(scene, frame_rate, scene_fps):
     obj = bpy.data.objects["labrador_hip_dysplasia skeleton"]
     fps = scene.render.fps / scene.render.fps_base
     assert fps == (100.0 if frame_rate == "SET" else 50.0)
-    motion, _ = armature.read_motion(obj)
+    motion = armature.read_motion(obj)
     dog = synthetic.breed("labrador")
     truth = synthetic.apply_condition(synthetic.walk(dog, strides=3, fps=fps),
                                       synthetic.condition("hip_dysplasia"), dog)

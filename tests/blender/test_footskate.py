@@ -89,11 +89,11 @@ def largest_turn_off_plants(obj, plants, before, after):
 
 
 def check_cleanup(obj, label, pop_bound):
-    before_motion, _ = armature.read_motion(obj)
+    before_motion = armature.read_motion(obj)
     plants, before, knees_before, _ = measure(obj)
     assert bpy.ops.gait.clean_footskate() == {"FINISHED"}
     _, after, knees_after, _ = measure(obj, plants)
-    after_motion, _ = armature.read_motion(obj)
+    after_motion = armature.read_motion(obj)
     slide_before = np.mean(list(before.values())) * 100
     slide_after = np.mean(list(after.values())) * 100
     turned = largest_turn_off_plants(obj, plants, before_motion, after_motion)
@@ -145,10 +145,10 @@ def test_the_root_is_lowered_where_a_plant_is_out_of_reach(scene):
     values[:, motion.index("pelvis.loc_x")] += 0.05 * np.sin(2 * np.pi * np.arange(
         motion.frames) / FPS)
     obj = make_dog(scene, "Lab shaken", motion.with_values(values))
-    before, _ = armature.read_motion(obj)
+    before = armature.read_motion(obj)
     plants, _, _, _ = measure(obj)
     result = footskate.clean_footskate(obj)
-    after, _ = armature.read_motion(obj)
+    after = armature.read_motion(obj)
     _, sliding, _, tips = measure(obj, plants)
     lowering = before.curve("pelvis.loc_z") - after.curve("pelvis.loc_z")
     print(f"\nshaken: root lowered up to {result.lowered * 100:.1f} cm; paw sliding "

@@ -50,8 +50,8 @@ def test_b_prime_is_a_new_armature_and_the_inputs_stay_as_they_were(scene):
     assert b_prime.animation_data.action.name not in {s[1] for s in before}
     assert [b.name for b in b_prime.data.bones] == [b.name for b in inputs[2].data.bones]
     assert all(same(s, snapshot(o)) for s, o in zip(before, inputs, strict=True))
-    motion, _ = armature.read_motion(b_prime)
-    target, _ = armature.read_motion(inputs[2])
+    motion = armature.read_motion(b_prime)
+    target = armature.read_motion(inputs[2])
     ratio = motion.frames / target.frames
     assert abs(ratio - 1.10) < 0.03, f"hip dysplasia walks 10 % slower; B' is {ratio:.3f} x B"
     assert "UNDO" in GAIT_OT_synthesize.bl_options
@@ -103,7 +103,7 @@ def test_frame_ranges_choose_the_frames_that_correspond(scene):
                             affected_range=(1, round(1.1 * lab_stride)),
                             target_range=(1, stride))
     made = next(o for o in bpy.data.objects if RESULT_KEY in o)
-    motion, _ = armature.read_motion(made)
+    motion = armature.read_motion(made)
     assert target.animation_data.action.frame_range[1] >= 2 * stride
     assert abs(motion.frames / stride - 1.10) < 0.05, motion.frames
 
@@ -112,7 +112,7 @@ def joint_error_cm(obj, truth_motion, breed):
     """RMS joint-position error (cm) of an armature against a true motion, time-normalized."""
     skel = skeleton.canine(breed.proportions)
     truth, _ = skeleton.forward_kinematics(skel, truth_motion)
-    motion, _ = armature.read_motion(obj)
+    motion = armature.read_motion(obj)
     names, heads, _ = armature.joint_positions(obj, *armature.frame_span(obj))
     heads = heads[:, [names.index(j) for j in skel.joints]].reshape(motion.frames, -1)
     times = np.linspace(0, motion.frames - 1, truth_motion.frames)
@@ -136,7 +136,7 @@ def test_captures_of_any_start_phase_and_length_are_matched_by_strides(scene, a_
     bpy.ops.gait.synthesize(healthy="A", affected="A'", target="B")
     b_prime = next(o for o in bpy.data.objects if RESULT_KEY in o)
     truth = synthetic.apply_condition(target, hip_dysplasia, gsd)
-    frames = armature.read_motion(b_prime)[0].frames
+    frames = armature.read_motion(b_prime).frames
     assert abs(frames - truth.frames) <= 2, (frames, truth.frames)
     error = joint_error_cm(b_prime, truth, gsd)
     assert error < 2.0, f"B' is {error:.2f} cm RMS from the true affected dog"

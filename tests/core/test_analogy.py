@@ -1,9 +1,12 @@
 """The analogy A : A' :: B : B' on motion curves: the properties the method must have."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
-from gait_analogy import analogy, synthetic
+from gait_analogy import analogy, skeleton, synthetic
 from gait_analogy.motion import Motion, scale_locations
 from gait_analogy.timewarp import resample
 
@@ -70,21 +73,39 @@ def test_no_change_gives_b_back(labrador, shepherd):
     assert np.abs(result.values - shepherd.values).max() < 1e-3
 
 
-def test_offsetting_a_dof_in_a_a_prime_and_b_offsets_b_prime(labrador, golden):
+def with_hierarchy(motion):
+    return replace(motion, joint_parents=skeleton.canine().joint_parents())
+
+
+def rest_turned(motion, changes):
+    """The same motion over another rest pose: joint j's frame turned by ``changes[j]``
+    (R_j becomes C_p^-1 R_j C_j)."""
+    values = motion.values.copy()
+    parents = dict(motion.joint_parents)
+    for joint, change in changes.items():
+        columns = [motion.index(f"{joint}.rot_{a}") for a in "xyz"]
+        local = skeleton.rotations_from_euler(motion.values[:, columns])
+        parent = changes.get(parents[joint], Rotation.identity())
+        values[:, columns] = skeleton.euler_from_rotations(parent.inv() * local * change)
+    return motion.with_values(values)
+
+
+def test_another_rest_pose_of_the_rig_gives_the_same_b_prime(labrador, golden):
+    """Each joint's rest frame turned by its own constant rotation, in A, A' and B alike."""
+    labrador, golden = with_hierarchy(labrador), with_hierarchy(golden)
     affected = synthetic.apply_condition(labrador, synthetic.condition("muscular_dystrophy"))
     base = analogy.synthesize(labrador, affected, golden).motion
-    column = labrador.index("shin_L.rot_y")
-
-    def shifted(motion, amount=25.0):
-        values = motion.values.copy()
-        values[:, column] += amount
-        return motion.with_values(values)
-
-    moved = analogy.synthesize(shifted(labrador), shifted(affected), shifted(golden)).motion
-    difference = moved.values[:, column] - base.values[:, column]
-    assert np.allclose(difference, 25.0, atol=1e-6)
-    others = np.delete(np.arange(base.values.shape[1]), column)
-    assert np.allclose(moved.values[:, others], base.values[:, others], atol=1e-6)
+    joints = skeleton.canine().joints
+    turns = Rotation.random(len(joints), random_state=3)
+    changes = {joint: Rotation.from_rotvec(turns[k].as_rotvec() * 0.5)
+               for k, joint in enumerate(joints)}
+    moved = analogy.synthesize(*(rest_turned(m, changes) for m in (labrador, affected, golden)))
+    back = rest_turned(moved.motion, {j: c.inv() for j, c in changes.items()})
+    back_rotations = skeleton.rotations_from_euler(back.values[:, 3:].reshape(-1, 3))
+    base_rotations = skeleton.rotations_from_euler(base.values[:, 3:].reshape(-1, 3))
+    assert back.frames == base.frames
+    assert np.degrees((back_rotations.inv() * base_rotations).magnitude()).max() < 1e-6
+    assert np.allclose(back.values[:, :3], base.values[:, :3], atol=1e-9)
 
 
 def test_result_does_not_depend_on_where_in_the_room_b_walked(labrador, shepherd):

@@ -25,7 +25,7 @@ def position_error_cm(bvh_path, truth, joints, truth_fps=60.0):
     """RMS joint-position error in cm, and the duration ratio, of a B' BVH against the truth."""
     batch.empty_scene()
     obj = files.import_bvh(bvh_path)
-    motion, _ = armature.read_motion(obj)
+    motion = armature.read_motion(obj)
     names, heads, _ = armature.joint_positions(obj, 1, motion.frames)
     heads = heads[:, [names.index(j) for j in joints]]
     flat = heads.reshape(motion.frames, -1)

@@ -1,0 +1,117 @@
+"""Pose space: joint rotations as rotation vectors about a subject's mean pose, in body axes.
+
+The analogy fits and aligns curves that must not depend on how a capture was written: the
+rest pose of the rig (bones along +X or along +Y), the file's Euler order, or which way the
+dog walked. A motion in analysis space (:func:`motion.to_analysis_space`: the root's heading
+and travel taken out) carries each joint's rotation R_j relative to its parent as Euler
+angles; here each becomes
+
+    v_j(t) = W_j log(Rm_j^-1 R_j(t))        (degrees, shape (frames, 3))
+
+with Rm_j the subject's mean rotation of joint j (the chordal mean over frames), W_j the
+joint's mean orientation in the body's frame (forward +X, left +Y, up +Z, by forward
+kinematics over the hierarchy), and log the rotation vector (the exponential map). The three
+components are turns about the body's forward, left and up axes at the joint: ``rot_y`` of a
+limb joint is its flexion. A constant change of a joint's rest frame C_j changes R_j to
+C_p^-1 R_j C_j, Rm_j and W_j with it, and leaves v_j as it was. The rotation vector is kept
+continuous across frames where the deviation passes half a turn.
+
+Both motions of one subject (A and A') use one :class:`Reference`, made from A, so that what
+the condition changed shows as a change of v; B has its own.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from . import skeleton as sk
+from .motion import Motion
+
+
+@dataclass(frozen=True)
+class Reference:
+    """A subject's mean pose: per joint the mean rotation and the mean body-frame orientation."""
+
+    joints: tuple
+    mean: dict  # joint -> Rotation (single)
+    body: dict  # joint -> Rotation (single)
+
+
+def joints_of(motion: Motion) -> tuple:
+    """The joints with rotation channels, in the order of the motion's DOFs."""
+    return tuple(dict.fromkeys(n.rsplit(".", 1)[0] for n in motion.dof_names
+                               if n.endswith(".rot_x")))
+
+
+def _rotations(motion: Motion, joint: str) -> Rotation:
+    angles = np.stack([motion.curve(f"{joint}.rot_{axis}") for axis in "xyz"], axis=1)
+    return sk.rotations_from_euler(angles)
+
+
+def _world(motion: Motion, local: dict) -> dict:
+    """World (body-frame) rotations per joint by forward kinematics over ``joint_parents``.
+
+    A joint without a known parent is taken as hanging from the world.
+    """
+    parents = dict(motion.joint_parents)
+    world = {}
+
+    def of(joint):
+        if joint not in world:
+            parent = parents.get(joint)
+            world[joint] = local[joint] if parent not in local else of(parent) * local[joint]
+        return world[joint]
+
+    for joint in local:
+        of(joint)
+    return world
+
+
+def reference(motion: Motion) -> Reference:
+    """The mean pose of ``motion`` (in analysis space)."""
+    joints = joints_of(motion)
+    local = {joint: _rotations(motion, joint) for joint in joints}
+    world = _world(motion, local)
+    return Reference(joints=joints, mean={j: local[j].mean() for j in joints},
+                     body={j: world[j].mean() for j in joints})
+
+
+def to_pose_space(motion: Motion, ref: Reference) -> Motion:
+    """Rotation DOFs as rotation vectors (degrees) about ``ref``'s mean pose, in body axes."""
+    values = motion.values.copy()
+    for joint in ref.joints:
+        deviation = ref.mean[joint].inv() * _rotations(motion, joint)
+        vector = _continuous(deviation.as_rotvec())
+        columns = [motion.index(f"{joint}.rot_{axis}") for axis in "xyz"]
+        values[:, columns] = np.degrees(ref.body[joint].apply(vector))
+    return motion.with_values(values)
+
+
+def from_pose_space(motion: Motion, ref: Reference) -> Motion:
+    """Euler rotation DOFs again from pose space about ``ref`` (undoes :func:`to_pose_space`)."""
+    values = motion.values.copy()
+    for joint in ref.joints:
+        columns = [motion.index(f"{joint}.rot_{axis}") for axis in "xyz"]
+        vector = ref.body[joint].inv().apply(np.radians(values[:, columns]))
+        values[:, columns] = sk.euler_from_rotations(ref.mean[joint] *
+                                                     Rotation.from_rotvec(vector))
+    return motion.with_values(values)
+
+
+def _continuous(vectors: np.ndarray) -> np.ndarray:
+    """Rotation vectors (frames, 3) without the jump where a rotation passes half a turn.
+
+    v and v (1 - 2 pi / |v|) are the same rotation; each frame takes the one nearest the
+    previous frame's.
+    """
+    out = vectors.copy()
+    if not np.any(np.linalg.norm(np.diff(vectors, axis=0), axis=1) > np.pi / 2):
+        return out
+    angle = np.linalg.norm(vectors, axis=1)
+    axis = vectors / np.maximum(angle, 1e-12)[:, None]
+    for i in range(1, len(out)):
+        base = out[i - 1]
+        candidates = axis[i][None, :] * (angle[i] + 2 * np.pi * np.arange(-2, 3))[:, None]
+        out[i] = candidates[np.argmin(np.sum((candidates - base) ** 2, axis=1))]
+    return out
