@@ -34,7 +34,7 @@ class GAIT_OT_export_bvh(bpy.types.Operator, ExportHelper):
 
         obj = context.active_object
         try:
-            motion, _ = armature.read_motion(obj)
+            motion = armature.read_motion(obj)
             files.export_bvh(obj, self.filepath, motion.fps, motion.frames)
         except OSError as error:
             raise GaitAnalogyError(f"{self.filepath}: {error}") from None
