@@ -5,11 +5,14 @@
     python tools/build_extension.py --out DIR          # zips into DIR instead of build/
 
 Wheels of the bundled packages (``BUNDLED``, at the versions pinned in requirements.txt) are
-fetched with ``pip download --only-binary=:all: --python-version 3.11`` for each Blender
-platform into ``wheels/`` (git-ignored; a wheel already there is not fetched again). The
-manifest's ``wheels`` list must name exactly those files; ``--update-manifest`` rewrites it.
-numpy is not bundled: Blender ships its own. The zips are made by Blender's extension CLI
-(``blender_ext.py build --split-platforms``) from the ``bpy`` module of this Python.
+fetched with ``pip download --only-binary=:all: --python-version X.Y`` for each Python that a
+supported Blender runs (``PYTHON_VERSIONS``: 3.11 for Blender 4.2 to 5.0, 3.13 for 5.1 and
+newer) and each Blender platform into ``wheels/`` (git-ignored; a wheel already there is not
+fetched again). Each platform's zip holds the wheels of both Pythons; Blender installs the
+ones of its own Python. The manifest's ``wheels`` list must name exactly those files;
+``--update-manifest`` rewrites it. numpy is not bundled: Blender ships its own. The zips are
+made by Blender's extension CLI (``blender_ext.py build --split-platforms``) from the ``bpy``
+module of this Python.
 """
 
 import argparse
@@ -27,7 +30,8 @@ MANIFEST = ROOT / "blender_manifest.toml"
 REQUIREMENTS = ROOT / "requirements.txt"
 WHEELS = ROOT / "wheels"
 BUILD = ROOT / "build"
-PYTHON_VERSION = "3.11"
+# The Python of each supported Blender: the zips carry wheels for all of them.
+PYTHON_VERSIONS = {"3.11": "Blender 4.2 LTS to 5.0", "3.13": "Blender 5.1 and newer"}
 
 # Packages whose wheels ship inside the extension (numpy is Blender's own): the C3D readers,
 # scipy, and matplotlib for the report figures with what it needs. Names as wheels spell them.
@@ -88,49 +92,75 @@ def wheel_platforms(filename):
     return found
 
 
+def wheel_pythons(filename):
+    """The Pythons of ``PYTHON_VERSIONS`` that a wheel file name fits, e.g. ``{"3.13"}``.
+
+    ``py3`` fits all, ``cp313`` only 3.13, and a stable-ABI (``abi3``) ``cp3N`` wheel every
+    Python from 3.N on.
+    """
+    python_tags, abi_tags = (Path(filename).stem.split("-")[i].split(".") for i in (-3, -2))
+    found = set()
+    for version in PYTHON_VERSIONS:
+        major, minor = (int(part) for part in version.split("."))
+        for tag in python_tags:
+            if tag in ("py3", f"py{major}{minor}", f"cp{major}{minor}"):
+                found.add(version)
+            elif "abi3" in abi_tags and tag.startswith("cp3") and int(tag[3:]) <= minor:
+                found.add(version)
+    return found
+
+
 def wheel_name_version(filename):
     """``(name, version)`` of a wheel file name, the name as :func:`wheel_spelling` gives it."""
     name, version = Path(filename).name.split("-")[:2]
     return wheel_spelling(name), version
 
 
-def find_wheel(folder, name, version, platform):
-    """The wheel of ``name==version`` for ``platform`` in ``folder``, or None."""
+def find_wheel(folder, name, version, platform, python):
+    """The wheel of ``name==version`` for ``platform`` and ``python`` in ``folder``, or None."""
     for path in sorted(folder.glob("*.whl")):
-        if wheel_name_version(path.name) == (name, version) and platform in wheel_platforms(
-            path.name
-        ):
+        if (wheel_name_version(path.name) == (name, version)
+                and platform in wheel_platforms(path.name) and python in wheel_pythons(path.name)):
             return path
     return None
 
 
 def fetch_wheels(pins, wheels=WHEELS):
-    """Fetch the bundled wheels for every platform into ``wheels``; returns their file names."""
+    """Fetch the bundled wheels for every platform and Python into ``wheels``; returns their
+    file names."""
     wheels.mkdir(exist_ok=True)
     names = set()
-    for platform, pip_platforms in PIP_PLATFORMS.items():
-        missing = [
-            f"{name}=={version}"
-            for name, version in pins.items()
-            if find_wheel(wheels, name, version, platform) is None
-        ]
-        if missing:
-            with tempfile.TemporaryDirectory() as tmp:
-                command = [
-                    sys.executable, "-m", "pip", "download", "--quiet", "--no-deps",
-                    "--only-binary=:all:", "--python-version", PYTHON_VERSION,
-                    "--implementation", "cp", "--dest", tmp,
-                    *(f"--platform={tag}" for tag in pip_platforms), *missing,
-                ]  # fmt: skip
-                if subprocess.run(command).returncode != 0:
-                    raise BuildError(f"pip could not fetch {' '.join(missing)} for {platform}")
-                for path in Path(tmp).glob("*.whl"):
-                    shutil.move(str(path), wheels / path.name)
-        found = [find_wheel(wheels, name, version, platform) for name, version in pins.items()]
-        if None in found:
-            raise BuildError(f"pip fetched no {platform} wheel of {', '.join(missing)}")
-        names.update(path.name for path in found)
+    for python in PYTHON_VERSIONS:
+        for platform, pip_platforms in PIP_PLATFORMS.items():
+            missing = [
+                f"{name}=={version}"
+                for name, version in pins.items()
+                if find_wheel(wheels, name, version, platform, python) is None
+            ]
+            if missing:
+                _download(missing, python, pip_platforms, wheels)
+            found = [find_wheel(wheels, name, version, platform, python)
+                     for name, version in pins.items()]
+            if None in found:
+                raise BuildError(f"pip fetched no {platform} wheel for Python {python} of "
+                                 f"{', '.join(missing)}")
+            names.update(path.name for path in found)
     return sorted(names)
+
+
+def _download(requirements, python, pip_platforms, wheels):
+    """``pip download`` the wheels of ``requirements`` for one Python and platform."""
+    with tempfile.TemporaryDirectory() as tmp:
+        command = [
+            sys.executable, "-m", "pip", "download", "--quiet", "--no-deps",
+            "--only-binary=:all:", "--python-version", python, "--implementation", "cp",
+            "--dest", tmp, *(f"--platform={tag}" for tag in pip_platforms), *requirements,
+        ]  # fmt: skip
+        if subprocess.run(command).returncode != 0:
+            raise BuildError(f"pip could not fetch {' '.join(requirements)} for Python {python} "
+                             f"on {', '.join(pip_platforms[:1])}")
+        for path in Path(tmp).glob("*.whl"):
+            shutil.move(str(path), wheels / path.name)
 
 
 def manifest_wheels(manifest=MANIFEST):

@@ -21,6 +21,14 @@ import bpy
 REPO = "user_default"
 MODULE = f"bl_ext.{REPO}.gait_analogy"
 BUNDLED = ("scipy", "ezc3d", "c3d", "matplotlib", "PIL")  # as imported
+# Where Blender keeps the wheels of enabled extensions, for this Python.
+SITE = Path(".local", "lib", f"python{sys.version_info[0]}.{sys.version_info[1]}",
+            "site-packages")
+
+
+def loaded(names):
+    """Which of the top-level packages ``names`` this process has imported."""
+    return sorted(name for name in names if name in sys.modules)
 
 
 def run_operator(idname, args):
@@ -87,6 +95,7 @@ def install(zip_path, report_path, runs_path, corpus=None):
     """Install and enable the zip, use it, disable it and enable it again."""
     report = {
         "blender": list(bpy.app.version),
+        "python": list(sys.version_info[:2]),
         "user_extensions": bpy.utils.user_resource("EXTENSIONS"),
     }
     report["install"] = sorted(
@@ -95,6 +104,13 @@ def install(zip_path, report_path, runs_path, corpus=None):
         )
     )
     report["enabled"] = MODULE in {addon.module for addon in bpy.context.preferences.addons}
+    report["loaded_by_enabling"] = loaded(BUNDLED)
+    site = Path(bpy.utils.user_resource("EXTENSIONS")) / SITE
+    report["wheel_tags"] = {
+        path.name: [line.split(":", 1)[1].strip() for line in
+                    (path / "WHEEL").read_text().splitlines() if line.startswith("Tag:")]
+        for path in sorted(site.glob("*.dist-info"))
+    }
     package = sys.modules[MODULE]
     report["package_file"] = package.__file__
     root = Path(package.__file__).parent
@@ -145,7 +161,7 @@ def uninstall(report_path):
     result = bpy.ops.extensions.package_uninstall(
         repo_directory=str(root.parent), repo_index=-1, pkg_id="gait_analogy"
     )
-    site = extensions / ".local" / "lib" / "python3.11" / "site-packages"
+    site = extensions / SITE
     report = {
         "uninstall": sorted(result),
         "left": root.exists(),

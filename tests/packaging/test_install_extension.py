@@ -8,18 +8,19 @@ The first installs the zip and uses it (installed_extension.py install), the sec
 installed batch.py, the third uninstalls.
 """
 
-import importlib.util
 import json
-import os
-import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
+from tools import blender_session
+
 HERE = Path(__file__).resolve().parent
 CORPUS = HERE.parents[2] / "shared" / "c3d-corpus"
 BUNDLED = ("scipy", "ezc3d", "c3d", "matplotlib", "PIL")  # as imported
+SITE = Path(".local", "lib", f"python{sys.version_info[0]}.{sys.version_info[1]}",
+            "site-packages")  # Blender's folder for the wheels of enabled extensions
 
 # Operators called through the installed extension, in order: bl_idname, keyword arguments
 # ({samples} = the installed extension's sample captures, {corpus} = the shared C3D corpus) and
@@ -35,25 +36,10 @@ OPERATOR_RUNS = [
     {"operator": "gait.synthesize", "adds": ARMATURE,
      "args": {"healthy": CASE[0], "affected": CASE[1], "target": CASE[2]}},
 ]  # fmt: skip
-# Needing the corpus: Eb015pi has 26 markers; one collection with an empty for each.
-CORPUS_RUNS = [
-    {"operator": "gait.import_c3d", "adds": {"collections": 1, "objects": 26},
-     "args": {"filepath": "{corpus}/c3d-org/Eb015pi.c3d"}},
-]  # fmt: skip
-if CORPUS.is_dir():
-    OPERATOR_RUNS += CORPUS_RUNS
-
-
-def blender_like_path(tmp_path):
-    """A folder holding only links to this Python's bpy and numpy (and numpy's own libraries)."""
-    site = tmp_path / "site"
-    site.mkdir()
-    for name in ("bpy", "numpy"):
-        package = Path(importlib.util.find_spec(name).origin).parent
-        for entry in (package, package.with_name(f"{name}.libs")):
-            if entry.exists():
-                (site / entry.name).symlink_to(entry)
-    return site
+# A real capture of the shared corpus: Eb015pi has 26 markers; one collection with an empty each.
+C3D_RUN = {"operator": "gait.import_c3d", "adds": {"collections": 1, "objects": 26},
+           "args": {"filepath": "{corpus}/c3d-org/Eb015pi.c3d"}}  # fmt: skip
+OPERATOR_RUNS.append(C3D_RUN)
 
 
 @pytest.fixture(scope="module")
@@ -62,30 +48,24 @@ def installed(built_zips, tmp_path_factory):
     linux-x64 zip and use it; run the installed batch.py demo; uninstall."""
     tmp = tmp_path_factory.mktemp("install")
     user = tmp / "user"
-    env = {key: value for key, value in os.environ.items() if not key.startswith("PYTHON")}
-    env.update(HOME=str(user), PYTHONPATH=str(blender_like_path(tmp)))
-    for kind in ("RESOURCES", "CONFIG", "SCRIPTS", "DATAFILES", "EXTENSIONS"):
-        env[f"BLENDER_USER_{kind}"] = str(user / kind.lower())
+    site = blender_session.blender_like_path(tmp)
 
     def blender(*args):
-        result = subprocess.run(
-            [sys.executable, "-S", *map(str, args)],
-            cwd=tmp, env=env, capture_output=True, text=True, timeout=300,
-        )  # fmt: skip
+        result = blender_session.run(args, user=user, site=site, cwd=tmp)
         assert result.returncode == 0, result.stdout + result.stderr
         return result
 
+    assert CORPUS.is_dir(), f"the shared C3D corpus is not at {CORPUS} (../shared)"
     runs = tmp / "runs.json"
     runs.write_text(json.dumps(OPERATOR_RUNS))
-    corpus = [CORPUS] if CORPUS.is_dir() else []
     check = HERE / "installed_extension.py"
-    blender(check, "install", built_zips["linux-x64"], tmp / "report.json", runs, *corpus)
+    blender(check, "install", built_zips["linux-x64"], tmp / "report.json", runs, CORPUS)
     report = json.loads((tmp / "report.json").read_text())
     batch = Path(report["package_file"]).with_name("batch.py")
     report["demo"] = blender(batch, "demo", "--out", tmp / "demo").stdout
     report["demo_files"] = sorted(path.name for path in (tmp / "demo").iterdir())
-    site = user / "extensions" / ".local" / "lib" / "python3.11" / "site-packages"
-    report["site_after_demo"] = sorted(path.name for path in site.iterdir())
+    wheels = user / "extensions" / SITE
+    report["site_after_demo"] = sorted(path.name for path in wheels.iterdir())
     blender(check, "uninstall", tmp / "uninstall.json")
     report["uninstalled"] = json.loads((tmp / "uninstall.json").read_text())
     return report | {"user": str(user)}
@@ -103,10 +83,21 @@ def test_installs_and_enables_in_the_empty_user_folder(installed):
     assert not [name for name in files if name.startswith(("tests/", "tools/"))]
 
 
+def test_this_pythons_wheels_are_installed_and_enabling_imports_none(installed):
+    assert installed["python"] == list(sys.version_info[:2])
+    this_python = f"cp{sys.version_info[0]}{sys.version_info[1]}"
+    tags = {name: {tag.split("-")[0] for tag in found}
+            for name, found in installed["wheel_tags"].items()}
+    assert {name.split("-")[0].lower() for name in tags} >= {"scipy", "ezc3d", "c3d"}
+    for name, pythons in tags.items():
+        assert pythons <= {this_python, "py2", "py3"}, name  # no other Python's wheels
+    assert tags[next(name for name in tags if name.startswith("scipy-"))] == {this_python}
+    # Registering (enabling) the extension imported none of the bundled packages.
+    assert installed["loaded_by_enabling"] == []
+
+
 def test_bundled_wheels_are_the_ones_imported(installed):
-    site = (
-        Path(installed["user"]) / "extensions" / ".local" / "lib" / "python3.11" / "site-packages"
-    )
+    site = Path(installed["user"]) / "extensions" / SITE
     for name in BUNDLED:
         assert Path(installed["bundled"][name]).is_relative_to(site), name
     assert not Path(installed["numpy"]).is_relative_to(site)  # numpy stays Blender's own
@@ -119,8 +110,6 @@ def test_installed_code_keys_animation(installed):
 
 
 def test_bundled_readers_read_real_captures(installed):
-    if "corpus" not in installed:
-        pytest.skip(f"the shared C3D corpus is not at {CORPUS}")
     corpus = installed["corpus"]
     assert corpus["ezc3d_points_shape"] == [4, 26, 450]  # Eb015pi: 26 markers, 450 frames
     assert corpus["c3d_mips_frames"] == 450  # Eb015sr, the same trial on a MIPS processor
@@ -174,9 +163,7 @@ def test_synthesis_from_the_bundled_samples_takes_the_condition_timing(installed
 
 
 def test_c3d_import_through_the_installed_extension(installed):
-    if not CORPUS.is_dir():
-        pytest.skip(f"the shared C3D corpus is not at {CORPUS}")
-    run = installed["runs"][len(OPERATOR_RUNS) - len(CORPUS_RUNS)]
+    run = installed["runs"][OPERATOR_RUNS.index(C3D_RUN)]
     assert run["operator"] == "gait.import_c3d"
     assert run["result"] == ["FINISHED"], run
     # 450 frames at 50 Hz keep their times in the scene's rate (the BVH imports set ~60 fps).

@@ -47,19 +47,29 @@ def test_manifest_fields(manifest):
         assert dev_path in excluded
 
 
-def test_manifest_wheels_are_the_pinned_bundle_for_every_platform(build_tool, manifest):
+def test_manifest_wheels_are_the_pinned_bundle_for_every_platform_and_python(
+        build_tool, manifest):
     pins = build_tool.bundled_pins()
     assert {"scipy", "ezc3d", "c3d", "matplotlib"} <= set(pins) == set(build_tool.BUNDLED)
+    assert set(build_tool.PYTHON_VERSIONS) == {"3.11", "3.13"}  # Blender 4.2-5.0, 5.1+
     wheels = [Path(entry).name for entry in manifest["wheels"]]
     assert not [name for name in wheels if name.lower().startswith("numpy")]  # Blender's own
     for platform in PLATFORMS:
-        fitting = [name for name in wheels if platform in build_tool.wheel_platforms(name)]
-        assert sorted(build_tool.wheel_name_version(name) for name in fitting) == sorted(
-            pins.items()
-        ), platform
-        for name in fitting:
-            python_tags = name.split("-")[-3].split(".")
-            assert "cp311" in python_tags or "py3" in python_tags, name
+        for python in build_tool.PYTHON_VERSIONS:
+            fitting = [name for name in wheels if platform in build_tool.wheel_platforms(name)
+                       and python in build_tool.wheel_pythons(name)]
+            assert sorted(build_tool.wheel_name_version(name) for name in fitting) == sorted(
+                pins.items()
+            ), (platform, python)
+
+
+def test_wheel_pythons_reads_python_and_abi_tags(build_tool):
+    assert build_tool.wheel_pythons("x-1-cp311-cp311-win_amd64.whl") == {"3.11"}
+    assert build_tool.wheel_pythons("x-1-cp313-cp313-win_amd64.whl") == {"3.13"}
+    assert build_tool.wheel_pythons("x-1-py3-none-any.whl") == {"3.11", "3.13"}
+    assert build_tool.wheel_pythons("x-1-py2.py3-none-any.whl") == {"3.11", "3.13"}
+    assert build_tool.wheel_pythons("x-1-cp312-abi3-win_amd64.whl") == {"3.13"}
+    assert build_tool.wheel_pythons("x-1-cp310-cp310-win_amd64.whl") == set()
 
 
 def test_wheel_platforms_reads_wheel_tags(build_tool):
