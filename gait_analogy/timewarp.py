@@ -27,7 +27,7 @@ Warping follows the thesis's three cases for each target frame:
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import CubicSpline
+from scipy.interpolate import make_interp_spline
 
 from .errors import GaitAnalogyError
 
@@ -230,9 +230,11 @@ def _band_distances(source, target, lo, width):
     offsets = np.arange(width)
     distance = np.empty((n, width))
     target_sq = np.einsum("ij,ij->i", target, target)
-    for block_start in range(0, n, _BLOCK_ROWS):
-        block = source[block_start: block_start + _BLOCK_ROWS]
-        block_lo = lo[block_start: block_start + _BLOCK_ROWS]
+    # a block's products span its rows' bands: about rows + width target frames
+    rows = int(np.clip(width // 2, 16, _BLOCK_ROWS))
+    for block_start in range(0, n, rows):
+        block = source[block_start: block_start + rows]
+        block_lo = lo[block_start: block_start + rows]
         first, last = int(block_lo[0]), int(block_lo[-1])
         products = block @ target[first: last + width].T
         if first == last:  # a block of the full grid, or of a band standing still
@@ -315,7 +317,7 @@ def warp(values: np.ndarray, alignment: Alignment) -> np.ndarray:
         count = (hi[several] - lo[several] + 1)[:, None]
         out[several] = (cumulative[hi[several] + 1] - cumulative[lo[several]]) / count
     if not gathered.all():
-        spline = CubicSpline(np.arange(values.shape[0]), values, axis=0)
+        spline = make_interp_spline(np.arange(values.shape[0]), values, k=3, axis=0)
         out[~gathered] = spline(alignment.source_time[~gathered])
     return out
 
@@ -324,7 +326,7 @@ def resample(values: np.ndarray, times: np.ndarray) -> np.ndarray:
     """Cubic-spline samples of curves (n, d) at fractional frame ``times`` (k,): (k, d)."""
     values = np.asarray(values, dtype=np.float64)
     times = np.clip(np.asarray(times, dtype=np.float64), 0, values.shape[0] - 1)
-    return CubicSpline(np.arange(values.shape[0]), values, axis=0)(times)
+    return make_interp_spline(np.arange(values.shape[0]), values, k=3, axis=0)(times)
 
 
 def limit_slope(curve: np.ndarray, max_slope: float) -> np.ndarray:

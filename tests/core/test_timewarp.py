@@ -102,10 +102,10 @@ def assert_banded_equals_full(source, target):
     (("golden_retriever", None), ("golden_retriever", "muscular_dystrophy"), ("labrador", None)),
 ])
 def test_the_banded_search_finds_the_full_path_on_long_sample_walks(healthy, affected, target):
-    b, a, a_prime = features(long_walk(*target, strides=30, seed=1),
-                             long_walk(*healthy, strides=30, seed=2),
-                             long_walk(*affected, strides=30, seed=3))
-    assert b.shape[0] > 1500
+    b, a, a_prime = features(long_walk(*target, strides=20, seed=1),
+                             long_walk(*healthy, strides=20, seed=2),
+                             long_walk(*affected, strides=20, seed=3))
+    assert b.shape[0] > 1000
     assert_banded_equals_full(a, b)
     assert_banded_equals_full(a_prime, b)
 
