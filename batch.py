@@ -244,11 +244,16 @@ def configure_import(parser):
     parser.add_argument("--frame-rate", default="KEEP", choices=["KEEP", "SET"],
                         help="KEEP the scene's rate (keys at the capture's times) or SET it "
                         "to the capture's")
+    parser.add_argument("--keys", default="CAPTURE", choices=["CAPTURE", "SCENE", "SAMPLES"],
+                        help="a key per CAPTURE frame, a key per whole SCENE frame, or "
+                        "SAMPLES: sampled points per scene frame (16 bytes each against about "
+                        "72 for a key)")
 
     def run(args):
         empty_scene()
         run_operator(bpy.ops.gait.import_c3d, filepath=str(args.file.resolve()),
-                     scale=args.scale, up_axis=args.up_axis, frame_rate=args.frame_rate)
+                     scale=args.scale, up_axis=args.up_axis, frame_rate=args.frame_rate,
+                     keys=args.keys)
         print(f"gait-analogy: wrote {save_blend(args.out)}")
 
     return run

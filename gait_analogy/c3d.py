@@ -64,7 +64,8 @@ class MarkerCapture:
 
     Attributes
     ----------
-    positions : (frames, markers, 3) float64, metres; NaN where the marker is not seen.
+    positions : (frames, markers, 3) float32, metres; NaN where the marker is not seen
+        (float32 is what the file stores and what Blender keys hold).
     labels : marker names with any subject prefix ("boite:") removed.
     subjects : per marker, the subject whose prefix was removed ("" for none).
     rate : frames per second (POINT:RATE).
@@ -340,7 +341,9 @@ def _capture(path, points, meta):
     units, factor = _units(parameters, warnings)
     labels = _labels(parameters, markers, warnings)
     labels, subjects = _split_prefixes(labels, parameters, warnings)
-    positions = points.astype(np.float64) * factor
+    # float32, 12 bytes per marker and frame; the product is rounded once, from float64
+    positions = np.asarray(points, dtype=np.float32)
+    np.multiply(positions, factor, out=positions, dtype=np.float64, casting="same_kind")
     valid = np.isfinite(positions).all(axis=2)
     positions[~valid] = np.nan
     if markers and frames and not valid.any():

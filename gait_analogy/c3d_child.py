@@ -172,7 +172,7 @@ def _clean(text):
 
 
 def read_ezc3d(path):
-    """Points (frames, markers, 3) and parameters read by ezc3d."""
+    """Points (frames, markers, 3) float32 and parameters read by ezc3d."""
     import ezc3d
 
     try:
@@ -180,7 +180,7 @@ def read_ezc3d(path):
     except Exception as error:  # ezc3d raises RuntimeError, ValueError, OSError, ...
         raise Unreadable(f"ezc3d: {error}") from None
     data = capture["data"]
-    points = np.asarray(data["points"], dtype=np.float64)[:3].transpose(2, 1, 0).copy()
+    points = np.asarray(data["points"])[:3].transpose(2, 1, 0).astype(np.float32)
     residuals = np.asarray(data["meta_points"]["residuals"])[0].T
     points[residuals < 0] = np.nan
     parameters = {}
@@ -213,8 +213,9 @@ def _c3d_values(parameter):
 
 
 def read_c3d_package(path, header):
-    """Points (frames, markers, 3) and parameters: the ``c3d`` package parses the header and
-    parameters, numpy decodes the data section in one pass (any length, Intel, DEC or MIPS)."""
+    """Points (frames, markers, 3) float32 and parameters: the ``c3d`` package parses the header
+    and parameters, numpy decodes the data section in one pass (any length, Intel, DEC or
+    MIPS)."""
     import c3d
 
     with open(path, "rb") as handle, warnings.catch_warnings():
@@ -248,13 +249,15 @@ def read_c3d_package(path, header):
         table = table.reshape(frames, markers, 4)
         with np.errstate(invalid="ignore"):
             invalid = ~np.isfinite(table[..., 3]) | (table[..., 3] <= -1)
-        points = table[..., :3].astype(np.float64)
+        points = table[..., :3].astype(np.float32)
     else:
         dtype = ">i2" if processor == "mips" else "<i2"
         table = np.frombuffer(raw, dtype=dtype).reshape(frames, frame_words)[:, : 4 * markers]
         table = table.reshape(frames, markers, 4)
         invalid = table[..., 3] < 0
-        points = table[..., :3].astype(np.float64) * abs(scale)
+        # int16 times a float32 scale, rounded once: as exact as float64 then float32
+        points = table[..., :3].astype(np.float32)
+        points *= np.float32(abs(scale))
     points[invalid] = np.nan
     points[~np.isfinite(points).all(axis=2)] = np.nan
     return points, parameters
@@ -295,7 +298,8 @@ def main(argv):
         print(str(error).replace("\n", " "), file=sys.stderr)
         return EXIT_UNREADABLE
     with open(target, "wb") as handle:
-        np.savez(handle, points=points.astype(np.float32), meta=np.array(json.dumps(meta)))
+        np.savez(handle, points=points.astype(np.float32, copy=False),
+                 meta=np.array(json.dumps(meta)))
     return 0
 
 

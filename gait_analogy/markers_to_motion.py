@@ -263,7 +263,7 @@ def read_markers(path) -> tuple:
     points up.
     """
     capture = c3d.read_c3d(path)
-    positions = capture.positions
+    positions = capture.positions.astype(np.float64)  # the analysis works in float64
     if capture.up_axis not in (None, "+Z"):
         positions = positions @ c3d.up_axis_rotation(capture.up_axis).T
     return (list(capture.labels), positions, capture.rate, dict(capture.measurements),

@@ -69,6 +69,18 @@ class GAIT_OT_import_c3d(bpy.types.Operator, ImportHelper):
         ),
         default="CAPTURE",
     )
+    keys: EnumProperty(
+        name="Keys",
+        items=(
+            ("CAPTURE", "Capture Frames", "A key at each capture frame where the marker is "
+             "seen (about 72 bytes per key and axis)"),
+            ("SCENE", "Scene Frames", "A key at each whole scene frame, interpolated from the "
+             "capture: fewer keys when the capture's rate is above the scene's"),
+            ("SAMPLES", "Sampled Points", "Baked samples at each whole scene frame (16 bytes "
+             "each): the lightest and fastest for long captures, but not editable as keys"),
+        ),
+        default="CAPTURE",
+    )
     set_frame_range: BoolProperty(
         name="Set Frame Range", default=True,
         description="Set the scene's start and end frames to the imported capture",
@@ -139,7 +151,7 @@ class GAIT_OT_import_c3d(bpy.types.Operator, ImportHelper):
         frames = markers.scene_frames(capture, fps, start=start)
         markers.build_markers(scene, capture, Path(capture.source).stem, frames=frames,
                               rotation=up_axis_rotation(up), scale=self.scale,
-                              progress=progress)
+                              keys=self.keys, progress=progress)
         markers.add_events(scene, capture,
                            lambda t: markers.time_to_frame(capture, t, fps, start=start))
         return (frames[0], frames[-1]) if len(frames) else None
@@ -148,7 +160,8 @@ class GAIT_OT_import_c3d(bpy.types.Operator, ImportHelper):
         layout = self.layout
         layout.use_property_split = True
         layout.use_property_decorate = False
-        for name in ("scale", "up_axis", "frame_rate", "frame_start", "set_frame_range"):
+        for name in ("scale", "up_axis", "frame_rate", "frame_start", "keys",
+                     "set_frame_range"):
             layout.prop(self, name)
 
 

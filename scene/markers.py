@@ -1,10 +1,19 @@
 """A marker capture in the scene: one collection per file, one animated empty per marker.
 
-Each empty's ``location`` is keyed at every frame where the marker is seen (linear
-interpolation). Gaps are shown as gaps: ``hide_viewport`` and ``hide_render`` are keyed with
-constant interpolation, on where a gap starts and off where the marker is seen again, so an
-empty disappears while its marker is not seen instead of gliding across the gap. A marker that
-is never seen gets an empty that is hidden and has no keys.
+Each empty's ``location`` is animated in one of three ways (``keys``):
+
+- ``CAPTURE``: a key at every capture frame where the marker is seen (linear interpolation);
+- ``SCENE``: a key at every whole scene frame where the marker is seen, interpolated linearly
+  from the capture (fewer keys when the capture's rate is above the scene's);
+- ``SAMPLES``: sampled F-curve points at every whole scene frame from the marker's first to its
+  last sight (16 bytes each against about 72 for a key; not editable as keys), across gaps
+  interpolated between the gap's ends.
+
+Gaps are shown as gaps: ``hide_viewport`` and ``hide_render`` are keyed with constant
+interpolation, on where a gap starts and off where the marker is seen again, so an empty
+disappears while its marker is not seen instead of gliding across the gap. A marker that is
+never seen gets an empty that is hidden and has no keys. Positions stay float32 (what keys
+hold) and are converted one marker at a time, so memory follows the capture's own size.
 """
 
 import bpy
@@ -42,7 +51,60 @@ def _visibility_keys(seen):
     return index, hidden[index].astype(np.float64)
 
 
-def build_markers(scene, capture, name, *, frames, rotation=None, scale=1.0, progress=None):
+KEYS = ("CAPTURE", "SCENE", "SAMPLES")
+
+
+def at_scene_frames(frames, values):
+    """Values (n, k) of capture frames at scene ``frames`` (n,), increasing, linearly
+    interpolated at each whole scene frame between the first and the last: returns
+    (whole frames (w,), values (w, k) float32). A whole frame next to a gap (a NaN neighbour)
+    is NaN unless it falls on a seen capture frame."""
+    whole = np.arange(np.ceil(frames[0] - 1e-4), np.floor(frames[-1] + 1e-4) + 1)
+    if len(frames) < 2:
+        return whole, values[: len(whole)].astype(np.float32)
+    position = np.interp(whole, frames, np.arange(len(frames), dtype=np.float64))
+    below = np.minimum(position.astype(np.int64), len(frames) - 2)
+    weight = (position - below).astype(np.float32)[:, None]
+    lower, upper = values[below], values[below + 1]
+    result = lower + weight * (upper - lower)
+    on_upper = weight[:, 0] == 1
+    result[on_upper] = upper[on_upper]
+    on_lower = weight[:, 0] == 0
+    result[on_lower] = lower[on_lower]
+    return whole, result.astype(np.float32, copy=False)
+
+
+def _write_location(action, empty, label, frames, positions, keys):
+    """The three ``location`` curves of one marker, positions (frames, 3) with NaN gaps."""
+    if keys == "CAPTURE":
+        key_frames, values = frames, positions
+    else:
+        key_frames, values = at_scene_frames(frames, positions)
+    if keys != "SAMPLES":
+        for axis in range(3):
+            animation.write_curve(action, empty, "location", axis, key_frames, values[:, axis],
+                                  group=label)
+        return
+    seen = np.flatnonzero(np.isfinite(values).all(axis=1))
+    if not len(seen):  # seen only between two whole scene frames
+        return
+    key_frames, values = key_frames[seen[0]: seen[-1] + 1], values[seen[0]: seen[-1] + 1]
+    samples = np.empty((len(key_frames), 2), dtype=np.float32)
+    samples[:, 0] = key_frames
+    for axis in range(3):
+        # two keys make the curve; converting them to samples makes one point per whole
+        # frame, which then take the marker's values
+        ends = [0, -1]
+        fcurve = animation.write_curve(action, empty, "location", axis, key_frames[ends],
+                                       np.zeros(2), group=label)
+        fcurve.convert_to_samples(int(key_frames[0]), int(key_frames[-1]) + 1)
+        samples[:, 1] = np.interp(key_frames, key_frames[seen - seen[0]],
+                                  values[seen - seen[0], axis])
+        fcurve.sampled_points.foreach_set("co", samples.ravel())
+
+
+def build_markers(scene, capture, name, *, frames, rotation=None, scale=1.0, keys="CAPTURE",
+                  progress=None):
     """Create the collection ``name`` in ``scene`` with one empty per marker of ``capture``.
 
     Parameters
@@ -50,13 +112,17 @@ def build_markers(scene, capture, name, *, frames, rotation=None, scale=1.0, pro
     frames : (capture frames,) scene frame of each capture frame (see :func:`scene_frames`).
     rotation : (3, 3) applied to positions before ``scale`` (identity by default).
     scale : scene units per metre.
+    keys : "CAPTURE", "SCENE" or "SAMPLES" (see the module docstring).
     progress : called with the number of markers done so far, optional.
 
     Returns the collection. All empties are animated by one action named ``name`` (a slot per
     empty) on Blender 4.4+, and by one action per empty on 4.2.
     """
+    if keys not in KEYS:
+        raise ValueError(f"keys must be one of {', '.join(KEYS)}; got {keys!r}")
     rotation = np.eye(3) if rotation is None else np.asarray(rotation, dtype=np.float64)
-    positions = (capture.positions @ rotation.T) * scale
+    transform = (rotation.T * scale).astype(np.float32)
+    frames = np.asarray(frames, dtype=np.float64)
     seen = capture.valid
     collection = bpy.data.collections.new(name)
     scene.collection.children.link(collection)
@@ -74,16 +140,15 @@ def build_markers(scene, capture, name, *, frames, rotation=None, scale=1.0, pro
         if not marker_seen.any():
             empty.hide_viewport = empty.hide_render = True
         else:
-            empty.location = positions[np.argmax(marker_seen), index]
+            positions = capture.positions[:, index] @ transform  # (frames, 3) float32
+            empty.location = positions[np.argmax(marker_seen)]
             title = name if action is None else f"{name}: {label}"
             action = animation.new_action(empty, title, share=action)
-            for axis in range(3):
-                animation.write_curve(action, empty, "location", axis, frames,
-                                      positions[:, index, axis], group=label)
+            _write_location(action, empty, label, frames, positions, keys)
             if not marker_seen.all():
-                keys, hidden = _visibility_keys(marker_seen)
+                key_index, hidden = _visibility_keys(marker_seen)
                 for path in ("hide_viewport", "hide_render"):
-                    animation.write_curve(action, empty, path, 0, frames[keys], hidden,
+                    animation.write_curve(action, empty, path, 0, frames[key_index], hidden,
                                           group=label, interpolation="CONSTANT")
         if progress is not None:
             progress(index + 1)

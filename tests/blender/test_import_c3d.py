@@ -172,3 +172,79 @@ def test_menu_entry_and_file_handler(scene):
     assert handler.bl_file_extensions == ".c3d"
     draw_functions = bpy.types.TOPBAR_MT_file_import._dyn_ui_initialize()
     assert import_c3d.menu_import in draw_functions
+
+
+def gapped_capture(path):
+    """Two markers at 200 Hz for 2 s; B is not seen from 0.5 s to 0.895 s (capture frames 100
+    to 179, 0-based). Returns the positions written (frames, 2, 3) in metres."""
+    t = np.arange(400) / 200.0
+    positions = np.stack([np.stack([t, np.sin(3 * t), 0.2 + 0.1 * np.cos(5 * t)], axis=1),
+                          np.stack([1 - t, np.cos(2 * t), 0.4 + t ** 2], axis=1)], axis=1)
+    positions[100:180, 1] = np.nan
+    c3d.write_c3d(path, ["A", "B"], positions, 200.0)
+    return positions
+
+
+def sample_frames(fcurve):
+    co = np.empty(2 * len(fcurve.sampled_points))
+    fcurve.sampled_points.foreach_get("co", co)
+    return co.reshape(-1, 2)
+
+
+def test_keys_at_scene_frames_only_are_the_capture_interpolated_there(scene, tmp_path):
+    path = tmp_path / "walk.c3d"
+    positions = gapped_capture(path)
+    scene.render.fps = 24
+    bpy.ops.gait.import_c3d(filepath=str(path), keys="SCENE")
+    capture_frames = 1 + np.arange(400) * 24 / 200  # scene frame of each capture frame
+    for index, name in enumerate("AB"):
+        fcurves = curves(bpy.data.objects[name])
+        for axis in range(3):
+            keys = key_frames(fcurves[("location", axis)])
+            seen = np.isfinite(positions[:, index, axis])
+            expected = np.interp(keys[:, 0], capture_frames[seen], positions[seen, index, axis])
+            np.testing.assert_allclose(keys[:, 1], expected, atol=1e-6)  # metres
+        if name == "A":  # every whole frame from 1 to 48 (capture frame 399 is at 48.88)
+            assert list(keys[:, 0]) == list(range(1, 49))
+        else:  # none next to the gap: scene frames 13.0 to 22.5 lie between its ends
+            assert list(keys[:, 0]) == list(range(1, 13)) + list(range(23, 49))
+            hide = fcurves[("hide_viewport", 0)]
+            assert hide.evaluate(12.9) == 0.0 and hide.evaluate(13) == 1.0
+            assert hide.evaluate(22.5) == 1.0 and hide.evaluate(22.6) == 0.0
+
+
+def test_sampled_points_instead_of_keys(scene, tmp_path):
+    path = tmp_path / "walk.c3d"
+    positions = gapped_capture(path)
+    scene.render.fps = 24
+    bpy.ops.gait.import_c3d(filepath=str(path), keys="SAMPLES")
+    capture_frames = 1 + np.arange(400) * 24 / 200
+    for index, name in enumerate("AB"):
+        fcurves = curves(bpy.data.objects[name])
+        for axis in range(3):
+            fcurve = fcurves[("location", axis)]
+            assert len(fcurve.keyframe_points) == 0
+            samples = sample_frames(fcurve)
+            assert list(samples[:, 0]) == list(range(1, 49))
+            seen = np.isfinite(positions[:, index, axis])
+            # where seen, the capture interpolated at each whole frame; across the gap, a line
+            # between the values at the gap's ends (frames 12 and 23)
+            at_frames = np.interp(samples[:, 0], capture_frames[seen],
+                                  positions[seen, index, axis])
+            ends = np.array([12.0, 23.0])
+            across = np.interp(samples[:, 0], ends, np.interp(ends, samples[:, 0], at_frames))
+            in_gap = (samples[:, 0] > 12) & (samples[:, 0] < 23) if name == "B" else False
+            np.testing.assert_allclose(samples[:, 1], np.where(in_gap, across, at_frames),
+                                       atol=1e-6)
+            assert fcurve.evaluate(30.0) == pytest.approx(samples[29, 1])
+    assert ("hide_viewport", 0) in curves(bpy.data.objects["B"])
+
+
+def test_sampled_points_at_the_capture_rate_are_the_capture(scene, tmp_path):
+    path = tmp_path / "walk.c3d"
+    gapped_capture(path)
+    capture = c3d.read_c3d(path)
+    bpy.ops.gait.import_c3d(filepath=str(path), keys="SAMPLES", frame_rate="SET")
+    samples = sample_frames(curves(bpy.data.objects["A"])[("location", 1)])
+    assert list(samples[:, 0]) == list(range(1, 401))
+    assert np.array_equal(samples[:, 1], capture.positions[:, 0, 1])  # float32, unchanged
