@@ -54,52 +54,63 @@ def _visibility_keys(seen):
 KEYS = ("CAPTURE", "SCENE", "SAMPLES")
 
 
-def at_scene_frames(frames, values):
-    """Values (n, k) of capture frames at scene ``frames`` (n,), increasing, linearly
-    interpolated at each whole scene frame between the first and the last: returns
-    (whole frames (w,), values (w, k) float32). A whole frame next to a gap (a NaN neighbour)
-    is NaN unless it falls on a seen capture frame."""
+def whole_frames(frames):
+    """How capture frames at scene ``frames`` (n,), increasing, map onto the whole scene frames
+    between the first and the last: (whole frames (w,), capture frame below each (w,),
+    weight of the one above (w,) float32), or None where the two coincide."""
     whole = np.arange(np.ceil(frames[0] - 1e-4), np.floor(frames[-1] + 1e-4) + 1)
+    if len(whole) == len(frames) and np.allclose(whole, frames, rtol=0, atol=1e-4):
+        return None
     if len(frames) < 2:
-        return whole, values[: len(whole)].astype(np.float32)
+        return whole, np.zeros(len(whole), dtype=np.int64), np.zeros(len(whole), np.float32)
     position = np.interp(whole, frames, np.arange(len(frames), dtype=np.float64))
     below = np.minimum(position.astype(np.int64), len(frames) - 2)
-    weight = (position - below).astype(np.float32)[:, None]
-    lower, upper = values[below], values[below + 1]
-    result = lower + weight * (upper - lower)
-    on_upper = weight[:, 0] == 1
-    result[on_upper] = upper[on_upper]
-    on_lower = weight[:, 0] == 0
-    result[on_lower] = lower[on_lower]
-    return whole, result.astype(np.float32, copy=False)
+    return whole, below, (position - below).astype(np.float32)
 
 
-def _write_location(action, empty, label, frames, positions, keys):
-    """The three ``location`` curves of one marker, positions (frames, 3) with NaN gaps."""
-    if keys == "CAPTURE":
-        key_frames, values = frames, positions
-    else:
-        key_frames, values = at_scene_frames(frames, positions)
+def at_whole_frames(grid, values):
+    """Values (n, k) of capture frames at the whole frames of ``grid`` (:func:`whole_frames`),
+    linearly interpolated: (w, k) float32. A whole frame next to a gap (a NaN neighbour) is
+    NaN unless it falls on a seen capture frame."""
+    _, below, weight = grid
+    lower = values[below]
+    if len(values) < 2:
+        return lower
+    upper = values[below + 1]
+    result = lower + weight[:, None] * (upper - lower)
+    result[weight == 0] = lower[weight == 0]
+    result[weight == 1] = upper[weight == 1]
+    return result
+
+
+def _write_location(action, empty, label, frames, grid, positions, keys):
+    """The three ``location`` curves of one marker, positions (frames, 3) with NaN gaps, at
+    capture ``frames`` or at the whole frames of ``grid``."""
+    if keys != "CAPTURE" and grid is not None:
+        frames, positions = grid[0], at_whole_frames(grid, positions)
     if keys != "SAMPLES":
         for axis in range(3):
-            animation.write_curve(action, empty, "location", axis, key_frames, values[:, axis],
+            animation.write_curve(action, empty, "location", axis, frames, positions[:, axis],
                                   group=label)
         return
-    seen = np.flatnonzero(np.isfinite(values).all(axis=1))
+    frames = np.round(frames)
+    seen = np.flatnonzero(np.isfinite(positions).all(axis=1))
     if not len(seen):  # seen only between two whole scene frames
         return
-    key_frames, values = key_frames[seen[0]: seen[-1] + 1], values[seen[0]: seen[-1] + 1]
-    samples = np.empty((len(key_frames), 2), dtype=np.float32)
-    samples[:, 0] = key_frames
+    span = slice(seen[0], seen[-1] + 1)
+    frames, positions, seen = frames[span], positions[span], seen - seen[0]
+    samples = np.empty((len(frames), 2), dtype=np.float32)
+    samples[:, 0] = frames
     for axis in range(3):
         # two keys make the curve; converting them to samples makes one point per whole
-        # frame, which then take the marker's values
+        # frame, which then take the marker's values (across a gap: a line between its ends)
         ends = [0, -1]
-        fcurve = animation.write_curve(action, empty, "location", axis, key_frames[ends],
+        fcurve = animation.write_curve(action, empty, "location", axis, frames[ends],
                                        np.zeros(2), group=label)
-        fcurve.convert_to_samples(int(key_frames[0]), int(key_frames[-1]) + 1)
-        samples[:, 1] = np.interp(key_frames, key_frames[seen - seen[0]],
-                                  values[seen - seen[0], axis])
+        fcurve.convert_to_samples(int(frames[0]), int(frames[-1]) + 1)
+        samples[:, 1] = positions[:, axis]
+        if len(seen) < len(frames):
+            samples[:, 1] = np.interp(frames, frames[seen], positions[seen, axis])
         fcurve.sampled_points.foreach_set("co", samples.ravel())
 
 
@@ -123,6 +134,7 @@ def build_markers(scene, capture, name, *, frames, rotation=None, scale=1.0, key
     rotation = np.eye(3) if rotation is None else np.asarray(rotation, dtype=np.float64)
     transform = (rotation.T * scale).astype(np.float32)
     frames = np.asarray(frames, dtype=np.float64)
+    grid = whole_frames(frames) if keys != "CAPTURE" and len(frames) else None
     seen = capture.valid
     collection = bpy.data.collections.new(name)
     scene.collection.children.link(collection)
@@ -144,7 +156,7 @@ def build_markers(scene, capture, name, *, frames, rotation=None, scale=1.0, key
             empty.location = positions[np.argmax(marker_seen)]
             title = name if action is None else f"{name}: {label}"
             action = animation.new_action(empty, title, share=action)
-            _write_location(action, empty, label, frames, positions, keys)
+            _write_location(action, empty, label, frames, grid, positions, keys)
             if not marker_seen.all():
                 key_index, hidden = _visibility_keys(marker_seen)
                 for path in ("hide_viewport", "hide_render"):
