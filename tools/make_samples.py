@@ -33,12 +33,12 @@ NOISE_DEG = 0.3
 C3D_RATE = 100.0
 
 
-def sample_motion(breed_name, condition_name, seed, *, noise=True):
+def sample_motion(breed_name, condition_name, seed, *, noise=True, strides=3):
     """The skeleton and motion of one sample (noise-free with ``noise=False``)."""
     from gait_analogy_extension.gait_analogy import skeleton, synthetic
 
     dog = synthetic.breed(breed_name)
-    motion = synthetic.walk(dog, strides=3, fps=FPS)
+    motion = synthetic.walk(dog, strides=strides, fps=FPS)
     if condition_name is not None:
         motion = synthetic.apply_condition(motion, synthetic.condition(condition_name), dog)
     if noise:
