@@ -2,8 +2,9 @@
 
 A marker collection holds one empty per marker, named by its label (the C3D importer makes
 one per file, keeping the label in the empty's ``c3d_label`` property and the file in
-``c3d_file``), with ``location`` keyed on every frame the marker is seen. The empties are
-only read: the armature and its action are new.
+``c3d_file``), with ``location`` keyed on every frame the marker is seen, or sampled at every
+frame with the gaps where ``hide_viewport`` is keyed on. The empties are only read: the
+armature and its action are new.
 """
 
 import re
@@ -38,10 +39,23 @@ def _location_curves(obj):
     return curves if len(curves) == 3 else None
 
 
-def _keyed_frames(fcurve):
-    keys = np.empty(2 * len(fcurve.keyframe_points))
-    fcurve.keyframe_points.foreach_get("co", keys)
-    return keys[0::2]
+def _points(fcurve):
+    """(frame, value) of a curve's keys, or of its sampled points if it has no keys: (n, 2)."""
+    points = fcurve.keyframe_points if len(fcurve.keyframe_points) else fcurve.sampled_points
+    co = np.empty(2 * len(points))
+    points.foreach_get("co", co)
+    return co.reshape(-1, 2)
+
+
+def _hidden(obj, frames):
+    """(frames,) bool: where the empty's keyed ``hide_viewport`` (constant) hides it."""
+    hide = [fc for fc in animation.fcurves(obj.animation_data.action, obj)
+            if fc.data_path == "hide_viewport"]
+    if not hide or not len(hide[0].keyframe_points):
+        return np.zeros(len(frames), dtype=bool)
+    keys = _points(hide[0])
+    index = np.clip(np.searchsorted(keys[:, 0], frames + 1e-6, side="right") - 1, 0, None)
+    return keys[index, 1] > 0.5
 
 
 def read_marker_collection(collection):
@@ -49,7 +63,8 @@ def read_marker_collection(collection):
     key, and the first scene frame sampled.
 
     Every whole scene frame from the first to the last key of any marker is sampled; a frame
-    between two keys further apart than 1.5 times the marker's usual key spacing is a gap.
+    between two keys further apart than 1.5 times the marker's usual key spacing, or where the
+    empty is hidden, is a gap.
     """
     empties = [(obj, _location_curves(obj)) for obj in _marker_empties(collection)]
     empties = [(obj, curves) for obj, curves in empties if curves is not None]
@@ -57,7 +72,7 @@ def read_marker_collection(collection):
         raise GaitAnalogyError(
             f"collection {collection.name!r} has no empties with animated locations (import "
             f"a C3D capture first: one empty per marker)")
-    keyed = {obj.name: _keyed_frames(curves[0]) for obj, curves in empties}
+    keyed = {obj.name: _points(curves[0])[:, 0] for obj, curves in empties}
     first = int(np.ceil(min(k.min() for k in keyed.values() if len(k))))
     last = int(np.floor(max(k.max() for k in keyed.values() if len(k))))
     frames = np.arange(first, last + 1, dtype=np.float64)
@@ -71,7 +86,7 @@ def read_marker_collection(collection):
         inside = (frames >= keys[0] - 1e-6) & (frames <= keys[-1] + 1e-6)
         bridged = keys[after] - keys[after - 1] <= _GAP_FACTOR * spacing + 1e-6
         on_key = np.isclose(keys[after - 1], frames) | np.isclose(keys[after], frames)
-        seen = inside & (bridged | on_key)
+        seen = inside & (bridged | on_key) & ~_hidden(obj, frames)
         for axis in range(3):
             positions[seen, i, axis] = animation.sample_curve(curves[axis], frames[seen])
     labels = [_label(obj) for obj, _ in empties]

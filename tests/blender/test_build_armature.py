@@ -115,11 +115,14 @@ def test_poll_wants_a_marker_collection_and_the_active_one_is_read(scene):
         bpy.ops.gait.build_armature()
 
 
-@pytest.mark.parametrize("frame_rate, scene_fps", [("SET", 24), ("KEEP", 50)])
-def test_a_bundled_capture_imported_then_built(scene, frame_rate, scene_fps):
+@pytest.mark.parametrize("frame_rate, scene_fps, keys", [
+    ("SET", 24, "CAPTURE"), ("KEEP", 50, "CAPTURE"), ("SET", 24, "SAMPLES"),
+    ("KEEP", 50, "SCENE")])
+def test_a_bundled_capture_imported_then_built(scene, frame_rate, scene_fps, keys):
     scene.render.fps = scene_fps
     path = Path(__file__).resolve().parents[2] / "samples" / "labrador_hip_dysplasia.c3d"
-    assert bpy.ops.gait.import_c3d(filepath=str(path), frame_rate=frame_rate) == {"FINISHED"}
+    assert bpy.ops.gait.import_c3d(filepath=str(path), frame_rate=frame_rate,
+                                   keys=keys) == {"FINISHED"}
     layers = bpy.context.view_layer.layer_collection.children
     bpy.context.view_layer.active_layer_collection = layers["labrador_hip_dysplasia"]
     assert bpy.ops.gait.build_armature() == {"FINISHED"}
@@ -134,3 +137,20 @@ def test_a_bundled_capture_imported_then_built(scene, frame_rate, scene_fps):
     frames = min(motion.frames, truth.frames)
     error = motion.curve("thigh_L.rot_y")[:frames] - truth.curve("thigh_L.rot_y")[:frames]
     assert np.sqrt(np.mean(error**2)) < 2.0, f"{np.sqrt(np.mean(error**2)):.2f} deg"
+
+
+def test_gaps_of_sampled_markers_are_gaps(scene, tmp_path):
+    """Sampled points run across a gap; the keyed visibility marks it, and it stays a gap."""
+    from gait_analogy_extension.gait_analogy import c3d
+    from gait_analogy_extension.operators import build_armature
+
+    positions = np.random.default_rng(3).uniform(0, 1, (100, 2, 3))
+    positions[40:60, 1] = np.nan
+    c3d.write_c3d(tmp_path / "gap.c3d", ["L_GRTRO", "R_GRTRO"], positions, 50.0)
+    scene.render.fps = 50
+    bpy.ops.gait.import_c3d(filepath=str(tmp_path / "gap.c3d"), keys="SAMPLES")
+    labels, read, first, _ = build_armature.read_marker_collection(bpy.data.collections["gap"])
+    assert labels == ["L_GRTRO", "R_GRTRO"] and first == 1
+    assert np.isnan(read[40:60, 1]).all() and np.isfinite(read[:40, 1]).all()
+    np.testing.assert_allclose(read[60:, 1], positions[60:, 1], atol=1e-6)
+    np.testing.assert_allclose(read[:, 0], positions[:, 0], atol=1e-6)
