@@ -120,6 +120,9 @@ def configure_synthesize(parser):
                         help="leave B''s footskate as synthesized (no IK cleanup)")
     parser.add_argument("--paws", default="", metavar="LH=bone,LF=bone,RH=bone,RF=bone",
                         help="the paw bones, where they are not the limb-chain ends")
+    parser.add_argument("--bvh-unit", default="auto", choices=["auto", "m", "cm", "mm", "in"],
+                        help="the unit of the BVH inputs (auto: metres unless the skeleton is "
+                        "implausible for a dog, then centimetres or millimetres)")
     parser.add_argument("--wa", type=float, default=2e6, help="smoothness of a(t), unit-free")
     parser.add_argument("--wb", type=float, default=2.0, help="smoothness of b(t), unit-free")
     return run_synthesize
@@ -136,7 +139,7 @@ def run_synthesize(args):
     for role in ("healthy", "affected", "target"):
         roles[role] = []
         for path in getattr(args, role):
-            obj, capture_markers = captures.import_motion_file(path)
+            obj, capture_markers = captures.import_motion_file(path, bvh_unit=args.bvh_unit)
             markers[obj.name] = capture_markers
             roles[role].append(obj.name)
     paws = strides.parse_paws(args.paws) if args.paws.strip() else None

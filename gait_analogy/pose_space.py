@@ -16,6 +16,12 @@ limb joint is its flexion. A constant change of a joint's rest frame C_j changes
 C_p^-1 R_j C_j, Rm_j and W_j with it, and leaves v_j as it was. The rotation vector is kept
 continuous across frames where the deviation passes half a turn.
 
+The root's travel (forward and leftward speed in analysis space) becomes the distance from
+the first frame along and across the heading, in seconds of the subject's mean forward speed:
+a distance, so that capture noise in the speed does not pile up into a drift when B' is
+integrated back, and relative to the subject's speed, so that a dog that covers its strides
+10 % slower passes on 10 % of B's speed, not of A's.
+
 Both motions of one subject (A and A') use one :class:`Reference`, made from A, so that what
 the condition changed shows as a change of v; B has its own.
 """
@@ -28,6 +34,8 @@ from scipy.spatial.transform import Rotation
 from . import skeleton as sk
 from .motion import Motion
 
+_MIN_SPEED = 0.05  # subject sizes per second below which a motion is taken as standing
+
 
 @dataclass(frozen=True)
 class Reference:
@@ -36,6 +44,7 @@ class Reference:
     joints: tuple
     mean: dict  # joint -> Rotation (single)
     body: dict  # joint -> Rotation (single)
+    speed: float = 1.0  # mean forward speed, units per second (1 for a root that stays)
 
 
 def joints_of(motion: Motion) -> tuple:
@@ -73,13 +82,22 @@ def reference(motion: Motion) -> Reference:
     joints = joints_of(motion)
     local = {joint: _rotations(motion, joint) for joint in joints}
     world = _world(motion, local)
+    speed = float(np.mean(motion.curve(f"{motion.root}.loc_x")))
+    moving = speed > _MIN_SPEED * motion.size
     return Reference(joints=joints, mean={j: local[j].mean() for j in joints},
-                     body={j: world[j].mean() for j in joints})
+                     body={j: world[j].mean() for j in joints},
+                     speed=speed if moving else 1.0)
+
+
+def _travel_columns(motion: Motion) -> list:
+    return [motion.index(f"{motion.root}.loc_{axis}") for axis in "xy"]
 
 
 def to_pose_space(motion: Motion, ref: Reference) -> Motion:
     """Rotation DOFs as rotation vectors (degrees) about ``ref``'s mean pose, in body axes."""
     values = motion.values.copy()
+    travel = _travel_columns(motion)
+    values[:, travel] = _distance(values[:, travel], motion.fps) / ref.speed
     for joint in ref.joints:
         deviation = ref.mean[joint].inv() * _rotations(motion, joint)
         vector = _continuous(deviation.as_rotvec())
@@ -91,12 +109,26 @@ def to_pose_space(motion: Motion, ref: Reference) -> Motion:
 def from_pose_space(motion: Motion, ref: Reference) -> Motion:
     """Euler rotation DOFs again from pose space about ``ref`` (undoes :func:`to_pose_space`)."""
     values = motion.values.copy()
+    travel = _travel_columns(motion)
+    values[:, travel] = _speed(values[:, travel] * ref.speed, motion.fps)
     for joint in ref.joints:
         columns = [motion.index(f"{joint}.rot_{axis}") for axis in "xyz"]
         vector = ref.body[joint].inv().apply(np.radians(values[:, columns]))
         values[:, columns] = sk.euler_from_rotations(ref.mean[joint] *
                                                      Rotation.from_rotvec(vector))
     return motion.with_values(values)
+
+
+def _distance(speed, fps):
+    """Distance from the first frame (frames, 2) of per-frame forward-step speeds (frames, 2)."""
+    return np.vstack([np.zeros((1, 2)), np.cumsum(speed[:-1] / fps, axis=0)])
+
+
+def _speed(distance, fps):
+    """Per-frame speeds again from distances (undoes :func:`_distance`; the last step
+    repeated)."""
+    steps = np.diff(distance, axis=0) * fps
+    return np.vstack([steps, steps[-1:]])
 
 
 def _continuous(vectors: np.ndarray) -> np.ndarray:

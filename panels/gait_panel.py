@@ -17,6 +17,7 @@ class VIEW3D_PT_gait_analogy(bpy.types.Panel):
         captures = layout.column(align=True)
         captures.label(text="Captures")
         captures.operator("gait.import_c3d", icon="IMPORT")
+        captures.operator("gait.import_bvh", icon="IMPORT")
         captures.operator("gait.build_armature", icon="OUTLINER_OB_ARMATURE")
         self._draw_analogy(layout, context.scene.gait_analogy)
         result = layout.column(align=True)

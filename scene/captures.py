@@ -62,14 +62,15 @@ def export_c3d(result_obj, path, *, target_obj, markers=None):
     return Path(path)
 
 
-def import_motion_file(path):
-    """An armature from a .bvh (Blender's importer) or .c3d (markers) file.
+def import_motion_file(path, *, bvh_unit="auto", report=print):
+    """An armature from a .bvh (Blender's importer, in metres: ``bvh_unit`` as
+    :func:`files.import_bvh` takes it) or .c3d (markers) file.
 
     Returns ``(obj, markers)``; markers as :func:`import_c3d_armature` gives, None for BVH.
     """
     suffix = Path(path).suffix.lower()
     if suffix == ".bvh":
-        return files.import_bvh(path), None
+        return files.import_bvh(path, unit=bvh_unit, report=report), None
     if suffix == ".c3d":
         return import_c3d_armature(path)
     raise GaitAnalogyError(f"{path}: not a motion file this reads (.bvh or .c3d)")

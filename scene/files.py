@@ -6,6 +6,7 @@ from pathlib import Path
 import bpy
 from mathutils import Matrix
 
+from ..gait_analogy import units
 from ..gait_analogy.errors import GaitAnalogyError
 from .armature import FPS_KEY
 
@@ -31,20 +32,31 @@ def _nice_rate(fps):
     return float(whole) if whole > 0 and abs(fps - whole) < 1e-4 * fps else fps
 
 
-def import_bvh(path):
+def import_bvh(path, *, unit="auto", report=None):
     """Import a BVH file with Blender's importer; returns the new armature object.
 
-    The armature keeps the file's joint names and hierarchy; its frame rate is stored on the
-    object (``gait_analogy_fps``) so motions of different rates can be combined.
+    The armature is in metres: ``unit`` (``"auto"``, ``"m"``, ``"cm"``, ``"mm"``, ``"in"``)
+    is the file's, and with ``"auto"`` a skeleton implausible for a dog in metres is read in
+    centimetres or millimetres (:func:`units.metres_per_unit`), with a note to ``report``
+    (a callable taking one line). The armature keeps the file's joint names and hierarchy; its
+    frame rate is stored on the object (``gait_analogy_fps``) so motions of different rates can
+    be combined.
     """
     path = Path(path)
     if not path.is_file():
         raise GaitAnalogyError(f"{path}: no such file")
     fps = bvh_frame_rate(path)
+    try:
+        reach = units.bvh_reach(path.read_text(encoding="utf-8", errors="replace"))
+        scale, note = units.metres_per_unit(reach, unit)
+    except GaitAnalogyError as error:
+        raise GaitAnalogyError(f"{path}: not a readable BVH file ({error})") from None
+    if note and report is not None:
+        report(f"{path.name}: {note}")
     before = set(bpy.data.objects)
     try:
         bpy.ops.import_anim.bvh(
-            filepath=str(path), global_scale=1.0, frame_start=1, use_fps_scale=False,
+            filepath=str(path), global_scale=scale, frame_start=1, use_fps_scale=False,
             update_scene_fps=False, update_scene_duration=False, rotate_mode="NATIVE",
             axis_forward="-Z", axis_up="Y",
         )

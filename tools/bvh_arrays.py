@@ -255,3 +255,31 @@ def cropped(bvh: Bvh, start: int, stop: int) -> Bvh:
     """Frames ``start`` to ``stop - 1``."""
     return replace(bvh, data=bvh.data[start:stop].copy())
 
+
+
+def from_motion(skeleton, motion) -> Bvh:
+    """A core skeleton and motion (Z-up, metres, the core's Euler order) as a Bvh."""
+    from gait_analogy import skeleton as sk
+
+    order = "".join(axis for axis in sk.EULER_ORDER[::-1]).upper()  # extrinsic zxy == YXZ
+    channels, columns = [], []
+    for j, joint in enumerate(skeleton.joints):
+        rotation = tuple(f"{axis}rotation" for axis in order)
+        if j == 0:
+            channels.append(POSITION_CHANNELS + rotation)
+            columns += [motion.curve(f"{joint}.loc_{a}") for a in "xyz"]
+        else:
+            channels.append(rotation)
+        columns += [motion.curve(f"{joint}.rot_{a.lower()}") for a in order]
+    ends = {skeleton.index(j): np.asarray(v, float) for j, v in skeleton.end_sites.items()}
+    return Bvh(tuple(skeleton.joints), tuple(skeleton.parents), np.asarray(skeleton.offsets),
+               tuple(channels), ends, 1.0 / motion.fps, np.stack(columns, axis=1))
+
+
+def in_axes(bvh: Bvh, matrix) -> Bvh:
+    """The same capture in other axes: positions p become M p, every frame M W M^-1."""
+    turn = Rotation.from_matrix(matrix)
+    rotations = local_rotations(bvh)
+    moved = with_motion(bvh, [turn * rotations[0], *rotations[1:]],
+                        turn.apply(root_positions(bvh)))
+    return rest_changed(moved, [turn.inv()] * len(bvh.joints))

@@ -1,0 +1,209 @@
+"""How much of a known condition B' recovers: the product against the plain thesis baseline.
+
+For each case, A' and the true B' are A and B with the same known condition; B' is made from
+A, A', B by the product (``batch.py synthesize --no-cleanup``, as a user runs it) and by the
+baseline (``benchmarks/baseline.py``), and scored against the true B' by joint positions:
+
+- ``err``: RMS distance of every joint (cm), the result brought to the truth's frame count;
+- ``recovered`` = 1 - err(B') / err(B): 1 is the true B', 0 no better than leaving B as it is;
+- ``dur``: B''s duration against the true B''s (%).
+
+Cases: the shared real dog (``../shared/dog-captures``, centimetres, another lab's rig),
+cut at strides and uncut, with the conditions of ``tools/conditions.py`` (phase-locked, a time
+warp inside each stride, one-limb lameness, paw paths: not the method's own model); the bundled
+made-up dogs with their own condition and with those; the made-up dogs as C3D marker
+captures. A case the product refuses is printed as refused with its reason.
+
+    .venv/bin/python benchmarks/validity.py [--only NAME_PART] [--keep FOLDER]
+"""
+
+import argparse
+import subprocess
+import sys
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from benchmarks.baseline import plain_analogy  # noqa: E402
+from gait_analogy import markers_to_motion, skeleton, synthetic  # noqa: E402
+from gait_analogy.timewarp import resample  # noqa: E402
+from tools import bvh_arrays as ba  # noqa: E402
+from tools import conditions as co  # noqa: E402
+
+SHARED = ROOT.parent / "shared" / "dog-captures"
+SAMPLES = ROOT / "samples"
+REAL_PAWS = "LH=LeftFoot,LF=LeftHand,RH=RightFoot,RF=RightHand"
+Z_TO_Y_UP = np.array([[1.0, 0, 0], [0, 0, 1], [0, -1, 0]])  # as Blender's BVH exporter turns
+
+
+@dataclass
+class Case:
+    """Inputs as files for the product, as arrays for the baseline, and the true B'.
+
+    Positions are compared Z-up in metres: ``metres`` per file unit, ``y_up`` for BVH files
+    (Y-up) against Z-up arrays.
+    """
+
+    name: str
+    group: str
+    files: tuple  # A, A', B paths for batch.py
+    arrays: tuple  # A, A', B as Bvh for the baseline
+    truth: ba.Bvh
+    metres: float = 1.0
+    y_up: bool = True
+    product_args: tuple = ()
+    notes: list = field(default_factory=list)
+
+
+def z_up_metres(positions, metres, y_up):
+    """(frames, joints, 3) positions of a Y-up file in Z-up metres (or as they are)."""
+    positions = positions * metres
+    return np.stack([positions[..., 0], -positions[..., 2], positions[..., 1]], -1) if y_up \
+        else positions
+
+
+def joint_positions(bvh, joints, metres, y_up):
+    """Positions (frames, joints, 3), Z-up metres, of the named joints of ``bvh``."""
+    positions = ba.world(bvh)[0][:, [bvh.index(j) for j in joints]]
+    return z_up_metres(positions, metres, y_up)
+
+
+def error_cm(result, truth):
+    """RMS joint distance (cm) of ``result`` (frames, joints, 3) brought to ``truth``'s frames."""
+    flat = result.reshape(result.shape[0], -1)
+    same = resample(flat, np.linspace(0, result.shape[0] - 1, truth.shape[0]))
+    return 100 * float(np.sqrt(np.mean(np.sum((same.reshape(truth.shape) - truth) ** 2, 2))))
+
+
+def score(case, result, metres, y_up):
+    """(recovered, err cm, duration error %) of a result Bvh against the case's truth."""
+    joints = case.truth.joints
+    truth = joint_positions(case.truth, joints, case.metres, case.y_up)
+    target = joint_positions(case.arrays[2], joints, case.metres, case.y_up)
+    made = joint_positions(result, joints, metres, y_up)
+    error = error_cm(made, truth)
+    recovered = 1 - error / error_cm(target, truth)
+    duration = 100 * (result.frames / case.truth.frames - 1)
+    return recovered, error, duration
+
+
+def run_product(case, folder):
+    """B' by batch.py, as a Bvh (metres, Y-up), or the reason it was refused."""
+    out = folder / f"{case.name}_product.bvh"
+    command = [sys.executable, str(ROOT / "batch.py"), "synthesize", "--no-cleanup",
+               "--healthy", str(case.files[0]), "--affected", str(case.files[1]),
+               "--target", str(case.files[2]), "--export-bvh", str(out), *case.product_args]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=1800)
+    if done.returncode != 0:
+        lines = [line for line in done.stderr.splitlines() if "error" in line] or \
+            done.stderr.splitlines()[-1:]
+        return None, lines[-1].removeprefix("gait-analogy: error: ") if lines else "failed"
+    return ba.read(out), None
+
+
+def _write(bvh, folder, name):
+    return ba.write(bvh, folder / f"{name}.bvh")
+
+
+def real_cases(folder):
+    """The shared real dog: cut at strides and uncut, three conditions, another size."""
+    session = {name: ba.read(SHARED / f"{name}.bvh") for name in
+               ("D1_053_KAN01_001", "D1_008_KAN01_001", "D1_009_KAN01_002",
+                "D1_047z_KAN01_005")}
+    walks = {
+        # name: (A, A frames, B, B frames, B's size factor)
+        "real walk cut": ("D1_053_KAN01_001", (804, 951), "D1_008_KAN01_001", (647, 764),
+                          1.15),
+        "real trot cut": ("D1_009_KAN01_002", (232, 324), "D1_009_KAN01_002", (385, 472),
+                          0.9),
+        "real walk uncut": ("D1_053_KAN01_001", None, "D1_047z_KAN01_005", None, 1.0),
+    }
+    cases = []
+    for label, (a_name, a_frames, b_name, b_frames, factor) in walks.items():
+        a = session[a_name] if a_frames is None else ba.cropped(session[a_name], *a_frames)
+        b = session[b_name] if b_frames is None else ba.cropped(session[b_name], *b_frames)
+        b = ba.scaled(b, factor)
+        conditions = co.CONDITIONS if "walk cut" in label else \
+            {k: co.CONDITIONS[k] for k in ("hip_dysplasia_like", "hind_lameness_LH")}
+        for cond_name, cond in conditions.items():
+            name = f"{label}, {cond_name}".replace(" ", "_").replace(",", "")
+            a2 = co.apply(a, cond, co.BVH_DOG_PAWS)
+            truth = co.apply(b, cond, co.BVH_DOG_PAWS)
+            files = tuple(_write(m, folder, f"{name}_{r}") for m, r in
+                          ((a, "A"), (a2, "A2"), (b, "B")))
+            cases.append(Case(f"{label}, {cond_name}", "real", files, (a, a2, b), truth,
+                              metres=0.01, product_args=("--paws", REAL_PAWS)))
+    return cases
+
+
+def made_up_cases(folder):
+    """The bundled made-up dogs: their own condition, and the phase-locked conditions."""
+    lab, gsd = (ba.read(SAMPLES / f"{n}.bvh") for n in ("labrador_healthy",
+                                                         "german_shepherd_healthy"))
+    own = ba.read(SAMPLES / "labrador_hip_dysplasia.bvh")
+    truth = _synthetic_truth("hip_dysplasia", y_up=True)
+    files = (SAMPLES / "labrador_healthy.bvh", SAMPLES / "labrador_hip_dysplasia.bvh",
+             SAMPLES / "german_shepherd_healthy.bvh")
+    cases = [Case("made-up, own hip dysplasia", "made-up", files, (lab, own, gsd), truth)]
+    for cond_name, cond in co.CONDITIONS.items():
+        a2, truth = co.apply(lab, cond, co.CANINE_PAWS), co.apply(gsd, cond, co.CANINE_PAWS)
+        name = f"madeup_{cond_name}"
+        files = (files[0], _write(a2, folder, f"{name}_A2"), files[2])
+        cases.append(Case(f"made-up, {cond_name}", "made-up", files, (lab, a2, gsd), truth))
+    return cases
+
+
+def _synthetic_truth(condition, *, y_up):
+    """The noise-free affected German Shepherd, Y-up like the BVH samples, or Z-up."""
+    dog = synthetic.breed("german_shepherd")
+    motion = synthetic.apply_condition(synthetic.walk(dog, strides=3),
+                                       synthetic.condition(condition), dog)
+    core = ba.from_motion(skeleton.canine(dog.proportions), motion)
+    return ba.in_axes(core, Z_TO_Y_UP) if y_up else core
+
+
+def marker_cases():
+    """The made-up dogs as C3D marker captures, rebuilt into skeletons."""
+    files = tuple(SAMPLES / f"{n}.c3d" for n in ("labrador_healthy", "labrador_hip_dysplasia",
+                                                 "german_shepherd_healthy"))
+    arrays = tuple(ba.from_motion(*markers_to_motion.motion_from_c3d(f)[:2]) for f in files)
+    truth = _synthetic_truth("hip_dysplasia", y_up=False)
+    return [Case("markers, own hip dysplasia", "markers", files, arrays, truth, y_up=False)]
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--only", default="", help="run the cases whose name holds this")
+    parser.add_argument("--keep", type=Path, help="keep the inputs and results here")
+    args = parser.parse_args(argv)
+    with tempfile.TemporaryDirectory() as scratch:
+        folder = args.keep or Path(scratch)
+        folder.mkdir(parents=True, exist_ok=True)
+        cases = real_cases(folder) + made_up_cases(folder) + marker_cases()
+        print(f"{'case':44} {'product':>22} {'baseline':>22}")
+        print(f"{'':44} {'recov':>7} {'err cm':>7} {'dur %':>6} {'recov':>7} {'err cm':>7} "
+              f"{'dur %':>6}")
+        for case in cases:
+            if args.only not in case.name:
+                continue
+            result, refused = run_product(case, folder)
+            line = f"{case.name:44} "
+            if result is None:
+                line += f"{'refused':>22}"
+            else:
+                line += "{:7.2f} {:7.2f} {:+6.1f}".format(*score(case, result, 1.0, True))
+            baseline = plain_analogy(*case.arrays)
+            line += " {:7.2f} {:7.2f} {:+6.1f}".format(*score(case, baseline, case.metres,
+                                                              case.y_up))
+            print(line, flush=True)
+            if refused:
+                print(f"    product refused: {refused}", flush=True)
+
+
+if __name__ == "__main__":
+    main()
