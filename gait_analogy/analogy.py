@@ -185,14 +185,17 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     healthy_alignment = timewarp.align(pose_features(a_motion), b_features, max_slope=max_slope)
     affected_alignment = timewarp.align(pose_features(a2_motion), b_features,
                                         max_slope=max_slope)
-    warped_healthy = timewarp.warp(a_motion.values, healthy_alignment)
-    warped_affected = timewarp.warp(a2_motion.values, affected_alignment)
+    healthy_time = timewarp.refine(pose_features(a_motion), b_features, healthy_alignment)
+    affected_time = timewarp.refine(pose_features(a2_motion), b_features, affected_alignment)
+    warped_healthy = timewarp.resample(a_motion.values, healthy_time)
+    warped_affected = timewarp.resample(a2_motion.values, affected_time)
     spatial = fit(warped_healthy, warped_affected, weights=weights, fps=b_motion.fps)
     aligned_result = spatial.apply(b_motion.values)
-    timing = retime(healthy_alignment.source_time / a_motion.fps,
-                    affected_alignment.source_time / a2_motion.fps,
+    timing = retime(healthy_time / a_motion.fps, affected_time / a2_motion.fps,
                     fps=b_motion.fps, weights=weights, max_slope=max_slope)
     frames = timewarp.invert(timing)
+    if timing[-1] - (frames.size - 1) > 0.5:  # B' lasts to the nearest frame, not the one before
+        frames = np.append(frames, timing.size - 1.0)
     result = b_motion.with_values(timewarp.resample(aligned_result, frames))
     result = pose_space.from_pose_space(result, b_reference)
     return Synthesis(

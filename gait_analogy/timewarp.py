@@ -210,3 +210,26 @@ def invert(curve: np.ndarray) -> np.ndarray:
         raise GaitAnalogyError("a time-alignment curve must be strictly increasing to invert")
     frames = np.arange(int(np.floor(curve[-1] - curve[0] + 1e-9)) + 1) + curve[0]
     return np.interp(frames, curve, np.arange(curve.shape[0], dtype=np.float64))
+
+
+def refine(source: np.ndarray, target: np.ndarray, alignment: Alignment) -> np.ndarray:
+    """Sub-frame source times (target_frames,) of an alignment of features (n, d), (m, d).
+
+    For each target frame, the squared feature distance to the source frames around the one the
+    alignment chose is fitted with a parabola, whose lowest point is taken (within one frame
+    of the choice); the result is kept non-decreasing, first and last frames as they are. An
+    alignment found on whole frames is otherwise off by up to half a frame, which shows in fast
+    limb motions.
+    """
+    source = np.asarray(source, dtype=np.float64)
+    target = np.asarray(target, dtype=np.float64)
+    n = source.shape[0]
+    chosen = np.clip(np.rint(alignment.source_time).astype(np.int64), 1, n - 2)
+    distance = np.stack([np.sum((source[chosen + k] - target) ** 2, axis=1) for k in (-1, 0, 1)])
+    curvature = distance[0] - 2 * distance[1] + distance[2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        offset = np.where(curvature > 0, 0.5 * (distance[0] - distance[2]) / curvature, 0.0)
+    times = chosen + np.clip(offset, -1.0, 1.0)
+    times[0], times[-1] = alignment.source_time[0], alignment.source_time[-1]
+    times = np.clip(np.maximum.accumulate(times), 0, n - 1)
+    return times

@@ -95,7 +95,7 @@ def read(path) -> Bvh:
 
 
 def write(bvh: Bvh, path) -> Path:
-    """Write ``bvh`` as a BVH file."""
+    """Write ``bvh`` as a BVH file (joints in depth-first order, as the format lists them)."""
     lines = ["HIERARCHY"]
     children = {}
     for j, parent in enumerate(bvh.parents):
@@ -115,9 +115,18 @@ def write(bvh: Bvh, path) -> Path:
                       pad + "  }"])
         lines.append(pad + "}")
 
+    order = []
+
+    def visit(j):
+        order.append(j)
+        for child in children.get(j, []):
+            visit(child)
+
+    visit(0)
     emit(0, 0)
+    columns = [bvh.columns(j)[name] for j in order for name in bvh.channels[j]]
     lines += ["MOTION", f"Frames: {bvh.frames}", f"Frame Time: {bvh.frame_time:.7f}"]
-    lines += [" ".join(f"{v:.6f}" for v in row) for row in bvh.data]
+    lines += [" ".join(f"{v:.6f}" for v in row) for row in bvh.data[:, columns]]
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     Path(path).write_text("\n".join(lines) + "\n")
     return Path(path)

@@ -9,9 +9,11 @@ from gait_analogy_extension.gait_analogy import c3d
 from gait_analogy_extension.operators import import_c3d
 from gait_analogy_extension.scene import animation
 
+from tests.conftest import SHARED
+
 ROOT = Path(__file__).resolve().parents[2]
-CORPUS = ROOT.parent / "shared" / "c3d-corpus"
-needs_corpus = pytest.mark.skipif(not CORPUS.is_dir(), reason=f"the C3D corpus is not at {CORPUS}")
+CORPUS = SHARED / "c3d-corpus"
+needs_corpus = pytest.mark.shared_data("c3d-corpus")
 
 
 def curves(obj):

@@ -11,12 +11,11 @@ import pytest
 
 from gait_analogy import GaitAnalogyError, c3d
 from gait_analogy.c3d import Event, read_c3d, up_axis_rotation, write_c3d
+from tests.conftest import SHARED
 
 ROOT = Path(__file__).resolve().parents[2]
-CORPUS = ROOT.parent / "shared" / "c3d-corpus"
-needs_corpus = pytest.mark.skipif(
-    not CORPUS.is_dir(), reason=f"the C3D corpus is not at {CORPUS} (../shared/c3d-corpus)"
-)
+CORPUS = SHARED / "c3d-corpus"
+needs_corpus = pytest.mark.shared_data("c3d-corpus")
 
 
 def corpus(name):

@@ -6,15 +6,15 @@ exception, a dead test process) fails. The reads run two at a time, as each is a
 
 from collections import Counter
 from concurrent.futures import ThreadPoolExecutor
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from gait_analogy import GaitAnalogyError
 from gait_analogy.c3d import MarkerCapture, read_c3d
+from tests.conftest import SHARED
 
-CORPUS = Path(__file__).resolve().parents[3] / "shared" / "c3d-corpus"
+CORPUS = SHARED / "c3d-corpus"
 SOURCES = ["c3d-org/Eb015pr.c3d", "c3d-org/Eb015pi.c3d", "c3d-org/Eb015vr.c3d",
            "c3d-org/Eb015si.c3d", "c3d-org/gait-raw.c3d", "c3d-org/Dance.c3d",
            "ezc3d-testfiles/Optotrak.c3d", "ezc3d-testfiles/FP_Type3.c3d"]
@@ -48,7 +48,7 @@ def read(path):
         return error
 
 
-@pytest.mark.skipif(not CORPUS.is_dir(), reason=f"the C3D corpus is not at {CORPUS}")
+@pytest.mark.shared_data("c3d-corpus")
 def test_every_mutated_file_gives_a_capture_or_a_clear_error(tmp_path):
     rng = np.random.default_rng(20261212)
     originals = [(CORPUS / name).read_bytes() for name in SOURCES]

@@ -12,8 +12,8 @@ from gait_analogy import markers as mk
 from gait_analogy import markers_to_motion as mm
 from gait_analogy import skeleton as sk
 from gait_analogy import synthetic_markers as sm
+from tests.conftest import shared_path
 
-CORPUS = Path(__file__).resolve().parents[2] / ".." / "shared" / "c3d-corpus"
 FPS = 100.0
 
 
@@ -173,9 +173,7 @@ def test_capture_with_some_protocol_markers_missing_names_them():
 
 
 def test_human_gait_capture_is_refused_clearly():
-    path = CORPUS / "c3d-org" / "Eb015pi.c3d"
-    if not path.is_file():
-        pytest.skip(f"the shared C3D corpus is absent ({path})")
+    path = shared_path("c3d-corpus", "c3d-org", "Eb015pi.c3d")
     with pytest.raises(GaitAnalogyError) as error:
         mm.motion_from_c3d(path)
     message = str(error.value)

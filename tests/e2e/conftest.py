@@ -12,10 +12,12 @@ batch.load_extension()  # to read results back in this process
 SAMPLES = batch.ROOT / "samples"
 
 
+def batch_runner(*args, timeout=300):
+    """Run ``batch.py`` with ``args`` in a subprocess; the CompletedProcess."""
+    return subprocess.run([sys.executable, str(batch.ROOT / "batch.py"), *map(str, args)],
+                          capture_output=True, text=True, timeout=timeout)
+
+
 @pytest.fixture
 def run_batch():
-    def run(*args, timeout=300):
-        return subprocess.run([sys.executable, str(batch.ROOT / "batch.py"), *map(str, args)],
-                              capture_output=True, text=True, timeout=timeout)
-
-    return run
+    return batch_runner

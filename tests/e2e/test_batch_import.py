@@ -6,9 +6,11 @@ from pathlib import Path
 
 import pytest
 
+from tests.conftest import SHARED
+
 ROOT = Path(__file__).resolve().parents[2]
-CORPUS = ROOT.parent / "shared" / "c3d-corpus"
-needs_corpus = pytest.mark.skipif(not CORPUS.is_dir(), reason=f"the C3D corpus is not at {CORPUS}")
+CORPUS = SHARED / "c3d-corpus"
+needs_corpus = pytest.mark.shared_data("c3d-corpus")
 
 
 def batch(*args):

@@ -17,8 +17,10 @@ from pathlib import Path
 
 import pytest
 
+from tests.conftest import SHARED, shared_path
+
 HERE = Path(__file__).resolve().parent
-CORPUS = HERE.parents[2] / "shared" / "c3d-corpus"
+CORPUS = SHARED / "c3d-corpus"
 BUNDLED = ("scipy", "ezc3d", "c3d", "matplotlib", "PIL")  # as imported
 
 # Operators called through the installed extension, in order: bl_idname, keyword arguments
@@ -119,8 +121,7 @@ def test_installed_code_keys_animation(installed):
 
 
 def test_bundled_readers_read_real_captures(installed):
-    if "corpus" not in installed:
-        pytest.skip(f"the shared C3D corpus is not at {CORPUS}")
+    shared_path("c3d-corpus")
     corpus = installed["corpus"]
     assert corpus["ezc3d_points_shape"] == [4, 26, 450]  # Eb015pi: 26 markers, 450 frames
     assert corpus["c3d_mips_frames"] == 450  # Eb015sr, the same trial on a MIPS processor
@@ -174,8 +175,7 @@ def test_synthesis_from_the_bundled_samples_takes_the_condition_timing(installed
 
 
 def test_c3d_import_through_the_installed_extension(installed):
-    if not CORPUS.is_dir():
-        pytest.skip(f"the shared C3D corpus is not at {CORPUS}")
+    shared_path("c3d-corpus")
     run = installed["runs"][len(OPERATOR_RUNS) - len(CORPUS_RUNS)]
     assert run["operator"] == "gait.import_c3d"
     assert run["result"] == ["FINISHED"], run
