@@ -14,10 +14,11 @@ from pathlib import Path
 
 import pytest
 
+from tests.conftest import SHARED
 from tools import blender_session
 
 HERE = Path(__file__).resolve().parent
-CORPUS = HERE.parents[2] / "shared" / "c3d-corpus"
+CORPUS = SHARED / "c3d-corpus"
 BUNDLED = ("scipy", "ezc3d", "c3d", "matplotlib", "PIL")  # as imported
 SITE = Path(".local", "lib", f"python{sys.version_info[0]}.{sys.version_info[1]}",
             "site-packages")  # Blender's folder for the wheels of enabled extensions
