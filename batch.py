@@ -116,6 +116,14 @@ def configure_synthesize(parser):
                         help="write B' as C3D markers: the target's marker set, or its joints")
     parser.add_argument("--report", metavar="FILE.json",
                         help="gait figures of A, A', B, B' as JSON, with a PNG figure beside")
+    parser.add_argument("--preview", metavar="FILE.mp4",
+                        help="render A, A', B, B' side by side (side and top views) to a video")
+    parser.add_argument("--preview-size", default="640x360", metavar="WIDTHxHEIGHT",
+                        help="pixels of each of the two views (default 640x360)")
+    parser.add_argument("--preview-frames", default="", metavar="FIRST:LAST",
+                        help="frames of the compare layout to render (default: all it plays)")
+    parser.add_argument("--no-compare", action="store_true",
+                        help="no compare layout in the saved scene (made by default with --out)")
     parser.add_argument("--no-cleanup", action="store_true",
                         help="leave B''s footskate as synthesized (no IK cleanup)")
     parser.add_argument("--paws", default="", metavar="LH=bone,LF=bone,RH=bone,RF=bone",
@@ -131,6 +139,8 @@ def run_synthesize(args):
     from gait_analogy_extension.operators.synthesize import INPUT_KEYS, RESULT_KEY
     from gait_analogy_extension.scene import armature, captures, files, gaits
 
+    if args.preview and args.no_compare:
+        raise BadInput("--preview renders the compare layout: leave out --no-compare")
     empty_scene()
     markers, roles = {}, {}
     for role in ("healthy", "affected", "target"):
@@ -165,13 +175,50 @@ def run_synthesize(args):
             line += f", C3D {path}"
         if args.report:
             roles_present = {r: o for r, o in inputs.items() if o is not None} | {"B'": obj}
-            json_path, png_path = gaits.write_report(
+            written = gaits.write_report(
                 _numbered(args.report, index, len(results)), roles_present, paws=paws)
-            line += f", report {json_path} and {png_path}"
+            line += ", report " + ", ".join(str(p) for p in written)
         print(line)
+        if (args.out or args.preview) and not args.no_compare:
+            _compare(obj, index, len(results), args, paws)
     if args.out:
         print(f"scene saved: {save_blend(args.out)}")
     return results
+
+
+def _compare(obj, index, count, args, paws):
+    """The compare layout of B' ``obj`` (moved across by its index), and its video if asked."""
+    from gait_analogy_extension.operators.compare import roles_of_result
+    from gait_analogy_extension.scene import compare, preview_video
+
+    layout = compare.build_layout(bpy.context, roles_of_result(obj), paws=paws,
+                                  offset_m=-index * 12.0)
+    print(f"compare layout: collection {layout.collection.name!r}, frames {layout.frames[0]} "
+          f"to {layout.frames[1]}")
+    if args.preview:
+        path, frames, per_frame = preview_video.render_preview(
+            bpy.context.scene, layout.collection, _numbered(args.preview, index, count),
+            size=_preview_size(args.preview_size), frames=_preview_frames(args.preview_frames))
+        print(f"preview video: {path} ({frames} frames, {per_frame:.2f} s a frame, "
+              f"{path.stat().st_size / 1e6:.1f} MB)")
+
+
+def _preview_size(text):
+    try:
+        width, height = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise BadInput(f"--preview-size must be WIDTHxHEIGHT, like 640x360; got {text!r}") from None
+    return width, height
+
+
+def _preview_frames(text):
+    if not text.strip():
+        return None
+    try:
+        first, last = (int(v) for v in text.split(":"))
+    except ValueError:
+        raise BadInput(f"--preview-frames must be FIRST:LAST, like 1:120; got {text!r}") from None
+    return first, last
 
 
 def _clean_footskate(obj, paws):
@@ -227,7 +274,7 @@ def run_demo(args):
     demo_args = build_parser().parse_args([
         "synthesize", "--healthy", str(healthy), "--affected", str(affected),
         "--target", str(target), "--out", f"{result}.blend", "--export-bvh", f"{result}.bvh",
-        "--report", f"{result}.json",
+        "--report", f"{result}.json", "--preview", f"{result}.mp4",
     ])
     run_synthesize(demo_args)
     print(f"demo results are in {folder}")

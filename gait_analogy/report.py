@@ -2,14 +2,17 @@
 
 A report is a JSON-serialisable dict::
 
-    {"format": "gait-analogy report", "version": 1,
-     "motions": [{"role": "A", "name": ..., **gait figures, "range_of_motion": {...}}, ...],
+    {"format": "gait-analogy report", "version": 2,
+     "motions": [{"role": "A", "name": ..., **gait figures, "range_of_motion": {...},
+                  **gait_lab.analyse_motion(...) entries}, ...],
      "changes": {"A -> A'": {...}, "B -> B'": {...}},
      "notes": [sentences]}
 
 ``changes`` puts side by side what the condition did to A and what the analogy did to B:
-ratios of speed, stride length, cadence and duration, differences of duty factor, and the
-difference (degrees) and ratio of each joint's range of motion. The figure draws chosen DOF
+ratios of speed, stride length, cadence and duration, differences of duty factor, the
+difference (degrees) and ratio of each rotation DOF's range of motion, and the difference of
+each joint's range in the sagittal plane (``joint_range_difference_deg``). ``report_pdf`` draws
+the same dict as a PDF. The figure draws chosen DOF
 curves of the motions on a time axis in seconds, one panel per DOF, with the reference paw's
 touchdowns marked, like the thesis's figures 6 (left femur twist) and 8 (left femur
 flexion/extension).
@@ -30,6 +33,7 @@ DOF_TITLES = {
     "thigh_L.rot_y": "Left femur flexion / extension (thigh_L.rot_y)",
 }
 PAIRS = (("A", "A'"), ("B", "B'"))
+ROLE_COLOURS = {"A": "#1f77b4", "A'": "#d62728", "B": "#2ca02c", "B'": "#ff7f0e"}
 
 
 def make_report(motions: list, notes=(), pairs=PAIRS) -> dict:
@@ -49,7 +53,7 @@ def make_report(motions: list, notes=(), pairs=PAIRS) -> dict:
     }
     return {
         "format": REPORT_FORMAT,
-        "version": 1,
+        "version": 2,
         "motions": [_plain(entry) for entry in motions],
         "changes": _plain(changes),
         "notes": [str(note) for note in notes],
@@ -88,6 +92,11 @@ def _change(before, after):
     }
     change["range_of_motion_ratio"] = {
         joint: _ratio(rom_a[joint]["range_deg"], rom_b[joint]["range_deg"]) for joint in shared
+    }
+    angles_a, angles_b = before.get("joint_angles", {}), after.get("joint_angles", {})
+    change["joint_range_difference_deg"] = {
+        joint: _difference(angles_a[joint]["range_deg"], angles_b[joint]["range_deg"])
+        for joint in angles_a if joint in angles_b
     }
     return change
 

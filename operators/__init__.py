@@ -2,10 +2,10 @@
 
 import bpy
 
-from . import build_armature, export_bvh, footskate, import_c3d, roles, synthesize
+from . import build_armature, compare, export_bvh, footskate, import_c3d, roles, synthesize
 
 classes = (*roles.classes, *synthesize.classes, *export_bvh.classes, *import_c3d.classes,
-           *build_armature.classes, *footskate.classes)
+           *build_armature.classes, *footskate.classes, *compare.classes)
 
 _register_classes, _unregister_classes = bpy.utils.register_classes_factory(classes)
 

@@ -23,6 +23,8 @@ class VIEW3D_PT_gait_analogy(bpy.types.Panel):
         result.label(text="Result")
         result.operator("gait.clean_footskate", icon="CON_KINEMATIC")
         result.operator("gait.export_bvh", icon="EXPORT")
+        result.operator("gait.compare", icon="MOD_ARRAY")
+        result.operator("gait.render_preview", icon="RENDER_ANIMATION")
 
     @staticmethod
     def _draw_analogy(layout, settings):

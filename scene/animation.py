@@ -102,3 +102,27 @@ _INTERPOLATION = {
 def sample_curve(fcurve, frames):
     """Evaluate an F-curve at ``frames`` (shape (n,)); returns values of shape (n,)."""
     return np.fromiter((fcurve.evaluate(f) for f in frames), dtype=np.float64, count=len(frames))
+
+
+def play_in_nla(id_owner, action, slot_of, *, frame_start, action_range, scale=1.0):
+    """Play ``action`` on ``id_owner`` as one NLA strip, leaving the action as it is.
+
+    The strip starts at scene frame ``frame_start``, plays the action's frames
+    ``action_range`` (first, last) at ``scale`` scene frames per action frame, and holds its
+    last pose after. On layered-action Blender it plays the slot that ``slot_of`` (the action's
+    own user) has. Returns the strip.
+    """
+    anim = id_owner.animation_data or id_owner.animation_data_create()
+    track = anim.nla_tracks.new()
+    track.name = action.name
+    strip = track.strips.new(action.name, int(frame_start), action)
+    wanted = slot_of.animation_data.action_slot if _LAYERED else None
+    if wanted is not None and (strip.action_slot is None
+                               or strip.action_slot.handle != wanted.handle):
+        # only when it differs: bpy 5.0.1 crashes on assigning the slot a strip already has
+        strip.action_slot_handle = wanted.handle
+    strip.action_frame_start, strip.action_frame_end = action_range
+    strip.scale = scale
+    strip.frame_start_ui = frame_start
+    strip.extrapolation = "HOLD_FORWARD"
+    return strip

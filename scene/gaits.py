@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from ..gait_analogy import metrics, report, strides
+from ..gait_analogy import gait_lab, metrics, report, report_pdf, strides
 from ..gait_analogy.errors import GaitAnalogyError
 from . import armature
 
@@ -15,7 +15,7 @@ def analyse(obj, frame_start=None, frame_end=None, paws=None):
     """
     start, end = armature.frame_span(obj, frame_start, frame_end)
     names, heads, tails = armature.joint_positions(obj, start, end)
-    return strides.analyse(names, _parents(obj, names), heads, tails, armature.frame_rate(obj),
+    return strides.analyse(names, bone_parents(obj, names), heads, tails, armature.frame_rate(obj),
                            override=paws)
 
 
@@ -29,42 +29,60 @@ def summary(obj):
     return f"{gait.pattern.name}, {strides_held:.1f} strides, {gait.phase.size} frames"
 
 
-def _parents(obj, names):
+def bone_parents(obj, names):
     """Parent index (into ``names``) of each named bone; -1 for a bone without a parent."""
     bones = obj.data.bones
     return [names.index(bones[n].parent.name) if bones[n].parent else -1 for n in names]
 
 
 def write_report(path, roles, *, notes=(), paws=None):
-    """Write the JSON report and its PNG figure (same name, ``.png``) for labelled armatures.
+    """Write the JSON report, its PNG figure and its PDF (same name, ``.png`` and ``.pdf``)
+    for labelled armatures.
 
-    ``roles`` maps a role ("A", "A'", "B", "B'") to an armature object. Returns the two paths.
+    ``roles`` maps a role ("A", "A'", "B", "B'") to an armature object. The same joints and
+    DOFs, chosen on the first armature, are measured on every one. Returns the three paths.
     """
     entries, curves, touchdowns, rates = [], {}, {}, {}
+    joint_dofs = dofs = None
     for role, obj in roles.items():
         motion, _ = armature.read_motion(obj)
-        names, heads, tails = armature.joint_positions(obj, *armature.frame_span(obj))
-        points, parents, positions = strides.with_tails(names, _parents(obj, names), heads,
+        start, end = armature.frame_span(obj)
+        names, heads, tails = armature.joint_positions(obj, start, end)
+        points, parents, positions = strides.with_tails(names, bone_parents(obj, names), heads,
                                                         tails)
         paw_points = strides.find_paws(points, parents, positions, override=paws)
         tips = positions[:, [paw_points[label] for label in strides.PAW_LABELS]]
         footfalls = strides.find_footfalls(tips, motion.fps)
-        joint_dofs = metrics.major_joint_dofs(motion, points, parents, paw_points)
-        entries.append({"role": role, "name": obj.name,
-                        **metrics.gait_figures(tips, motion.fps, footfalls),
-                        "range_of_motion": metrics.range_of_motion(motion, joint_dofs)})
+        if joint_dofs is None:
+            joint_dofs = metrics.major_joint_dofs(motion, points, parents, paw_points)
+            dofs = _figure_dofs(motion, joint_dofs)
+        _check_dofs(obj, motion, [*joint_dofs.values(), *dofs])
+        entries.append(gait_lab.analyse_motion(
+            role, obj.name, positions, parents, paw_points, motion.fps,
+            frames_used=(start, end), footfalls=footfalls,
+            extra={"range_of_motion": metrics.range_of_motion(motion, joint_dofs)}))
         label = f"{role}: {obj.name}"
-        dofs = _figure_dofs(motion, joint_dofs)
         curves[label] = {dof: motion.curve(dof) for dof in dofs}
         touchdowns[label] = footfalls.touchdowns("LH")
         rates[label] = motion.fps
     Path(path).parent.mkdir(parents=True, exist_ok=True)
-    json_path = report.write_report_json(path, report.make_report(entries, notes))
+    built = report.make_report(entries, notes)
+    json_path = report.write_report_json(path, built)
     png_path = Path(path).with_suffix(".png")
     report.write_figure(png_path, curves, touchdowns, fps=rates, dofs=dofs,
                         title=_analogy_title(roles),
                         emphasis=[label for label in curves if label.startswith("B'")])
-    return json_path, png_path
+    pdf_path = report_pdf.write_report_pdf(Path(path).with_suffix(".pdf"), built)
+    return json_path, png_path, pdf_path
+
+
+def _check_dofs(obj, motion, dofs):
+    missing = [dof for dof in dict.fromkeys(dofs) if dof not in motion.dof_names]
+    if missing:
+        raise GaitAnalogyError(
+            f"armature {obj.name!r} has no {', '.join(missing)}: the motions of a report need "
+            "the same bones"
+        )
 
 
 def _analogy_title(roles):

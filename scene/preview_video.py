@@ -1,0 +1,187 @@
+"""The compare layout rendered as a video: a side view (from the left, looking down at 35
+degrees, so the lanes stack up) beside a view from above (the dogs walking up the image), with
+Blender's Workbench engine and FFmpeg H.264, headless or in Blender.
+
+Rendering uses two scenes of its own, removed afterwards: one that holds the layout's
+collection with Workbench settings and both cameras, and one whose sequencer shows the two
+views side by side and writes the video. The user's scene and its render settings are left as
+they were; the cameras stay in the layout's collection.
+"""
+
+import math
+import time
+from pathlib import Path
+
+import bpy
+import numpy as np
+from mathutils import Euler, Vector
+
+from ..gait_analogy.errors import GaitAnalogyError
+from . import compare
+
+VIEW_KEY = "gait_preview_view"  # camera property: "side" or "top"
+SIDE_ELEVATION_DEG = 35.0
+DEFAULT_SIZE = (640, 360)  # pixels of each view
+
+
+def layout_copies(collection):
+    """The role copies of a compare layout's collection, by role."""
+    return {obj[compare.ROLE_KEY]: obj for obj in collection.objects
+            if obj.type == "ARMATURE" and compare.ROLE_KEY in obj}
+
+
+def find_layout(scene):
+    """The scene's most recent compare layout collection, or None."""
+    layouts = [c for c in scene.collection.children_recursive if compare.LAYOUT_KEY in c]
+    return layouts[-1] if layouts else None
+
+
+def place_cameras(collection, frames, *, size=DEFAULT_SIZE):
+    """Side and top orthographic cameras (new, or the collection's own, moved) framing every
+    copy of the layout over ``frames`` (first, last). Returns ``{"side": cam, "top": cam}``."""
+    copies = layout_copies(collection)
+    if not copies:
+        raise GaitAnalogyError(f"{collection.name!r} holds no compare layout")
+    step = max(1, (frames[1] - frames[0]) // 40)
+    paths = compare.joint_paths(copies, frames[0], frames[1], step)
+    points = np.concatenate([np.concatenate([h.reshape(-1, 3), t.reshape(-1, 3)])
+                             for _, h, t in paths.values()] + [_label_corners(collection, frames)])
+    aspect = size[0] / size[1]
+    cameras = {obj[VIEW_KEY]: obj for obj in collection.objects if VIEW_KEY in obj}
+    elevation = math.radians(SIDE_ELEVATION_DEG)
+    # the top view turned so that the dogs walk up the image and the lanes sit side by side
+    views = {"side": Euler((math.pi / 2 - elevation, 0.0, 0.0)),
+             "top": Euler((0.0, 0.0, -math.pi / 2))}
+    for view, rotation in views.items():
+        camera = cameras.get(view) or _new_camera(collection, view)
+        turn = np.array(rotation.to_matrix())
+        local = points @ turn  # camera axes: x right, y up, z towards the camera
+        low, high = local.min(axis=0), local.max(axis=0)
+        centre = turn @ (0.5 * (low + high))
+        extent = high - low
+        camera.data.ortho_scale = 1.08 * max(extent[0], extent[1] * aspect)
+        camera.data.clip_end = 4.0 * np.linalg.norm(extent) + 10.0
+        camera.rotation_euler = rotation
+        camera.location = Vector(centre) + Vector(turn[:, 2]) * (np.linalg.norm(extent) + 2.0)
+        cameras[view] = camera
+    return cameras
+
+
+def _label_corners(collection, frames):
+    """World corners (n, 3) of the layout's labels at its first and last frame."""
+    scene = bpy.context.scene
+    current = scene.frame_current
+    labels = [obj for obj in collection.objects if obj.type == "FONT"]
+    corners = []
+    try:
+        for frame in frames:
+            scene.frame_set(frame)
+            corners += [np.array(obj.matrix_world @ Vector(c)) for obj in labels
+                        for c in obj.bound_box]
+    finally:
+        scene.frame_set(current)
+    return np.array(corners).reshape(-1, 3)
+
+
+def _new_camera(collection, view):
+    data = bpy.data.cameras.new(f"Gait Compare {view} view")
+    data.type = "ORTHO"
+    camera = bpy.data.objects.new(f"Gait Compare {view} view", data)
+    collection.objects.link(camera)
+    camera[VIEW_KEY] = view
+    return camera
+
+
+def render_preview(scene, collection, path, *, size=DEFAULT_SIZE, frames=None, batch=20,
+                   report=print):
+    """Render the layout in ``collection`` (of ``scene``) to the H.264 MP4 ``path``: the side
+    view on the left, the top view on the right, each ``size`` (width, height) pixels, over
+    ``frames`` (first, last; by default the scene's range). A line goes to ``report`` every
+    ``batch`` frames. Returns ``(path, frame count, seconds a frame)``."""
+    path = Path(path).resolve()
+    if path.suffix.lower() != ".mp4":
+        raise GaitAnalogyError(f"{path}: the preview video must be an .mp4 file")
+    first, last = frames or (scene.frame_start, scene.frame_end)
+    if last < first:
+        raise GaitAnalogyError(f"preview frames {first}..{last}: the last comes before the first")
+    width, height = (int(v) for v in size)
+    if width < 16 or height < 16:
+        raise GaitAnalogyError(f"preview size {width} x {height}: each view needs 16 pixels")
+    width, height = width + width % 2, height + height % 2  # H.264 needs even sizes
+    cameras = place_cameras(collection, (first, last), size=(width, height))
+    views = _views_scene(scene, collection, (first, last), (width, height))
+    output = _output_scene(views, cameras, (first, last), (width, height), path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    started = time.perf_counter()
+    total = last - first + 1
+
+    def progress(rendered_scene, *_):
+        if rendered_scene != output:
+            return
+        done = rendered_scene.frame_current - first + 1
+        if done % batch == 0 or done == total:
+            spent = time.perf_counter() - started
+            report(f"preview: {done} of {total} frames rendered ({spent / done:.2f} s a frame)")
+
+    bpy.app.handlers.render_write.append(progress)
+    try:
+        with bpy.context.temp_override(scene=output):
+            bpy.ops.render.render(animation=True, scene=output.name)
+    finally:
+        bpy.app.handlers.render_write.remove(progress)
+        bpy.data.scenes.remove(output)
+        bpy.data.scenes.remove(views)
+    per_frame = (time.perf_counter() - started) / total
+    if not path.is_file():
+        raise GaitAnalogyError(f"{path}: the video was not written")
+    return path, total, per_frame
+
+
+def _views_scene(scene, collection, frames, size):
+    """A scene that shows only the layout, with Workbench's flat studio look."""
+    views = bpy.data.scenes.new("Gait Preview views")
+    views.collection.children.link(collection)
+    views.render.fps, views.render.fps_base = scene.render.fps, scene.render.fps_base
+    views.frame_start, views.frame_end = frames
+    views.render.engine = "BLENDER_WORKBENCH"
+    views.render.resolution_x, views.render.resolution_y = size
+    views.render.resolution_percentage = 100
+    views.display.render_aa = "FXAA"
+    shading = views.display.shading
+    shading.light = "STUDIO"
+    shading.color_type = "MATERIAL"
+    shading.show_shadows = False  # shadows take three times as long a frame
+    views.view_settings.view_transform = "Standard"
+    world = bpy.data.worlds.get("Gait Preview") or bpy.data.worlds.new("Gait Preview")
+    world.color = (0.93, 0.94, 0.96)
+    views.world = world
+    return views
+
+
+def _output_scene(views, cameras, frames, size, path):
+    """A sequencer scene with the two views side by side, writing H.264 in an MP4."""
+    output = bpy.data.scenes.new("Gait Preview")
+    width, height = size
+    output.render.resolution_x, output.render.resolution_y = 2 * width, height
+    output.render.resolution_percentage = 100
+    output.render.fps, output.render.fps_base = views.render.fps, views.render.fps_base
+    output.frame_start, output.frame_end = frames
+    output.view_settings.view_transform = "Standard"
+    editor = output.sequence_editor_create()
+    strips = editor.strips if hasattr(editor, "strips") else editor.sequences  # 5.0 / 4.2
+    for channel, (view, shift) in enumerate((("side", -0.5), ("top", 0.5)), start=1):
+        strip = strips.new_scene(f"{view} view", views, channel, frames[0])
+        strip.scene_camera = cameras[view]
+        strip.transform.offset_x = shift * width
+        strip.blend_type = "ALPHA_OVER"
+        strip.frame_final_end = frames[1] + 1
+    settings = output.render.image_settings
+    if hasattr(settings, "media_type"):  # 5.0: movies are a media type of their own
+        settings.media_type = "VIDEO"
+    settings.file_format = "FFMPEG"
+    output.render.ffmpeg.format = "MPEG4"
+    output.render.ffmpeg.codec = "H264"
+    output.render.ffmpeg.constant_rate_factor = "MEDIUM"
+    output.render.use_sequencer = True
+    output.render.filepath = str(path)
+    return output
