@@ -8,7 +8,8 @@ paws (LH, RH) and the fore paws (LF, RF).
 The vertical movement asymmetry is measured as in lameness studies: head and pelvis go up and
 down twice per stride of a symmetric gait, once per stance of each paw of a pair. Each stride
 of the left paw (touchdown to touchdown) is split at the right paw's touchdown; the height,
-with the stride's linear trend removed, has a minimum and a maximum in each half. MinDiff is
+less the line between its values at the stride's two ends (the drift of a sloping floor or a
+rising dog), has a minimum and a maximum in each half. MinDiff is
 the left half's minimum minus the right half's, MaxDiff the same for the maxima (millimetres):
 a positive MinDiff means the body drops less while the left paw starts its stance, the sign of
 a lameness on the left.
@@ -116,7 +117,7 @@ def vertical_asymmetry(height: np.ndarray, footfalls: st.Footfalls, left: str,
             continue
         frames = np.arange(start, stop + 1)
         z = height[frames]
-        z = z - np.polyval(np.polyfit(frames, z, 1), frames)
+        z = z - np.interp(frames, (start, stop), (z[0], z[-1]))  # the stride's drift
         split = int(middle[0]) - start
         first, second = z[:split], z[split:]
         per_stride.append({
