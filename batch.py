@@ -140,7 +140,7 @@ def run_synthesize(args):
     """Import the inputs, run the synthesis operator, clean up, write what was asked for."""
     from gait_analogy_extension.gait_analogy import strides
     from gait_analogy_extension.scene import armature, captures, files, gaits
-    from gait_analogy_extension.scene.synthesis import INPUT_KEYS, RESULT_KEY
+    from gait_analogy_extension.scene.keys import INPUT_KEYS, RESULT_KEY
 
     if args.preview and args.no_compare:
         raise BadInput("--preview renders the compare layout: leave out --no-compare")

@@ -8,9 +8,6 @@ says so; inches cannot be told from centimetres by size, so a file in inches nee
 given.
 """
 
-import numpy as np
-
-from . import skeleton as sk
 from .errors import GaitAnalogyError
 
 METRES_PER_UNIT = {"m": 1.0, "cm": 0.01, "mm": 0.001, "in": 0.0254}
@@ -20,6 +17,10 @@ PLAUSIBLE_REACH_M = (0.2, 3.0)
 
 def bvh_reach(text: str) -> float:
     """The :func:`skeleton.reach` of a BVH file's hierarchy, in the file's units."""
+    import numpy as np  # here, not at import: the import operator's unit list needs none
+
+    from . import skeleton as sk
+
     tokens = text.split()
     parents, offsets, ends, stack = [], [], {}, []
     pending_end, i = False, 0

@@ -6,10 +6,8 @@ from pathlib import Path
 import bpy
 from bpy.props import BoolProperty, IntProperty, IntVectorProperty, StringProperty
 
-from ..gait_analogy import strides
 from ..gait_analogy.errors import GaitAnalogyError
-from ..scene import compare, preview_video
-from .synthesize import INPUT_KEYS, RESULT_KEY
+from ..scene.keys import INPUT_KEYS, PREVIEW_SIZE, RESULT_KEY, find_layout
 
 
 def roles_of_result(obj):
@@ -42,6 +40,9 @@ class GAIT_OT_compare(bpy.types.Operator):
         return True
 
     def execute(self, context):
+        from ..gait_analogy import strides
+        from ..scene import compare
+
         try:
             paws = strides.parse_paws(self.paws) if self.paws.strip() else None
             layout = compare.build_layout(context, roles_of_result(context.active_object),
@@ -64,7 +65,7 @@ class GAIT_OT_render_preview(bpy.types.Operator):
 
     filepath: StringProperty(subtype="FILE_PATH", default="//gait_preview.mp4")
     filter_glob: StringProperty(default="*.mp4", options={"HIDDEN"})
-    size: IntVectorProperty(name="View Size", size=2, min=16, default=preview_video.DEFAULT_SIZE,
+    size: IntVectorProperty(name="View Size", size=2, min=16, default=PREVIEW_SIZE,
                             description="Width and height of each view in pixels")
     frame_range: IntVectorProperty(name="Frames", size=2, default=(0, 0), min=0,
                                    description="First and last frame; 0, 0 for the layout's")
@@ -73,7 +74,7 @@ class GAIT_OT_render_preview(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        if preview_video.find_layout(context.scene) is None:
+        if find_layout(context.scene) is None:
             cls.poll_message_set("Make a compare layout first (Compare)")
             return False
         return True
@@ -83,6 +84,8 @@ class GAIT_OT_render_preview(bpy.types.Operator):
         return {"RUNNING_MODAL"}
 
     def execute(self, context):
+        from ..scene import preview_video
+
         scene = context.scene
         frames = None if tuple(self.frame_range) == (0, 0) else tuple(self.frame_range)
         window = context.window_manager
@@ -95,7 +98,7 @@ class GAIT_OT_render_preview(bpy.types.Operator):
 
         try:
             path, count, per_frame = preview_video.render_preview(
-                scene, preview_video.find_layout(scene), Path(bpy.path.abspath(self.filepath)),
+                scene, find_layout(scene), Path(bpy.path.abspath(self.filepath)),
                 size=tuple(self.size), frames=frames, batch=self.batch, report=progress)
         except GaitAnalogyError as error:
             self.report({"ERROR"}, str(error))

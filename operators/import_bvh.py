@@ -8,7 +8,6 @@ from bpy_extras.io_utils import ImportHelper
 
 from ..gait_analogy import GaitAnalogyError
 from ..gait_analogy.units import UNIT_NAMES
-from ..scene import files
 
 UNITS = (
     ("auto", "From Size", "Metres, unless the skeleton is implausible for a dog in metres: "
@@ -34,6 +33,8 @@ class GAIT_OT_import_bvh(bpy.types.Operator, ImportHelper):
                        description="The unit of the file's lengths (BVH files do not say)")
 
     def execute(self, context):
+        from ..scene import files
+
         folder = Path(self.directory) if self.directory else Path(self.filepath).parent
         paths = [folder / f.name for f in self.files if f.name] or [Path(self.filepath)]
         made = []

@@ -17,11 +17,10 @@ from mathutils import Matrix
 from ..gait_analogy import report, strides
 from ..gait_analogy.errors import GaitAnalogyError
 from . import animation, armature, body, files, gaits
+from .keys import LAYOUT_KEY, ROLE_KEY
 
 ROLES = ("A", "A'", "B", "B'")
 PALETTES = {"A": "THEME04", "A'": "THEME01", "B": "THEME03", "B'": "THEME02"}  # bone colours
-ROLE_KEY = "gait_compare_role"  # property of a layout's copies, labels and bodies
-LAYOUT_KEY = "gait_compare_layout"  # collection property: the B' it compares
 MARKER_PREFIX = "B' "
 LANE_HEIGHTS = 2.2  # lane spacing in heights of the tallest dog (the side view looks down)
 

@@ -18,25 +18,19 @@ from mathutils import Euler, Vector
 
 from ..gait_analogy.errors import GaitAnalogyError
 from . import compare
+from .keys import PREVIEW_SIZE, ROLE_KEY
 
 VIEW_KEY = "gait_preview_view"  # camera property: "side" or "top"
 SIDE_ELEVATION_DEG = 35.0
-DEFAULT_SIZE = (640, 360)  # pixels of each view
 
 
 def layout_copies(collection):
     """The role copies of a compare layout's collection, by role."""
-    return {obj[compare.ROLE_KEY]: obj for obj in collection.objects
-            if obj.type == "ARMATURE" and compare.ROLE_KEY in obj}
+    return {obj[ROLE_KEY]: obj for obj in collection.objects
+            if obj.type == "ARMATURE" and ROLE_KEY in obj}
 
 
-def find_layout(scene):
-    """The scene's most recent compare layout collection, or None."""
-    layouts = [c for c in scene.collection.children_recursive if compare.LAYOUT_KEY in c]
-    return layouts[-1] if layouts else None
-
-
-def place_cameras(collection, frames, *, size=DEFAULT_SIZE):
+def place_cameras(collection, frames, *, size=PREVIEW_SIZE):
     """Side and top orthographic cameras (new, or the collection's own, moved) framing every
     copy of the layout over ``frames`` (first, last). Returns ``{"side": cam, "top": cam}``."""
     copies = layout_copies(collection)
@@ -92,7 +86,7 @@ def _new_camera(collection, view):
     return camera
 
 
-def render_preview(scene, collection, path, *, size=DEFAULT_SIZE, frames=None, batch=20,
+def render_preview(scene, collection, path, *, size=PREVIEW_SIZE, frames=None, batch=20,
                    report=print):
     """Render the layout in ``collection`` (of ``scene``) to the H.264 MP4 ``path``: the side
     view on the left, the top view on the right, each ``size`` (width, height) pixels, over

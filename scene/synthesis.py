@@ -10,9 +10,8 @@ from ..gait_analogy.errors import GaitAnalogyError
 from ..gait_analogy.motion import same_dofs, scale_locations
 from ..gait_analogy.standard import standard
 from . import armature, gaits
+from .keys import INPUT_KEYS, RESULT_KEY
 
-RESULT_KEY = "gait_analogy_result"
-INPUT_KEYS = {"A": "gait_healthy", "A'": "gait_affected", "B": "gait_target"}  # B' properties
 ROLES = ("healthy", "affected", "target")
 
 

@@ -5,7 +5,7 @@ import pytest
 from gait_analogy_extension.gait_analogy import skeleton, synthetic
 from gait_analogy_extension.properties import chosen
 from gait_analogy_extension.scene import armature
-from gait_analogy_extension.scene.synthesis import RESULT_KEY
+from gait_analogy_extension.scene.keys import RESULT_KEY
 
 import batch
 

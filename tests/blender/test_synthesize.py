@@ -7,7 +7,7 @@ from gait_analogy_extension.gait_analogy import skeleton, synthetic
 from gait_analogy_extension.gait_analogy.timewarp import resample
 from gait_analogy_extension.operators.synthesize import GAIT_OT_synthesize
 from gait_analogy_extension.scene import animation, armature
-from gait_analogy_extension.scene.synthesis import RESULT_KEY
+from gait_analogy_extension.scene.keys import RESULT_KEY
 
 
 def dog(scene, name, breed_name, condition=None, seed=0):
