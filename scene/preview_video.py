@@ -149,6 +149,9 @@ def _views_scene(scene, collection, frames, size):
     views.display.render_aa = "FXAA"
     shading = views.display.shading
     shading.light = "STUDIO"
+    lights = {light.name for light in bpy.context.preferences.studio_lights}
+    if "paint.sl" in lights:  # Blender's own soft studio light: a light floor, clear dogs
+        shading.studio_light = "paint.sl"
     shading.color_type = "MATERIAL"
     shading.show_shadows = False  # shadows take three times as long a frame
     views.view_settings.view_transform = "Standard"

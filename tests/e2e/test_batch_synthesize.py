@@ -1,6 +1,7 @@
 """batch.py synthesize on the bundled sample dogs, checked against the known B'."""
 
 
+import bpy
 import numpy as np
 import pytest
 from gait_analogy_extension.gait_analogy import skeleton, synthetic
@@ -97,8 +98,38 @@ def test_bad_input_exits_non_zero_with_one_clear_line(run_batch, tmp_path):
 
 
 def test_demo_leaves_its_results_in_the_folder_it_names(run_batch, tmp_path):
-    done = run_batch("demo", "--out", tmp_path / "demo")
+    done = run_batch("demo", "--out", tmp_path / "demo", timeout=1200)
     assert done.returncode == 0, done.stderr
     assert f"demo results are in {tmp_path / 'demo'}" in done.stdout
     names = {p.name for p in (tmp_path / "demo").iterdir()}
-    assert {"german_shepherd_hip_dysplasia.blend", "german_shepherd_hip_dysplasia.bvh"} <= names
+    assert {f"german_shepherd_hip_dysplasia.{ext}"
+            for ext in ("blend", "bvh", "json", "png", "pdf", "mp4")} <= names
+
+
+def test_preview_video_and_pdf_report_of_the_compare_layout(run_batch, tmp_path):
+    lab, lab_hd, gsd = (SAMPLES / f"{n}.bvh" for n in (
+        "labrador_healthy", "labrador_hip_dysplasia", "german_shepherd_healthy"))
+    done = run_batch("synthesize", "--healthy", lab, "--affected", lab_hd, "--target", gsd,
+                     "--out", tmp_path / "r.blend", "--report", tmp_path / "b_prime.json",
+                     "--preview", tmp_path / "b_prime.mp4", "--preview-size", "160x90",
+                     timeout=900)
+    assert done.returncode == 0, done.stderr
+    progress = [line for line in done.stdout.splitlines() if line.startswith("preview:")]
+    assert len(progress) >= 5 and "s a frame" in progress[-1]
+    batch.empty_scene()
+    bpy.ops.wm.open_mainfile(filepath=str(tmp_path / "r.blend"))
+    scene = bpy.context.scene
+    layouts = [c for c in bpy.data.collections if c.name.startswith("Gait Compare")]
+    assert len(layouts) == 1
+    assert {o.name.split(":")[0] for o in layouts[0].objects if o.type == "ARMATURE"} == {
+        "A", "A'", "B", "B'"}
+    b_prime = next(o for o in bpy.data.objects if "gait_analogy_result" in o)
+    first, last = b_prime.animation_data.action.frame_range
+    assert scene.frame_end - scene.frame_start == int(last - first)  # B' plays whole
+    clip = bpy.data.movieclips.load(str(tmp_path / "b_prime.mp4"))
+    assert clip.frame_duration == scene.frame_end - scene.frame_start + 1
+    assert tuple(clip.size) == (320, 90)  # the side and top views side by side
+    pdf = (tmp_path / "b_prime.pdf").read_bytes()
+    assert pdf.startswith(b"%PDF") and pdf.count(b"/Type /Page\n") + pdf.count(
+        b"/Type /Page ") == 5
+    batch.empty_scene()
