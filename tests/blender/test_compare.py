@@ -198,3 +198,31 @@ def test_preview_body_and_report_on_a_real_dog(scene, tmp_path):
             else:  # a paw whose strides were not found has no gait cycle
                 assert angle["range_deg"] is None
     assert png_path.is_file() and pdf_path.stat().st_size > 20_000
+
+
+def test_compare_and_render_preview_operators(scene, dogs, tmp_path):
+    from gait_analogy_extension.operators.synthesize import INPUT_KEYS, RESULT_KEY
+
+    b_prime = dogs["B'"]
+    bpy.context.view_layer.objects.active = dogs["B"]
+    with pytest.raises(RuntimeError, match="poll"):
+        bpy.ops.gait.compare()  # B is not a synthesized B'
+    with pytest.raises(RuntimeError, match="poll"):
+        bpy.ops.gait.render_preview(filepath=str(tmp_path / "x.mp4"))  # no layout yet
+    b_prime[RESULT_KEY] = "Lab : Lab HD :: GSD"
+    for role, key in INPUT_KEYS.items():
+        b_prime[key] = dogs[role].name
+    bpy.context.view_layer.objects.active = b_prime
+    assert bpy.ops.gait.compare(motion_paths=True) == {"FINISHED"}
+    layout = bpy.data.collections[f"Gait Compare: {b_prime.name}"]
+    paths = [o for o in layout.objects if o.type == "CURVE"]
+    assert len(paths) == 16  # four paws of four dogs
+    assert len([o for o in layout.objects if o.type == "MESH" and body.BODY_KEY in o]) == 4
+    video = tmp_path / "preview.mp4"
+    assert bpy.ops.gait.render_preview(filepath=str(video), size=(96, 54),
+                                       frame_range=(3, 12)) == {"FINISHED"}
+    clip = bpy.data.movieclips.load(str(video))
+    assert clip.frame_duration == 10 and tuple(clip.size) == (192, 54)
+    assert [s.name for s in bpy.data.scenes] == [scene.name]  # its scenes are gone again
+    cameras = sorted(o.name for o in layout.objects if o.type == "CAMERA")
+    assert cameras == ["Gait Compare side view", "Gait Compare top view"]
