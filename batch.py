@@ -118,8 +118,8 @@ def configure_synthesize(parser):
                         help="gait figures of A, A', B, B' as JSON, with a PNG figure beside")
     parser.add_argument("--preview", metavar="FILE.mp4",
                         help="render A, A', B, B' side by side (side and top views) to a video")
-    parser.add_argument("--preview-size", default="640x360", metavar="WIDTHxHEIGHT",
-                        help="pixels of each of the two views (default 640x360)")
+    parser.add_argument("--preview-size", default="480x540", metavar="WIDTHxHEIGHT",
+                        help="pixels of each of the two views (default 480x540)")
     parser.add_argument("--preview-frames", default="", metavar="FIRST:LAST",
                         help="frames of the compare layout to render (default: all it plays)")
     parser.add_argument("--no-compare", action="store_true",
@@ -207,7 +207,7 @@ def _preview_size(text):
     try:
         width, height = (int(v) for v in text.lower().split("x"))
     except ValueError:
-        raise BadInput(f"--preview-size must be WIDTHxHEIGHT, like 640x360; got {text!r}") from None
+        raise BadInput(f"--preview-size must be WIDTHxHEIGHT, like 480x540; got {text!r}") from None
     return width, height
 
 

@@ -253,7 +253,7 @@ def _floor(collection, positions, lane):
     """A grey ground plane under the lanes, at the paws' lowest height."""
     every = np.concatenate([np.asarray(p[1]).reshape(-1, 3) for p in positions.values()])
     low, high = every.min(axis=0), every.max(axis=0)
-    x0, x1, y0, y1 = low[0] - 2 * lane, high[0] + 2 * lane, low[1] - lane, high[1] + lane
+    x0, x1, y0, y1 = low[0] - 4 * lane, high[0] + 4 * lane, low[1] - 4 * lane, high[1] + 4 * lane
     z = float(low[2])
     mesh = bpy.data.meshes.new("Gait Compare floor")
     mesh.from_pydata([(x0, y0, z), (x1, y0, z), (x1, y1, z), (x0, y1, z)], [], [(0, 1, 2, 3)])

@@ -1,6 +1,7 @@
 """The compare layout rendered as a video: a side view (from the left, looking down at 35
-degrees, so the lanes stack up) beside a view from above (the dogs walking up the image), with
-Blender's Workbench engine and FFmpeg H.264, headless or in Blender.
+degrees, so the lanes stack up) beside a view from above (the same lanes, A at the top, all
+walking to the right), with Blender's Workbench engine and FFmpeg H.264, headless or in
+Blender.
 
 Rendering uses two scenes of its own, removed afterwards: one that holds the layout's
 collection with Workbench settings and both cameras, and one whose sequencer shows the two
@@ -21,7 +22,7 @@ from . import compare
 
 VIEW_KEY = "gait_preview_view"  # camera property: "side" or "top"
 SIDE_ELEVATION_DEG = 35.0
-DEFAULT_SIZE = (640, 360)  # pixels of each view
+DEFAULT_SIZE = (480, 540)  # pixels of each view: four lanes stacked fill a tall view
 
 
 def layout_copies(collection):
@@ -49,9 +50,7 @@ def place_cameras(collection, frames, *, size=DEFAULT_SIZE):
     aspect = size[0] / size[1]
     cameras = {obj[VIEW_KEY]: obj for obj in collection.objects if VIEW_KEY in obj}
     elevation = math.radians(SIDE_ELEVATION_DEG)
-    # the top view turned so that the dogs walk up the image and the lanes sit side by side
-    views = {"side": Euler((math.pi / 2 - elevation, 0.0, 0.0)),
-             "top": Euler((0.0, 0.0, -math.pi / 2))}
+    views = {"side": Euler((math.pi / 2 - elevation, 0.0, 0.0)), "top": Euler((0.0, 0.0, 0.0))}
     for view, rotation in views.items():
         camera = cameras.get(view) or _new_camera(collection, view)
         turn = np.array(rotation.to_matrix())
