@@ -32,7 +32,7 @@ def add_preview_body(obj, collection, colour, *, paws=None, joints=None):
     mesh.from_pydata(geometry.vertices.tolist(), [], geometry.faces)
     mesh.polygons.foreach_set("use_smooth", [True] * len(mesh.polygons))
     mesh.update()
-    mesh.materials.append(_material(f"{obj.name} body", colour))
+    mesh.materials.append(solid_material(f"{obj.name} body", colour))
     body_obj = bpy.data.objects.new(f"{obj.name} body", mesh)
     collection.objects.link(body_obj)
     for j, name in enumerate(names):
@@ -47,7 +47,8 @@ def add_preview_body(obj, collection, colour, *, paws=None, joints=None):
     return body_obj
 
 
-def _material(name, colour):
+def solid_material(name, colour):
+    """A new material of one colour (RGBA, 0..1), as Workbench and the viewport show it."""
     material = bpy.data.materials.new(name)
     material.diffuse_color = colour
     return material

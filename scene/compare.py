@@ -204,15 +204,9 @@ def _label(copy, role, collection, lane, ground):
     follow.subtarget = armature.root_bone(copy).name
     follow.use_y = follow.use_z = False
     follow.use_offset = True
-    text.data.materials.append(_flat_material(f"{copy.name} label", _rgba(role)))
+    text.data.materials.append(body.solid_material(f"{copy.name} label", _rgba(role)))
     text[ROLE_KEY] = role
     return text
-
-
-def _flat_material(name, colour):
-    material = bpy.data.materials.new(name)
-    material.diffuse_color = colour
-    return material
 
 
 def _touchdown_markers(scene, placed, first_frame, scale):
@@ -235,6 +229,7 @@ def _paw_paths(copy, role, collection, positions, paws):
     points, parents, joints = strides.with_tails(names, gaits.bone_parents(copy, names), heads,
                                                  tails)
     found = strides.find_paws(points, parents, joints, override=paws)
+    material = body.solid_material(f"{copy.name} path", _rgba(role))
     for label in strides.PAW_LABELS:
         track = joints[:, found[label]]
         curve = bpy.data.curves.new(f"{copy.name} {label} path", type="CURVE")
@@ -243,7 +238,7 @@ def _paw_paths(copy, role, collection, positions, paws):
         spline = curve.splines.new("POLY")
         spline.points.add(len(track) - 1)
         spline.points.foreach_set("co", np.hstack([track, np.ones((len(track), 1))]).ravel())
-        curve.materials.append(_flat_material(f"{copy.name} path", _rgba(role)))
+        curve.materials.append(material)
         path = bpy.data.objects.new(f"{copy.name} {label} path", curve)
         collection.objects.link(path)
         path[ROLE_KEY] = role
@@ -257,7 +252,7 @@ def _floor(collection, positions, lane):
     z = float(low[2])
     mesh = bpy.data.meshes.new("Gait Compare floor")
     mesh.from_pydata([(x0, y0, z), (x1, y0, z), (x1, y1, z), (x0, y1, z)], [], [(0, 1, 2, 3)])
-    mesh.materials.append(_flat_material("Gait Compare floor", (1.0, 1.0, 0.97, 1.0)))
+    mesh.materials.append(body.solid_material("Gait Compare floor", (1.0, 1.0, 0.97, 1.0)))
     floor = bpy.data.objects.new("Gait Compare floor", mesh)
     collection.objects.link(floor)
     floor.hide_select = True
