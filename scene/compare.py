@@ -192,7 +192,7 @@ def _label(copy, role, collection, lane, ground):
     following it along the direction of travel, tilted towards the side view."""
     curve = bpy.data.curves.new(f"{copy.name} label", type="FONT")
     curve.body = copy.name
-    curve.size = 0.12 * lane
+    curve.size = 0.08 * lane
     curve.align_x = "LEFT"
     text = bpy.data.objects.new(f"{copy.name} label", curve)
     collection.objects.link(text)

@@ -18,7 +18,7 @@ import numpy as np
 from mathutils import Euler, Vector
 
 from ..gait_analogy.errors import GaitAnalogyError
-from . import compare
+from . import animation, armature, compare
 
 VIEW_KEY = "gait_preview_view"  # camera property: "side" or "top"
 SIDE_ELEVATION_DEG = 35.0
@@ -38,15 +38,16 @@ def find_layout(scene):
 
 
 def place_cameras(collection, frames, *, size=DEFAULT_SIZE):
-    """Side and top orthographic cameras (new, or the collection's own, moved) framing every
-    copy of the layout over ``frames`` (first, last). Returns ``{"side": cam, "top": cam}``."""
-    copies = layout_copies(collection)
-    if not copies:
+    """Side and top orthographic cameras (new, or the collection's own, moved) that follow the
+    dogs along the direction of travel (their mean position, keyed on every frame) and keep
+    every copy of the layout and its label in view over ``frames`` (first, last). Returns
+    ``{"side": cam, "top": cam}``."""
+    if not layout_copies(collection):
         raise GaitAnalogyError(f"{collection.name!r} holds no compare layout")
-    step = max(1, (frames[1] - frames[0]) // 40)
-    paths = compare.joint_paths(copies, frames[0], frames[1], step)
-    points = np.concatenate([np.concatenate([h.reshape(-1, 3), t.reshape(-1, 3)])
-                             for _, h, t in paths.values()] + [_label_corners(collection, frames)])
+    samples, centres, points = _shown_points(collection, frames)
+    every = np.arange(frames[0], frames[1] + 1)
+    follow = np.interp(every, samples, centres)
+    relative = np.concatenate([p - [c, 0.0, 0.0] for c, p in zip(centres, points, strict=True)])
     aspect = size[0] / size[1]
     cameras = {obj[VIEW_KEY]: obj for obj in collection.objects if VIEW_KEY in obj}
     elevation = math.radians(SIDE_ELEVATION_DEG)
@@ -54,32 +55,52 @@ def place_cameras(collection, frames, *, size=DEFAULT_SIZE):
     for view, rotation in views.items():
         camera = cameras.get(view) or _new_camera(collection, view)
         turn = np.array(rotation.to_matrix())
-        local = points @ turn  # camera axes: x right, y up, z towards the camera
+        local = relative @ turn  # camera axes: x right, y up, z towards the camera
         low, high = local.min(axis=0), local.max(axis=0)
         centre = turn @ (0.5 * (low + high))
         extent = high - low
-        camera.data.ortho_scale = 1.08 * max(extent[0], extent[1] * aspect)
+        # the orthographic scale spans the image's longer side
+        wide, tall = (extent[0], extent[1] * aspect) if aspect >= 1 else (extent[0] / aspect,
+                                                                           extent[1])
+        camera.data.ortho_scale = 1.08 * max(wide, tall)
         camera.data.clip_end = 4.0 * np.linalg.norm(extent) + 10.0
         camera.rotation_euler = rotation
         camera.location = Vector(centre) + Vector(turn[:, 2]) * (np.linalg.norm(extent) + 2.0)
+        anim = camera.animation_data
+        action = anim.action if anim and anim.action else animation.new_action(camera,
+                                                                               camera.name)
+        animation.write_curve(action, camera, "location", 0, every, centre[0] + follow)
         cameras[view] = camera
     return cameras
 
 
-def _label_corners(collection, frames):
-    """World corners (n, 3) of the layout's labels at its first and last frame."""
+def _shown_points(collection, frames, samples=40):
+    """What the cameras must show, at about ``samples`` frames from first to last: the frame
+    numbers, the copies' mean root X (m) at each, and the points (n, 3) at each: every bone's
+    head and tail and the corners of the labels, in world space."""
     scene = bpy.context.scene
     current = scene.frame_current
+    copies = list(layout_copies(collection).values())
     labels = [obj for obj in collection.objects if obj.type == "FONT"]
-    corners = []
+    step = max(1, (frames[1] - frames[0]) // samples)
+    numbers = sorted(set(range(frames[0], frames[1] + 1, step)) | {frames[1]})
+    centres, points = [], []
     try:
-        for frame in frames:
+        for frame in numbers:
             scene.frame_set(frame)
-            corners += [np.array(obj.matrix_world @ Vector(c)) for obj in labels
-                        for c in obj.bound_box]
+            shown = [obj.matrix_world @ Vector(corner) for obj in labels
+                     for corner in obj.bound_box]
+            roots = []
+            for obj in copies:
+                bones = obj.pose.bones
+                shown += [obj.matrix_world @ end for bone in bones for end in (bone.head,
+                                                                                bone.tail)]
+                roots.append((obj.matrix_world @ bones[armature.root_bone(obj).name].head).x)
+            centres.append(float(np.mean(roots)))
+            points.append(np.array(shown))
     finally:
         scene.frame_set(current)
-    return np.array(corners).reshape(-1, 3)
+    return np.array(numbers), np.array(centres), points
 
 
 def _new_camera(collection, view):
