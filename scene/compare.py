@@ -191,7 +191,7 @@ def _label(copy, role, collection, lane, ground):
     following it along the direction of travel, tilted towards the side view."""
     curve = bpy.data.curves.new(f"{copy.name} label", type="FONT")
     curve.body = copy.name
-    curve.size = 0.12 * lane
+    curve.size = 0.08 * lane
     curve.align_x = "LEFT"
     text = bpy.data.objects.new(f"{copy.name} label", curve)
     collection.objects.link(text)
@@ -203,15 +203,9 @@ def _label(copy, role, collection, lane, ground):
     follow.subtarget = armature.root_bone(copy).name
     follow.use_y = follow.use_z = False
     follow.use_offset = True
-    text.data.materials.append(_flat_material(f"{copy.name} label", _rgba(role)))
+    text.data.materials.append(body.solid_material(f"{copy.name} label", _rgba(role)))
     text[ROLE_KEY] = role
     return text
-
-
-def _flat_material(name, colour):
-    material = bpy.data.materials.new(name)
-    material.diffuse_color = colour
-    return material
 
 
 def _touchdown_markers(scene, placed, first_frame, scale):
@@ -234,6 +228,7 @@ def _paw_paths(copy, role, collection, positions, paws):
     points, parents, joints = strides.with_tails(names, gaits.bone_parents(copy, names), heads,
                                                  tails)
     found = strides.find_paws(points, parents, joints, override=paws)
+    material = body.solid_material(f"{copy.name} path", _rgba(role))
     for label in strides.PAW_LABELS:
         track = joints[:, found[label]]
         curve = bpy.data.curves.new(f"{copy.name} {label} path", type="CURVE")
@@ -242,7 +237,7 @@ def _paw_paths(copy, role, collection, positions, paws):
         spline = curve.splines.new("POLY")
         spline.points.add(len(track) - 1)
         spline.points.foreach_set("co", np.hstack([track, np.ones((len(track), 1))]).ravel())
-        curve.materials.append(_flat_material(f"{copy.name} path", _rgba(role)))
+        curve.materials.append(material)
         path = bpy.data.objects.new(f"{copy.name} {label} path", curve)
         collection.objects.link(path)
         path[ROLE_KEY] = role
@@ -252,11 +247,11 @@ def _floor(collection, positions, lane):
     """A grey ground plane under the lanes, at the paws' lowest height."""
     every = np.concatenate([np.asarray(p[1]).reshape(-1, 3) for p in positions.values()])
     low, high = every.min(axis=0), every.max(axis=0)
-    x0, x1, y0, y1 = low[0] - 2 * lane, high[0] + 2 * lane, low[1] - lane, high[1] + lane
+    x0, x1, y0, y1 = low[0] - 4 * lane, high[0] + 4 * lane, low[1] - 4 * lane, high[1] + 4 * lane
     z = float(low[2])
     mesh = bpy.data.meshes.new("Gait Compare floor")
     mesh.from_pydata([(x0, y0, z), (x1, y0, z), (x1, y1, z), (x0, y1, z)], [], [(0, 1, 2, 3)])
-    mesh.materials.append(_flat_material("Gait Compare floor", (1.0, 1.0, 0.97, 1.0)))
+    mesh.materials.append(body.solid_material("Gait Compare floor", (1.0, 1.0, 0.97, 1.0)))
     floor = bpy.data.objects.new("Gait Compare floor", mesh)
     collection.objects.link(floor)
     floor.hide_select = True

@@ -8,7 +8,7 @@ RESULT_KEY = "gait_analogy_result"  # B' armature: "A : A' :: B"
 INPUT_KEYS = {"A": "gait_healthy", "A'": "gait_affected", "B": "gait_target"}  # B' properties
 ROLE_KEY = "gait_compare_role"  # property of a compare layout's copies, labels and bodies
 LAYOUT_KEY = "gait_compare_layout"  # collection property: the B' it compares
-PREVIEW_SIZE = (640, 360)  # default pixels of each view of the preview video
+PREVIEW_SIZE = (480, 540)  # pixels of each view of the preview video: four lanes stacked
 
 
 def find_layout(scene):
