@@ -120,6 +120,11 @@ def configure_synthesize(parser):
                         help="leave B''s footskate as synthesized (no IK cleanup)")
     parser.add_argument("--paws", default="", metavar="LH=bone,LF=bone,RH=bone,RF=bone",
                         help="the paw bones, where they are not the limb-chain ends")
+    for role in ("healthy", "affected", "target"):
+        parser.add_argument(f"--{role}-frames", type=int, nargs=2, default=(0, 0),
+                            metavar=("FIRST", "LAST"),
+                            help=f"the {role} captures' frames to use (from 1, inclusive), taken "
+                            "as they are, without cutting them to corresponding strides")
     parser.add_argument("--bvh-unit", default="auto", choices=["auto", "m", "cm", "mm", "in"],
                         help="the unit of the BVH inputs (auto: metres unless the skeleton is "
                         "implausible for a dog, then centimetres or millimetres)")
@@ -148,7 +153,8 @@ def run_synthesize(args):
                  affected=",".join(roles["affected"]), target=",".join(roles["target"]),
                  standard_healthy=args.standard_healthy,
                  standard_affected=args.standard_affected, wa=args.wa, wb=args.wb,
-                 paws=args.paws)
+                 paws=args.paws, healthy_range=args.healthy_frames,
+                 affected_range=args.affected_frames, target_range=args.target_frames)
     results = [obj for obj in bpy.data.objects if obj not in before and RESULT_KEY in obj]
     for index, obj in enumerate(results):
         line = f"B' {index + 1}: {obj.name!r} ({obj[RESULT_KEY]})"

@@ -9,8 +9,10 @@ baseline (``benchmarks/baseline.py``), and scored against the true B' by joint p
 - ``dur``: B''s duration against the true B''s (%).
 
 Cases: the shared real dog (``../shared/dog-captures``, centimetres, another lab's rig),
-cut at strides and uncut, with the conditions of ``tools/conditions.py`` (phase-locked, a time
-warp inside each stride, one-limb lameness, paw paths: not the method's own model); the bundled
+cut at strides (given to batch.py as whole frame ranges, so that it takes them as cut) and
+uncut, its paws named (``--paws``), with the conditions of ``tools/conditions.py``
+(phase-locked, a time warp inside each stride, one-limb lameness, paw paths: not the method's
+own model); the bundled
 made-up dogs with their own condition and with those; the made-up dogs as C3D marker
 captures. A case the product refuses is printed as refused with its reason.
 
@@ -88,7 +90,8 @@ def score(case, result, metres, y_up):
     made = joint_positions(result, joints, metres, y_up)
     error = error_cm(made, truth)
     recovered = 1 - error / error_cm(target, truth)
-    duration = 100 * (result.frames / case.truth.frames - 1)
+    duration = 100 * (result.frames * result.frame_time
+                      / (case.truth.frames * case.truth.frame_time) - 1)
     return recovered, error, duration
 
 
@@ -136,8 +139,11 @@ def real_cases(folder):
             truth = co.apply(b, cond, co.BVH_DOG_PAWS)
             files = tuple(_write(m, folder, f"{name}_{r}") for m, r in
                           ((a, "A"), (a2, "A2"), (b, "B")))
+            frames = () if a_frames is None else (
+                "--healthy-frames", "1", str(a.frames), "--affected-frames", "1",
+                str(a2.frames), "--target-frames", "1", str(b.frames))
             cases.append(Case(f"{label}, {cond_name}", "real", files, (a, a2, b), truth,
-                              metres=0.01, product_args=("--paws", REAL_PAWS)))
+                              metres=0.01, product_args=("--paws", REAL_PAWS, *frames)))
     return cases
 
 

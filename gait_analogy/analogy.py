@@ -43,11 +43,12 @@ from scipy.linalg import solveh_banded
 
 from . import pose_space, timewarp
 from .errors import GaitAnalogyError
-from .motion import Motion, analysed_together, from_analysis_space, pose_features
+from .motion import Motion, analysed_together, from_analysis_space
 
 REFERENCE_FPS = 60.0
 _PRIOR_A = 1e-6
 _SPREAD_FLOOR = 1e-9
+_LAST_FRAME = 0.1  # B' keeps a last frame its timing misses by less than this (frames)
 _STILL = 1e-6  # A's spread, relative to A and A' together, below which a DOF does not move
 
 
@@ -152,7 +153,8 @@ def _solve(x, y, wa, wb):
 class Synthesis:
     """The result B' with what produced it, for reports and checks.
 
-    ``healthy_alignment`` and ``affected_alignment`` map A and A' onto B's frames; ``fit`` holds
+    ``healthy_alignment`` maps A onto B's frames, ``affected_alignment`` A' onto A's (the
+    same dog, so a closer match than A' onto B; S_A'->B is the two composed); ``fit`` holds
     a(t), b(t) per DOF on B's frames, in pose space; ``timing`` is B's frames expressed in B' frames
     (frames_B,), strictly increasing, the curve S_B->B' of eq. 10 before inversion.
     """
@@ -181,20 +183,24 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     b_motion = pose_space.to_pose_space(b_motion, b_reference)
     a_motion = pose_space.to_pose_space(a_motion, a_reference)
     a2_motion = pose_space.to_pose_space(a2_motion, a_reference)
-    b_features = pose_features(b_motion)
-    healthy_alignment = timewarp.align(pose_features(a_motion), b_features, max_slope=max_slope)
-    affected_alignment = timewarp.align(pose_features(a2_motion), b_features,
-                                        max_slope=max_slope)
-    healthy_time = timewarp.refine(pose_features(a_motion), b_features, healthy_alignment)
-    affected_time = timewarp.refine(pose_features(a2_motion), b_features, affected_alignment)
+    b_features = pose_space.features(b_motion)
+    a_features, a2_features = pose_space.features(a_motion), pose_space.features(a2_motion)
+    healthy_alignment = timewarp.align(a_features, b_features, max_slope=max_slope)
+    affected_alignment = timewarp.align(a2_features, a_features, max_slope=max_slope)
+    healthy_time = timewarp.refine(a_features, b_features, healthy_alignment)
+    affected_on_healthy = timewarp.refine(a2_features, a_features, affected_alignment)
+    affected_time = np.interp(healthy_time, np.arange(a_motion.frames), affected_on_healthy)
     warped_healthy = timewarp.resample(a_motion.values, healthy_time)
     warped_affected = timewarp.resample(a2_motion.values, affected_time)
     spatial = fit(warped_healthy, warped_affected, weights=weights, fps=b_motion.fps)
     aligned_result = spatial.apply(b_motion.values)
-    timing = retime(healthy_time / a_motion.fps, affected_time / a2_motion.fps,
+    # A's seconds in B's: a change of rhythm within A's strides carries over in proportion to
+    # B's strides, not as so many of A's seconds.
+    to_b = (b_motion.frames - 1) / b_motion.fps / ((a_motion.frames - 1) / a_motion.fps)
+    timing = retime(healthy_time / a_motion.fps * to_b, affected_time / a2_motion.fps * to_b,
                     fps=b_motion.fps, weights=weights, max_slope=max_slope)
     frames = timewarp.invert(timing)
-    if timing[-1] - (frames.size - 1) > 0.5:  # B' lasts to the nearest frame, not the one before
+    if timing[-1] - (frames.size - 1) > 1 - _LAST_FRAME:  # the fit's smoothing, not the rhythm
         frames = np.append(frames, timing.size - 1.0)
     result = b_motion.with_values(timewarp.resample(aligned_result, frames))
     result = pose_space.from_pose_space(result, b_reference)

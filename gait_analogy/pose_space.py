@@ -17,10 +17,10 @@ C_p^-1 R_j C_j, Rm_j and W_j with it, and leaves v_j as it was. The rotation vec
 continuous across frames where the deviation passes half a turn.
 
 The root's travel (forward and leftward speed in analysis space) becomes the distance from
-the first frame along and across the heading, in seconds of the subject's mean forward speed:
-a distance, so that capture noise in the speed does not pile up into a drift when B' is
-integrated back, and relative to the subject's speed, so that a dog that covers its strides
-10 % slower passes on 10 % of B's speed, not of A's.
+the first frame along and across the heading: a distance, so that capture noise in the speed
+does not pile up into a drift when B' is integrated back, and so that a condition that keeps
+the dog's path while it slows down changes the timing, not the path. B''s distance is taken
+from its start again after the fit (about B's mean, a change of scale would move the start).
 
 Both motions of one subject (A and A') use one :class:`Reference`, made from A, so that what
 the condition changed shows as a change of v; B has its own.
@@ -34,8 +34,6 @@ from scipy.spatial.transform import Rotation
 from . import skeleton as sk
 from .motion import Motion
 
-_MIN_SPEED = 0.05  # subject sizes per second below which a motion is taken as standing
-
 
 @dataclass(frozen=True)
 class Reference:
@@ -44,7 +42,6 @@ class Reference:
     joints: tuple
     mean: dict  # joint -> Rotation (single)
     body: dict  # joint -> Rotation (single)
-    speed: float = 1.0  # mean forward speed, units per second (1 for a root that stays)
 
 
 def joints_of(motion: Motion) -> tuple:
@@ -82,11 +79,8 @@ def reference(motion: Motion) -> Reference:
     joints = joints_of(motion)
     local = {joint: _rotations(motion, joint) for joint in joints}
     world = _world(motion, local)
-    speed = float(np.mean(motion.curve(f"{motion.root}.loc_x")))
-    moving = speed > _MIN_SPEED * motion.size
     return Reference(joints=joints, mean={j: local[j].mean() for j in joints},
-                     body={j: world[j].mean() for j in joints},
-                     speed=speed if moving else 1.0)
+                     body={j: world[j].mean() for j in joints})
 
 
 def _travel_columns(motion: Motion) -> list:
@@ -97,7 +91,7 @@ def to_pose_space(motion: Motion, ref: Reference) -> Motion:
     """Rotation DOFs as rotation vectors (degrees) about ``ref``'s mean pose, in body axes."""
     values = motion.values.copy()
     travel = _travel_columns(motion)
-    values[:, travel] = _distance(values[:, travel], motion.fps) / ref.speed
+    values[:, travel] = _distance(values[:, travel], motion.fps)
     for joint in ref.joints:
         deviation = ref.mean[joint].inv() * _rotations(motion, joint)
         vector = _continuous(deviation.as_rotvec())
@@ -110,13 +104,37 @@ def from_pose_space(motion: Motion, ref: Reference) -> Motion:
     """Euler rotation DOFs again from pose space about ``ref`` (undoes :func:`to_pose_space`)."""
     values = motion.values.copy()
     travel = _travel_columns(motion)
-    values[:, travel] = _speed(values[:, travel] * ref.speed, motion.fps)
+    distance = values[:, travel] - values[:1, travel]  # from the start, like the timing
+    values[:, travel] = _speed(distance, motion.fps)
     for joint in ref.joints:
         columns = [motion.index(f"{joint}.rot_{axis}") for axis in "xyz"]
         vector = ref.body[joint].inv().apply(np.radians(values[:, columns]))
         values[:, columns] = sk.euler_from_rotations(ref.mean[joint] *
                                                      Rotation.from_rotvec(vector))
     return motion.with_values(values)
+
+
+_STANDING = 0.05  # subject sizes per second: the least mean speed the speed is taken against
+SPEED_WEIGHT = 50.0  # degrees that the subject's mean speed weighs in pose distances
+HEIGHT_WEIGHT = 100.0  # degrees that one subject size of the root's height weighs
+
+
+def features(motion: Motion) -> np.ndarray:
+    """Curves (frames, features) for pose distances of a motion in pose space.
+
+    Rotation vectors in degrees; the root's height in subject sizes, one size weighing like
+    100 degrees (one centimetre of a Labrador like one degree); its forward and leftward speed
+    relative to its mean forward speed, the mean speed weighing like 50 degrees. The distance
+    travelled is left out: it only grows, and would tie the alignment to the clock.
+    """
+    values = motion.values * np.where(motion.rotation_mask(), 1.0, 0.0)
+    travel = _travel_columns(motion)
+    speed = _speed(motion.values[:, travel], motion.fps)
+    mean = max(float(np.mean(np.abs(speed[:, 0]))), _STANDING * motion.size)
+    values[:, travel] = speed / mean * SPEED_WEIGHT
+    height = motion.index(f"{motion.root}.loc_z")
+    values[:, height] = motion.values[:, height] * HEIGHT_WEIGHT / motion.size
+    return values
 
 
 def _distance(speed, fps):

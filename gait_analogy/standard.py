@@ -10,7 +10,7 @@ import numpy as np
 
 from . import pose_space, timewarp
 from .errors import GaitAnalogyError
-from .motion import Motion, analysed_together, from_analysis_space, pose_features
+from .motion import Motion, analysed_together, from_analysis_space
 
 
 def standard(motions: list, /, *, max_slope: int = 2) -> Motion:
@@ -23,10 +23,10 @@ def standard(motions: list, /, *, max_slope: int = 2) -> Motion:
     mean_pose = pose_space.reference(reference)
     analysed = [(pose_space.to_pose_space(m, mean_pose), t) for m, t in analysed]
     reference = pose_space.to_pose_space(reference, mean_pose)
-    reference_features = pose_features(reference)
+    reference_features = pose_space.features(reference)
     warped, clocks = [], []
     for motion, _ in analysed:
-        alignment = timewarp.align(pose_features(motion), reference_features,
+        alignment = timewarp.align(pose_space.features(motion), reference_features,
                                    max_slope=max_slope)
         warped.append(timewarp.warp(motion.values, alignment))
         clocks.append(alignment.source_time / motion.fps)

@@ -215,21 +215,20 @@ def invert(curve: np.ndarray) -> np.ndarray:
 def refine(source: np.ndarray, target: np.ndarray, alignment: Alignment) -> np.ndarray:
     """Sub-frame source times (target_frames,) of an alignment of features (n, d), (m, d).
 
-    For each target frame, the squared feature distance to the source frames around the one the
-    alignment chose is fitted with a parabola, whose lowest point is taken (within one frame
-    of the choice); the result is kept non-decreasing, first and last frames as they are. An
-    alignment found on whole frames is otherwise off by up to half a frame, which shows in fast
-    limb motions.
+    For each target frame, the source frame the alignment chose is moved along the source's
+    local direction of motion (its central difference) to the point nearest the target's
+    features, by at most one frame; the result is kept non-decreasing, first and last frames
+    as they are. An alignment found on whole frames is otherwise off by up to half a frame,
+    which shows in fast limb motions.
     """
     source = np.asarray(source, dtype=np.float64)
     target = np.asarray(target, dtype=np.float64)
     n = source.shape[0]
     chosen = np.clip(np.rint(alignment.source_time).astype(np.int64), 1, n - 2)
-    distance = np.stack([np.sum((source[chosen + k] - target) ** 2, axis=1) for k in (-1, 0, 1)])
-    curvature = distance[0] - 2 * distance[1] + distance[2]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        offset = np.where(curvature > 0, 0.5 * (distance[0] - distance[2]) / curvature, 0.0)
+    velocity = 0.5 * (source[chosen + 1] - source[chosen - 1])
+    speed = np.einsum("ij,ij->i", velocity, velocity)
+    gap = np.einsum("ij,ij->i", target - source[chosen], velocity)
+    offset = np.divide(gap, speed, out=np.zeros_like(gap), where=speed > 0)
     times = chosen + np.clip(offset, -1.0, 1.0)
     times[0], times[-1] = alignment.source_time[0], alignment.source_time[-1]
-    times = np.clip(np.maximum.accumulate(times), 0, n - 1)
-    return times
+    return np.clip(np.maximum.accumulate(times), 0, n - 1)
