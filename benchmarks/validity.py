@@ -12,9 +12,9 @@ Cases: the shared real dog (``../shared/dog-captures``, centimetres, another lab
 cut at strides (given to batch.py as whole frame ranges, so that it takes them as cut) and
 uncut, its paws named (``--paws``), with the conditions of ``tools/conditions.py``
 (phase-locked, a time warp inside each stride, one-limb lameness, paw paths: not the method's
-own model); the bundled
-made-up dogs with their own condition and with those; the made-up dogs as C3D marker
-captures. A case the product refuses is printed as refused with its reason.
+own model); the bundled made-up dogs (three strides, given as cut) with their own condition
+and with those; the made-up dogs as C3D marker captures. A case the product refuses is
+printed as refused with its reason.
 
     .venv/bin/python benchmarks/validity.py [--only NAME_PART] [--keep FOLDER]
 """
@@ -113,6 +113,14 @@ def _write(bvh, folder, name):
     return ba.write(bvh, folder / f"{name}.bvh")
 
 
+def as_cut(*captures):
+    """batch.py options that take each capture's frames as they are (cut at strides)."""
+    options = []
+    for role, bvh in zip(("healthy", "affected", "target"), captures, strict=True):
+        options += [f"--{role}-frames", "1", str(bvh.frames)]
+    return tuple(options)
+
+
 def real_cases(folder):
     """The shared real dog: cut at strides and uncut, three conditions, another size."""
     session = {name: ba.read(SHARED / f"{name}.bvh") for name in
@@ -139,9 +147,7 @@ def real_cases(folder):
             truth = co.apply(b, cond, co.BVH_DOG_PAWS)
             files = tuple(_write(m, folder, f"{name}_{r}") for m, r in
                           ((a, "A"), (a2, "A2"), (b, "B")))
-            frames = () if a_frames is None else (
-                "--healthy-frames", "1", str(a.frames), "--affected-frames", "1",
-                str(a2.frames), "--target-frames", "1", str(b.frames))
+            frames = () if a_frames is None else as_cut(a, a2, b)
             cases.append(Case(f"{label}, {cond_name}", "real", files, (a, a2, b), truth,
                               metres=0.01, product_args=("--paws", REAL_PAWS, *frames)))
     return cases
@@ -155,12 +161,14 @@ def made_up_cases(folder):
     truth = _synthetic_truth("hip_dysplasia", y_up=True)
     files = (SAMPLES / "labrador_healthy.bvh", SAMPLES / "labrador_hip_dysplasia.bvh",
              SAMPLES / "german_shepherd_healthy.bvh")
-    cases = [Case("made-up, own hip dysplasia", "made-up", files, (lab, own, gsd), truth)]
+    cases = [Case("made-up, own hip dysplasia", "made-up", files, (lab, own, gsd), truth,
+                  product_args=as_cut(lab, own, gsd))]
     for cond_name, cond in co.CONDITIONS.items():
         a2, truth = co.apply(lab, cond, co.CANINE_PAWS), co.apply(gsd, cond, co.CANINE_PAWS)
         name = f"madeup_{cond_name}"
         files = (files[0], _write(a2, folder, f"{name}_A2"), files[2])
-        cases.append(Case(f"made-up, {cond_name}", "made-up", files, (lab, a2, gsd), truth))
+        cases.append(Case(f"made-up, {cond_name}", "made-up", files, (lab, a2, gsd), truth,
+                          product_args=as_cut(lab, a2, gsd)))
     return cases
 
 
