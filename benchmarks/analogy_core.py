@@ -41,22 +41,25 @@ def dog(name, frames, condition=None):
 
 
 def measure(function, repeat=3):
-    """(result, least seconds of ``repeat`` calls, peak MiB of one more traced call)."""
-    seconds = []
+    """(result, least wall seconds and least processor seconds of ``repeat`` calls, peak MiB
+    of one more traced call). Processor seconds count every thread (BLAS may use several)."""
+    seconds, processor = [], []
     for _ in range(repeat):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         result = function()
         seconds.append(time.perf_counter() - start)
+        processor.append(time.process_time() - start_cpu)
     tracemalloc.start()
     function()
     peak = tracemalloc.get_traced_memory()[1] / 2**20
     tracemalloc.stop()
-    return result, min(seconds), peak
+    return result, (min(seconds), min(processor)), peak
 
 
 def main(sizes):
-    print(f"{'frames':>7} {'DOFs':>5} | {'synthesis s':>11} {'MiB':>7} {'growth':>6} | "
-          f"{'align s':>8} {'MiB':>7} | {'fit s':>7} {'MiB':>6} | {'B frames':>8}")
+    print("seconds: wall (processor), the least of three runs; MiB: peak numpy allocations")
+    print(f"{'frames':>7} {'DOFs':>5} | {'synthesis s':>15} {'MiB':>6} {'growth':>6} | "
+          f"{'align s':>15} {'MiB':>6} | {'fit s':>15} {'MiB':>5} | {'B frames':>8}")
     previous = None
     for frames in sizes:
         healthy = dog("labrador", frames)
@@ -69,11 +72,16 @@ def main(sizes):
         _, fit_s, fit_mb = measure(
             partial(analogy.fit, result.warped_healthy, result.warped_affected, fps=FPS)
         )
-        growth = f"{total / previous:>5.2f}x" if previous else f"{'':>6}"
-        previous = total
-        print(f"{target.frames:>7} {target.values.shape[1]:>5} | {total:>11.3f} {total_mb:>7.1f} "
-              f"{growth} | {align_s:>8.3f} {align_mb:>7.1f} | {fit_s:>7.3f} {fit_mb:>6.1f} | "
+        growth = f"{total[0] / previous:>5.2f}x" if previous else f"{'':>6}"
+        previous = total[0]
+        print(f"{target.frames:>7} {target.values.shape[1]:>5} | {timed(total)} {total_mb:>6.1f} "
+              f"{growth} | {timed(align_s)} {align_mb:>6.1f} | {timed(fit_s)} {fit_mb:>5.1f} | "
               f"{result.motion.frames:>8}")
+
+
+def timed(seconds):
+    wall, processor = seconds
+    return f"{wall:>6.3f} ({processor:>6.3f})"
 
 
 if __name__ == "__main__":
