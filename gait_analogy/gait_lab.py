@@ -13,7 +13,7 @@ from . import joint_angles as ja
 from . import metrics, symmetry
 from . import strides as st
 from .errors import GaitAnalogyError
-from .landmarks import body_axis, find_trunk
+from .landmarks import body_axis, find_trunk, head_and_pelvis
 
 FILM_PHASES = 8  # stick figures per stride
 DIAGRAM_STRIDES = 2  # strides in the footfall diagram
@@ -21,6 +21,7 @@ DIAGRAM_STRIDES = 2  # strides in the footfall diagram
 
 def analyse_motion(role: str, name: str, positions: np.ndarray, parents, paws: dict,
                    fps: float, *, frames_used: tuple, footfalls: st.Footfalls | None = None,
+                   head: np.ndarray | None = None, pelvis: np.ndarray | None = None,
                    extra: dict | None = None) -> dict:
     """The report entry of one motion.
 
@@ -40,6 +41,9 @@ def analyse_motion(role: str, name: str, positions: np.ndarray, parents, paws: d
         The first and last frame of the input read (its own frame numbers).
     footfalls : Footfalls, optional
         Found from the paw tips if not given.
+    head, pelvis : (frames, 3) arrays, optional
+        The points whose vertical movement the symmetry measures (metres); by default
+        :func:`landmarks.head_and_pelvis`.
     extra : dict, optional
         More entries for the report (e.g. ``range_of_motion`` of rotation DOFs).
     """
@@ -48,7 +52,8 @@ def analyse_motion(role: str, name: str, positions: np.ndarray, parents, paws: d
     if footfalls is None:
         footfalls = st.find_footfalls(tips, fps)
     trunk = find_trunk(parents, positions, paws)
-    head, pelvis = positions[:, trunk.head], positions[:, list(trunk.hips)].mean(axis=1)
+    if head is None or pelvis is None:
+        head, pelvis = head_and_pelvis(parents, positions, paws)
     axis = body_axis(positions[:, trunk.pelvis], positions[:, trunk.thorax])
     figures = metrics.gait_figures(tips, fps, footfalls, body=pelvis)
     try:
