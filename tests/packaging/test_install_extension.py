@@ -143,9 +143,10 @@ def test_installed_batch_runs_the_demo_with_the_bundled_wheels(installed):
     assert f"{installed['runs'][3]['frames']} frames" in installed["demo"]
     # The run leaves the installed extension's wheels in place for the next session.
     assert set(BUNDLED) <= set(installed["site_after_demo"])
-    # The report figure is drawn by the bundled matplotlib.
+    # The report figure and PDF are drawn by the bundled matplotlib; the preview video too.
     assert installed["demo_files"] == [
-        f"german_shepherd_hip_dysplasia.{suffix}" for suffix in ("blend", "bvh", "json", "png")
+        f"german_shepherd_hip_dysplasia.{suffix}"
+        for suffix in ("blend", "bvh", "json", "mp4", "pdf", "png")
     ]
 
 
