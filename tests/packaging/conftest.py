@@ -33,8 +33,8 @@ def built_zips(tmp_path_factory, manifest):
     """``{platform: zip path}`` made by the build tool as ``make package`` runs it.
 
     The build runs with ``$GAIT_BUILD_PYTHON`` if set (``make test`` sets it to the 5.0 venv's
-    Python for the 4.2 run, so 4.2 installs the very zips that ``make package`` ships), else
-    with this Python.
+    Python for the 4.2, 4.5 and 5.3 runs, so every Blender installs the very zips that ``make
+    package`` ships), else with this Python.
     """
     out = tmp_path_factory.mktemp("build")
     python = os.environ.get("GAIT_BUILD_PYTHON", sys.executable)
