@@ -116,10 +116,26 @@ def configure_synthesize(parser):
                         help="write B' as C3D markers: the target's marker set, or its joints")
     parser.add_argument("--report", metavar="FILE.json",
                         help="gait figures of A, A', B, B' as JSON, with a PNG figure beside")
+    parser.add_argument("--preview", metavar="FILE.mp4",
+                        help="render A, A', B, B' side by side (side and top views) to a video")
+    parser.add_argument("--preview-size", default="480x540", metavar="WIDTHxHEIGHT",
+                        help="pixels of each of the two views (default 480x540)")
+    parser.add_argument("--preview-frames", default="", metavar="FIRST:LAST",
+                        help="frames of the compare layout to render (default: all it plays)")
+    parser.add_argument("--no-compare", action="store_true",
+                        help="no compare layout in the saved scene (made by default with --out)")
     parser.add_argument("--no-cleanup", action="store_true",
                         help="leave B''s footskate as synthesized (no IK cleanup)")
     parser.add_argument("--paws", default="", metavar="LH=bone,LF=bone,RH=bone,RF=bone",
                         help="the paw bones, where they are not the limb-chain ends")
+    for role in ("healthy", "affected", "target"):
+        parser.add_argument(f"--{role}-frames", type=int, nargs=2, default=(0, 0),
+                            metavar=("FIRST", "LAST"),
+                            help=f"the {role} captures' frames to use (from 1, inclusive), taken "
+                            "as they are, without cutting them to corresponding strides")
+    parser.add_argument("--bvh-unit", default="auto", choices=["auto", "m", "cm", "mm", "in"],
+                        help="the unit of the BVH inputs (auto: metres unless the skeleton is "
+                        "implausible for a dog, then centimetres or millimetres)")
     parser.add_argument("--wa", type=float, default=2e6, help="smoothness of a(t), unit-free")
     parser.add_argument("--wb", type=float, default=2.0, help="smoothness of b(t), unit-free")
     return run_synthesize
@@ -129,14 +145,16 @@ def run_synthesize(args):
     """Import the inputs, run the synthesis operator, clean up, write what was asked for."""
     from gait_analogy_extension.gait_analogy import strides
     from gait_analogy_extension.scene import armature, captures, files, gaits
-    from gait_analogy_extension.scene.synthesis import INPUT_KEYS, RESULT_KEY
+    from gait_analogy_extension.scene.keys import INPUT_KEYS, RESULT_KEY
 
+    if args.preview and args.no_compare:
+        raise BadInput("--preview renders the compare layout: leave out --no-compare")
     empty_scene()
     markers, roles = {}, {}
     for role in ("healthy", "affected", "target"):
         roles[role] = []
         for path in getattr(args, role):
-            obj, capture_markers = captures.import_motion_file(path)
+            obj, capture_markers = captures.import_motion_file(path, bvh_unit=args.bvh_unit)
             markers[obj.name] = capture_markers
             roles[role].append(obj.name)
     paws = strides.parse_paws(args.paws) if args.paws.strip() else None
@@ -145,13 +163,14 @@ def run_synthesize(args):
                  affected=",".join(roles["affected"]), target=",".join(roles["target"]),
                  standard_healthy=args.standard_healthy,
                  standard_affected=args.standard_affected, wa=args.wa, wb=args.wb,
-                 paws=args.paws)
+                 paws=args.paws, healthy_range=args.healthy_frames,
+                 affected_range=args.affected_frames, target_range=args.target_frames)
     results = [obj for obj in bpy.data.objects if obj not in before and RESULT_KEY in obj]
     for index, obj in enumerate(results):
         line = f"B' {index + 1}: {obj.name!r} ({obj[RESULT_KEY]})"
         if not args.no_cleanup:
             line += ", " + _clean_footskate(obj, paws)
-        motion, _ = armature.read_motion(obj)
+        motion = armature.read_motion(obj)
         line += f", {motion.frames} frames at {motion.fps:g} fps"
         inputs = {role: bpy.data.objects.get(obj[key]) for role, key in INPUT_KEYS.items()}
         if args.export_bvh:
@@ -165,13 +184,50 @@ def run_synthesize(args):
             line += f", C3D {path}"
         if args.report:
             roles_present = {r: o for r, o in inputs.items() if o is not None} | {"B'": obj}
-            json_path, png_path = gaits.write_report(
+            written = gaits.write_report(
                 _numbered(args.report, index, len(results)), roles_present, paws=paws)
-            line += f", report {json_path} and {png_path}"
+            line += ", report " + ", ".join(str(p) for p in written)
         print(line)
+        if (args.out or args.preview) and not args.no_compare:
+            _compare(obj, index, len(results), args, paws)
     if args.out:
         print(f"scene saved: {save_blend(args.out)}")
     return results
+
+
+def _compare(obj, index, count, args, paws):
+    """The compare layout of B' ``obj`` (moved across by its index), and its video if asked."""
+    from gait_analogy_extension.operators.compare import roles_of_result
+    from gait_analogy_extension.scene import compare, preview_video
+
+    layout = compare.build_layout(bpy.context, roles_of_result(obj), paws=paws,
+                                  offset_m=-index * 12.0)
+    print(f"compare layout: collection {layout.collection.name!r}, frames {layout.frames[0]} "
+          f"to {layout.frames[1]}")
+    if args.preview:
+        path, frames, per_frame = preview_video.render_preview(
+            bpy.context.scene, layout.collection, _numbered(args.preview, index, count),
+            size=_preview_size(args.preview_size), frames=_preview_frames(args.preview_frames))
+        print(f"preview video: {path} ({frames} frames, {per_frame:.2f} s a frame, "
+              f"{path.stat().st_size / 1e6:.1f} MB)")
+
+
+def _preview_size(text):
+    try:
+        width, height = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise BadInput(f"--preview-size must be WIDTHxHEIGHT, like 480x540; got {text!r}") from None
+    return width, height
+
+
+def _preview_frames(text):
+    if not text.strip():
+        return None
+    try:
+        first, last = (int(v) for v in text.split(":"))
+    except ValueError:
+        raise BadInput(f"--preview-frames must be FIRST:LAST, like 1:120; got {text!r}") from None
+    return first, last
 
 
 def _clean_footskate(obj, paws):
@@ -227,7 +283,7 @@ def run_demo(args):
     demo_args = build_parser().parse_args([
         "synthesize", "--healthy", str(healthy), "--affected", str(affected),
         "--target", str(target), "--out", f"{result}.blend", "--export-bvh", f"{result}.bvh",
-        "--report", f"{result}.json",
+        "--report", f"{result}.json", "--preview", f"{result}.mp4",
     ])
     run_synthesize(demo_args)
     print(f"demo results are in {folder}")
@@ -244,11 +300,16 @@ def configure_import(parser):
     parser.add_argument("--frame-rate", default="KEEP", choices=["KEEP", "SET"],
                         help="KEEP the scene's rate (keys at the capture's times) or SET it "
                         "to the capture's")
+    parser.add_argument("--keys", default="CAPTURE", choices=["CAPTURE", "SCENE", "SAMPLES"],
+                        help="a key per CAPTURE frame, a key per whole SCENE frame, or "
+                        "SAMPLES: sampled points per scene frame (16 bytes each against about "
+                        "72 for a key)")
 
     def run(args):
         empty_scene()
         run_operator(bpy.ops.gait.import_c3d, filepath=str(args.file.resolve()),
-                     scale=args.scale, up_axis=args.up_axis, frame_rate=args.frame_rate)
+                     scale=args.scale, up_axis=args.up_axis, frame_rate=args.frame_rate,
+                     keys=args.keys)
         print(f"gait-analogy: wrote {save_blend(args.out)}")
 
     return run

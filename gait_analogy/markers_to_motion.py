@@ -251,7 +251,8 @@ def _motion(skeleton, centres, rotations, rate) -> Motion:
             local = np.einsum("fji,fjk->fik", rotations[skeleton.joints[parent]], local)
         columns.append(sk.euler_from_rotations(Rotation.from_matrix(local)))
     return Motion(np.concatenate(columns, axis=1), skeleton.dof_names(), fps=float(rate),
-                  root=skeleton.root)
+                  root=skeleton.root, joint_parents=skeleton.joint_parents(),
+                  size=skeleton.reach())
 
 
 def read_markers(path) -> tuple:
@@ -263,7 +264,7 @@ def read_markers(path) -> tuple:
     points up.
     """
     capture = c3d.read_c3d(path)
-    positions = capture.positions
+    positions = capture.positions.astype(np.float64)  # the analysis works in float64
     if capture.up_axis not in (None, "+Z"):
         positions = positions @ c3d.up_axis_rotation(capture.up_axis).T
     return (list(capture.labels), positions, capture.rate, dict(capture.measurements),

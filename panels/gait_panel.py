@@ -17,12 +17,15 @@ class VIEW3D_PT_gait_analogy(bpy.types.Panel):
         captures = layout.column(align=True)
         captures.label(text="Captures")
         captures.operator("gait.import_c3d", icon="IMPORT")
+        captures.operator("gait.import_bvh", icon="IMPORT")
         captures.operator("gait.build_armature", icon="OUTLINER_OB_ARMATURE")
         self._draw_analogy(layout, context.scene.gait_analogy)
         result = layout.column(align=True)
         result.label(text="Result")
         result.operator("gait.clean_footskate", icon="CON_KINEMATIC")
         result.operator("gait.export_bvh", icon="EXPORT")
+        result.operator("gait.compare", icon="MOD_ARRAY")
+        result.operator("gait.render_preview", icon="RENDER_ANIMATION")
 
     @staticmethod
     def _draw_analogy(layout, settings):
