@@ -127,7 +127,7 @@ def configure_synthesize(parser):
 
 def run_synthesize(args):
     """Import the inputs, run the synthesis operator, clean up, write what was asked for."""
-    from gait_analogy_extension.gait_analogy import strides
+    from gait_analogy_extension.gait_analogy.paws import parse_paws
     from gait_analogy_extension.operators.synthesize import INPUT_KEYS, RESULT_KEY
     from gait_analogy_extension.scene import armature, captures, files, gaits
 
@@ -139,7 +139,7 @@ def run_synthesize(args):
             obj, capture_markers = captures.import_motion_file(path)
             markers[obj.name] = capture_markers
             roles[role].append(obj.name)
-    paws = strides.parse_paws(args.paws) if args.paws.strip() else None
+    paws = parse_paws(args.paws) if args.paws.strip() else None
     before = set(bpy.data.objects)
     run_operator(bpy.ops.gait.synthesize, healthy=",".join(roles["healthy"]),
                  affected=",".join(roles["affected"]), target=",".join(roles["target"]),
@@ -150,7 +150,7 @@ def run_synthesize(args):
     for index, obj in enumerate(results):
         line = f"B' {index + 1}: {obj.name!r} ({obj[RESULT_KEY]})"
         if not args.no_cleanup:
-            line += ", " + _clean_footskate(obj, paws)
+            line += ", " + _clean_footskate(obj, args.paws)
         motion, _ = armature.read_motion(obj)
         line += f", {motion.frames} frames at {motion.fps:g} fps"
         inputs = {role: bpy.data.objects.get(obj[key]) for role, key in INPUT_KEYS.items()}
@@ -175,14 +175,14 @@ def run_synthesize(args):
 
 
 def _clean_footskate(obj, paws):
-    """Run the footskate cleanup on ``obj``; a sentence saying what it did."""
+    """Run the footskate cleanup on ``obj`` (``paws``: "LH=bone,..." or empty); a sentence
+    saying what it did."""
     view_layer = bpy.context.view_layer
     for other in view_layer.objects:
         other.select_set(other == obj)
     view_layer.objects.active = obj
-    bones = ",".join(paws.values()) if paws else ""
     try:
-        run_operator(bpy.ops.gait.clean_footskate, paws=bones)
+        run_operator(bpy.ops.gait.clean_footskate, paws=paws)
     except BadInput as error:
         print(f"gait-analogy: warning: {obj.name}: footskate not cleaned: {error}",
               file=sys.stderr)

@@ -17,8 +17,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from gait_analogy import footfall_patterns as fp  # noqa: E402
+from gait_analogy import footfalls as ff  # noqa: E402
 from gait_analogy import skeleton as sk  # noqa: E402
-from gait_analogy import strides as st  # noqa: E402
 from gait_analogy import synthetic as sy  # noqa: E402
 
 LIMBS = ("rear_L", "front_L", "rear_R", "front_R")
@@ -34,27 +35,28 @@ def run(footfall, dog, fps, noise_mm, seed):
     phase = rng.uniform()
     motion = sy.add_noise(sy.walk(dog, strides=3.3, fps=fps, phase=phase, footfall=footfall),
                           degrees=0.3, metres=0.0, seed=seed)
-    tips = st.paw_tips(sk.canine(dog.proportions), motion)
+    tips = ff.paw_tips(sk.canine(dog.proportions), motion)
     tips += rng.normal(scale=noise_mm / 1000, size=tips.shape)
     tips[rng.uniform(size=len(tips)) < 0.05, 1] = np.nan
-    footfalls = st.find_footfalls(tips, fps)
+    footfalls = ff.find_footfalls(tips, fps)
     errors = []
-    for label, limb in zip(st.PAW_LABELS, LIMBS, strict=True):
+    for label, limb in zip(ff.PAW_LABELS, LIMBS, strict=True):
         offset = sy.FOOTFALLS[footfall][limb]
         true = (np.arange(-1, 12) + offset - phase) / dog.stride_frequency
         for frame in footfalls.touchdowns(label):
             errors.append(np.min(np.abs(true - frame / fps)) * 1000)
-    pattern = st.footfall_pattern(footfalls)
+    pattern = fp.footfall_pattern(footfalls)
     return np.array(errors), pattern.duty_factor, pattern.name == NAMES[footfall]
 
 
 def main():
     lab = sy.breed("labrador")
     galloper = replace(lab, speed=3.0, stride_frequency=2.2, duty_factor=0.35)
+    trotter = replace(lab, speed=1.8, stride_frequency=1.8, duty_factor=0.38)
     print(f"{'gait':18} {'fps':>4} {'noise':>6} {'max ms':>7} {'mean ms':>8} "
           f"{'duty':>6} {'true':>5} {'named':>6}")
     for footfall in NAMES:
-        dog = galloper if "gallop" in footfall else lab
+        dog = galloper if "gallop" in footfall else trotter if footfall in ("trot", "pace") else lab
         for fps in (50.0, 100.0, 200.0):
             for noise_mm in (0.0, 3.0):
                 runs = [run(footfall, dog, fps, noise_mm, seed) for seed in range(4)]

@@ -1,40 +1,26 @@
 """Footplants for the footskate cleanup (thesis sec. 3.8, after Kovar, Schreiner and Gleicher 2002).
 
-A paw is *planted* while its tip is near the ground and hardly moves. Detection works on the
-paw tip's world positions, shape (frames, 3), Z up, metres, with thresholds given as fractions
-of the dog's size (its leg length) so that the same settings serve a Chihuahua and a Great
-Dane:
-
-- a frame may start a plant when the tip is less than ``height * leg_length`` above the
-  ground and moves horizontally slower than ``speed * leg_length`` per second;
-- a plant goes on while both stay under ``exit_factor`` times those thresholds (hysteresis,
-  so noise near a threshold does not cut a plant into pieces);
-- plants shorter than ``min_duration`` seconds are dropped; frames without data (NaN) end a
-  plant.
-
-The speed comes from a Savitzky-Golay derivative over about 0.1 s, which keeps marker noise
-of a few millimetres from reading as motion. Each plant's target is the tip's mean position
-over the plant: where the cleanup holds the paw.
+A paw is *planted* through each of its stances, as :func:`footfalls.find_footfalls` (the one
+contact detector, shared with the strides and the report) finds them; each plant's target is
+the tip's mean position over the stance: where the cleanup holds the paw. Paw-tip positions are
+(frames, 3), Z up, metres.
 
 The rest of the module gives what the cleanup needs around the plants, without Blender: the
 influence of each plant's constraint blended in and out (:func:`influence`), the limb chains of
 an arbitrary armature (:func:`limb_chains`), the direction a knee or elbow bends
 (:func:`bend_directions`), how far to lower the root so every target is in reach
-(:func:`root_drop`), and the figure the cleanup is judged by (:func:`sliding_speed`).
+(:func:`root_drop`), and the figures the cleanup is judged by: :func:`sliding_speed` over the
+plants, and :func:`low_sliding`, which needs no contact detector at all.
 """
 
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.ndimage import maximum_filter1d
-from scipy.signal import savgol_filter
 
 from .errors import GaitAnalogyError
-from .skeleton import PAWS
-from .strides import lowest_chain_ends, with_tails
 
 CHAIN_BONES = 4  # the paw and three bones above it: thigh..rear_paw, upper_arm..front_paw
-_SMOOTHING_S = 0.1  # window of the Savitzky-Golay speed estimate (s)
 _STRAIGHT = 1e-4  # a limb bent less than this (m off the root-tip line) gives no bend direction
 
 
@@ -59,110 +45,13 @@ def frame_ranges(plants: tuple, first: int = 0) -> str:
     return ", ".join(f"{first + p.start}-{first + p.stop - 1}" for p in plants) or "none"
 
 
-def horizontal_speed(tip: np.ndarray, fps: float) -> np.ndarray:
-    """Horizontal speed (frames,) in m/s of a point (frames, 3), smoothed over about 0.1 s.
-
-    NaN where the point or a neighbour within the window is missing.
-    """
+def plants_of(stances, tip: np.ndarray) -> tuple:
+    """One :class:`Plant` per stance ((start, stop) frame ranges, as
+    :meth:`footfalls.Footfalls.stances` gives), its target the tip's (frames, 3) mean position
+    over the stance (frames without data left out)."""
     tip = _as_positions(tip)
-    frames = tip.shape[0]
-    window = max(5, int(round(_SMOOTHING_S * fps)) | 1)
-    xy = tip[:, :2]
-    missing = ~np.isfinite(xy).all(axis=1)
-    if frames < window or missing.all():
-        velocity = np.gradient(xy, axis=0) if frames > 1 else np.zeros((frames, 2))
-    else:
-        # Bridge the gaps for the filter, then mark every frame whose window touches one.
-        known = np.flatnonzero(~missing)
-        frame = np.arange(frames)
-        filled = np.stack([np.interp(frame, known, xy[known, k]) for k in range(2)], axis=1)
-        velocity = savgol_filter(filled, window, 2, deriv=1, axis=0, mode="interp")
-        near_gap = maximum_filter1d(missing.astype(np.uint8), window) > 0
-        velocity[near_gap] = np.nan
-    return np.hypot(velocity[:, 0], velocity[:, 1]) * fps
-
-
-def detect_plants(
-    tip: np.ndarray,
-    fps: float,
-    /,
-    *,
-    leg_length: float,
-    height: float = 0.06,
-    speed: float = 0.8,
-    exit_factor: float = 1.5,
-    min_duration: float = 0.08,
-    ground: float | None = None,
-) -> tuple:
-    """The plants of one paw, in frame order.
-
-    Parameters
-    ----------
-    tip : (frames, 3) array
-        The paw tip's world position (m, Z up); NaN rows are frames without data.
-    fps : float
-        Frame rate (frames/s).
-    leg_length : float
-        The dog's size (m): the length of the limb, hip to paw tip.
-    height, speed : float
-        Entry thresholds as fractions of ``leg_length``: height above the ground, and
-        horizontal speed per second.
-    exit_factor : float
-        A plant ends only when height or speed exceeds this multiple of its entry threshold.
-    min_duration : float
-        Shortest plant kept (s).
-    ground : float, optional
-        Ground height (m); by default the 5th percentile of the tip's height, so a floor that
-        is not at Z = 0 or a marker above the skin does not matter.
-
-    Returns
-    -------
-    tuple of Plant
-
-    Examples
-    --------
-    >>> t = np.arange(120) / 60.0
-    >>> tip = np.stack([np.where(t < 1, 0.0, t - 1), 0 * t, np.where(t < 1, 0, 0.05)], axis=1)
-    >>> [(p.start, p.stop) for p in detect_plants(tip, 60.0, leg_length=0.5)]
-    [(0, 60)]
-    """
-    tip = _as_positions(tip)
-    if not fps > 0:
-        raise GaitAnalogyError(f"frame rate must be positive; got {fps}")
-    if not leg_length > 0:
-        raise GaitAnalogyError(f"leg length must be positive (m); got {leg_length}")
-    if not (height > 0 and speed > 0 and exit_factor >= 1 and min_duration >= 0):
-        raise GaitAnalogyError(
-            "plant thresholds must be positive and the exit factor at least 1; got "
-            f"height {height}, speed {speed}, exit factor {exit_factor}, "
-            f"minimum duration {min_duration}"
-        )
-    z = tip[:, 2]
-    if not np.isfinite(z).any():
-        return ()
-    if ground is None:
-        ground = float(np.nanpercentile(z, 5))
-    above = z - ground
-    moving = horizontal_speed(tip, fps)
-    known = np.isfinite(above) & np.isfinite(moving)
-    h_in, v_in = height * leg_length, speed * leg_length
-    enter = known & (above < h_in) & (moving < v_in)
-    stay = known & (above < h_in * exit_factor) & (moving < v_in * exit_factor)
-    runs = []
-    start = None
-    for frame in range(len(z)):
-        if start is None:
-            if enter[frame]:
-                start = frame
-        elif not stay[frame]:
-            runs.append((start, frame))
-            start = None
-    if start is not None:
-        runs.append((start, len(z)))
-    shortest = max(1, int(np.ceil(min_duration * fps)))
-    return tuple(
-        Plant(a, b, np.nanmean(tip[a:b], axis=0)) for a, b in runs if b - a >= shortest
-    )
+    return tuple(Plant(int(a), int(b), np.nanmean(tip[a:b], axis=0)) for a, b in stances
+                 if np.isfinite(tip[a:b]).all(axis=1).any())
 
 
 def influence(plants: tuple, frames: int, blend: int) -> np.ndarray:
@@ -208,48 +97,40 @@ def sliding_speed(tip: np.ndarray, fps: float, plants: tuple) -> float:
     return float(np.nanmean(steps) * fps) if steps.size else float("nan")
 
 
-def limb_chains(names, parents, heads, tails, *, paws=None, bones: int = CHAIN_BONES) -> dict:
+def low_sliding(tip: np.ndarray, fps: float, fraction: float = 0.1) -> float:
+    """Mean horizontal speed (m/s) of a paw tip (frames, 3) over the runs of frames where it is
+    within the lowest ``fraction`` of its height range: a measure of footskate that needs no
+    contact detector (runs of one frame give no speed)."""
+    tip = _as_positions(tip)
+    z = tip[:, 2]
+    low = z <= np.nanmin(z) + fraction * (np.nanmax(z) - np.nanmin(z))
+    steps = np.linalg.norm(np.diff(tip[:, :2], axis=0), axis=1)[low[1:] & low[:-1]]
+    steps = steps[np.isfinite(steps)]
+    return float(steps.mean() * fps) if steps.size else float("nan")
+
+
+def limb_chains(names, parents, paws, *, bones: int = CHAIN_BONES) -> dict:
     """The limb chains to hold down, paw bone -> chain of bone names from the top to the paw.
 
-    Parameters
-    ----------
-    names : sequence of str
-        Bone names.
-    parents : sequence of int
-        Parent index of each bone, -1 for a top bone.
-    heads, tails : (bones, 3) arrays
-        Rest positions of each bone's head and tail (m, Z up).
-    paws : sequence of str, optional
-        The paw bones. Without it: the canine skeleton's paws if the names have them, else
-        the four chain-ending bones whose tails are lowest at rest
-        (:func:`strides.lowest_chain_ends`, toes of one foot counting as one).
-    bones : int
-        Chain length, the paw included; shorter where the chain above the paw branches or
-        ends (a bone with several children is shared by limbs and never included).
+    ``names``, ``parents``: the bones (parent index, -1 for a top bone); ``paws``: the four paw
+    bones (as :func:`paws.find_paws` finds them); ``bones``: the chain length, the paw
+    included, shorter where the chain above the paw branches or ends (a bone with several
+    children is shared by limbs and never included).
     """
     names = list(names)
     parents = list(parents)
     if len(parents) != len(names):
         raise GaitAnalogyError(f"{len(names)} bone names but {len(parents)} parents")
+    unknown = [p for p in paws if p not in names]
+    if unknown:
+        raise GaitAnalogyError(
+            f"no bone named {', '.join(map(repr, unknown))}; the bones are: "
+            f"{', '.join(names[:30])}"
+        )
     children = [[] for _ in names]
     for i, p in enumerate(parents):
         if p >= 0:
             children[p].append(i)
-    if paws:
-        paws = [p.strip() for p in paws if p.strip()]
-        unknown = [p for p in paws if p not in names]
-        if unknown:
-            raise GaitAnalogyError(
-                f"no bone named {', '.join(map(repr, unknown))}; "
-                f"the bones are: {', '.join(names[:30])}"
-            )
-    elif all(p in names for p in PAWS):
-        paws = list(PAWS)
-    else:
-        points, point_parents, positions = with_tails(names, parents, np.asarray(heads)[None],
-                                                      np.asarray(tails)[None])
-        ends = lowest_chain_ends(points, point_parents, positions)
-        paws = [names[point_parents[end]] for end in sorted(ends)]
     chains = {}
     for paw in paws:
         chain = [names.index(paw)]

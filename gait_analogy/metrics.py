@@ -8,9 +8,11 @@ over that paw's complete strides, and are None for a paw with fewer than two tou
 
 import numpy as np
 
-from . import strides as st
 from .errors import GaitAnalogyError
+from .footfall_patterns import footfall_pattern
+from .footfalls import Footfalls, find_footfalls
 from .motion import Motion
+from .paws import PAW_LABELS, limb_chains
 
 # Major joints of the canine skeleton: the bone whose rotation is the joint's motion.
 CANINE_JOINTS = {
@@ -23,7 +25,7 @@ FLEXION = "rot_y"  # flexion/extension: rotation about the world-aligned frames'
 def gait_figures(
     paw_tips: np.ndarray,
     fps: float,
-    footfalls: st.Footfalls | None = None,
+    footfalls: Footfalls | None = None,
     *,
     body: np.ndarray | None = None,
 ) -> dict:
@@ -36,7 +38,7 @@ def gait_figures(
     fps : float
         Frames per second.
     footfalls : Footfalls, optional
-        Found with :func:`strides.find_footfalls` if not given.
+        Found with :func:`footfalls.find_footfalls` if not given.
     body : (frames, 3) array, optional
         A point that travels with the dog (e.g. the root, metres); by default the paws' mean.
 
@@ -52,14 +54,14 @@ def gait_figures(
     """
     tips = np.asarray(paw_tips, dtype=np.float64)
     if footfalls is None:
-        footfalls = st.find_footfalls(tips, fps)
+        footfalls = find_footfalls(tips, fps)
     if footfalls.frames != tips.shape[0]:
         raise GaitAnalogyError(
             f"footfalls cover {footfalls.frames} frames but the paws {tips.shape[0]}"
         )
     centre = np.nanmean(tips, axis=1) if body is None else np.asarray(body, dtype=np.float64)
     paws, lengths, periods = {}, [], []
-    for p, label in enumerate(st.PAW_LABELS):
+    for p, label in enumerate(PAW_LABELS):
         down = footfalls.touchdowns(label)
         planted = tips[down, p, :2]
         length = np.linalg.norm(np.diff(planted, axis=0), axis=1)
@@ -76,7 +78,7 @@ def gait_figures(
         }
     period = _median(periods)
     try:
-        pattern = st.footfall_pattern(footfalls).describe()
+        pattern = footfall_pattern(footfalls).describe()
     except GaitAnalogyError:
         pattern = None
     return {
@@ -120,7 +122,7 @@ def canine_rom_dofs() -> dict:
 
 def limb_rom_dofs(motion: Motion, joint_names, chains: dict) -> dict:
     """For any skeleton: ``{"LH thigh_L": "thigh_L.rot_y", ...}``, for each joint of each limb
-    chain (see :func:`strides.limb_chains`) that has rotation DOFs in ``motion``, the one
+    chain (see :func:`paws.limb_chains`) that has rotation DOFs in ``motion``, the one
     with the largest range over the motion."""
     dofs = {}
     for label, chain in chains.items():
@@ -137,11 +139,11 @@ def limb_rom_dofs(motion: Motion, joint_names, chains: dict) -> dict:
 def major_joint_dofs(motion: Motion, joint_names, parents, paws: dict) -> dict:
     """The DOFs whose range of motion a report shows: :func:`canine_rom_dofs` where the
     motion has them all, else :func:`limb_rom_dofs` of the limbs of ``paws`` (label -> joint
-    index into ``joint_names``, as :func:`strides.find_paws` gives)."""
+    index into ``joint_names``, as :func:`paws.find_paws` gives)."""
     canine = canine_rom_dofs()
     if all(name in motion.dof_names for name in canine.values()):
         return canine
-    return limb_rom_dofs(motion, joint_names, st.limb_chains(parents, paws))
+    return limb_rom_dofs(motion, joint_names, limb_chains(parents, paws))
 
 
 def range_of_motion(motion: Motion, dofs: dict) -> dict:

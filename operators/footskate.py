@@ -3,13 +3,14 @@
 Headless, as the last step of a synthesis::
 
     bpy.context.view_layer.objects.active = b_prime  # the new B' armature
-    bpy.ops.gait.clean_footskate()                    # or with paws="LeftFoot,RightFoot,..."
+    bpy.ops.gait.clean_footskate()  # or paws="LH=LeftFoot,LF=LeftHand,RH=...,RF=..."
 """
 
 import bpy
 from bpy.props import BoolProperty, FloatProperty, StringProperty
 
 from ..gait_analogy.errors import GaitAnalogyError
+from ..gait_analogy.paws import parse_paws
 from ..scene import footskate
 from .polls import active_animated_armature
 
@@ -26,21 +27,8 @@ class GAIT_OT_clean_footskate(bpy.types.Operator):
 
     paws: StringProperty(
         name="Paw Bones",
-        description="Paw bone names, comma-separated; empty: the canine paws, or else the four "
-        "chain-ending bones lowest at rest",
-    )
-    height: FloatProperty(
-        name="Height Threshold", default=0.06, min=0.001, max=1.0,
-        description="A paw is planted below this height above the ground, as a fraction of "
-        "the leg length",
-    )
-    speed: FloatProperty(
-        name="Speed Threshold", default=0.8, min=0.001, max=10.0,
-        description="... and slower than this, in leg lengths per second",
-    )
-    min_duration: FloatProperty(
-        name="Shortest Plant", default=0.08, min=0.0, max=2.0, unit="TIME_ABSOLUTE",
-        description="Plants shorter than this (seconds) are left alone",
+        description="Optional: LH=bone,LF=bone,RH=bone,RF=bone; by default the paws are found "
+        "as the chain ends that stand still on the ground while the dog moves",
     )
     blend: FloatProperty(
         name="Blend Time", default=0.1, min=0.0, max=1.0, unit="TIME_ABSOLUTE",
@@ -62,13 +50,10 @@ class GAIT_OT_clean_footskate(bpy.types.Operator):
 
     def execute(self, context):
         obj = context.active_object
-        paws = [name for name in self.paws.split(",") if name.strip()] or None
         try:
-            result = footskate.clean_footskate(
-                obj, paws=paws, height=self.height, speed=self.speed,
-                min_duration=self.min_duration, blend=self.blend,
-                keep_helpers=self.keep_helpers,
-            )
+            paws = parse_paws(self.paws) if self.paws.strip() else None
+            result = footskate.clean_footskate(obj, paws=paws, blend=self.blend,
+                                               keep_helpers=self.keep_helpers)
         except GaitAnalogyError as error:
             self.report({"ERROR"}, str(error))
             return {"CANCELLED"}

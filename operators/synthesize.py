@@ -5,12 +5,15 @@ from bpy.props import BoolProperty, FloatProperty, IntProperty, IntVectorPropert
 
 from ..gait_analogy import analogy, strides
 from ..gait_analogy.errors import GaitAnalogyError
+from ..gait_analogy.footfall_patterns import check_compatible
 from ..gait_analogy.motion import same_dofs, scale_locations
+from ..gait_analogy.paws import parse_paws
 from ..gait_analogy.standard import standard
 from ..scene import armature, gaits
 
 RESULT_KEY = "gait_analogy_result"
 INPUT_KEYS = {"A": "gait_healthy", "A'": "gait_affected", "B": "gait_target"}  # B' properties
+TARGET_FRAMES_KEY = "gait_target_frames"  # B' property: B's first and last frame B' spans
 
 
 def _armatures(names, role):
@@ -70,7 +73,8 @@ class GAIT_OT_synthesize(bpy.types.Operator):
     max_slope: IntProperty(name="Slope Limit", default=2, min=2, max=4,
                            description="Largest local speed ratio of the time alignment")
     paws: StringProperty(name="Paw Bones", description="Optional: LH=bone,LF=bone,RH=bone,"
-                         "RF=bone; by default the four limb-chain ends nearest the ground")
+                         "RF=bone; by default the chain ends that stand still on the ground "
+                         "while the dog moves")
 
     def execute(self, context):
         self.notes = []
@@ -86,7 +90,7 @@ class GAIT_OT_synthesize(bpy.types.Operator):
         return {"FINISHED"}
 
     def _synthesize(self, context):
-        paws = strides.parse_paws(self.paws) if self.paws.strip() else None
+        paws = parse_paws(self.paws) if self.paws.strip() else None
         ranges = {"healthy": self.healthy_range, "affected": self.affected_range,
                   "target": self.target_range}
         sources = {
@@ -100,8 +104,7 @@ class GAIT_OT_synthesize(bpy.types.Operator):
         for target in targets:
             _check_bones(target, sources["healthy"] + sources["affected"])
             matched = {
-                role: [_matched(source, target, tuple(ranges[role]) != (0, 0), self.notes)
-                       for source in sources[role]]
+                role: [_matched(source, target, self.notes) for source in sources[role]]
                 for role in sources
             }
             size = armature.rest_size(target.obj)
@@ -115,8 +118,8 @@ class GAIT_OT_synthesize(bpy.types.Operator):
         window.progress_begin(0, len(jobs))
         try:
             for done, (target, a, a2) in enumerate(jobs):
-                synthesis = analogy.synthesize(a[1], a2[1], target.motion, weights=weights,
-                                               max_slope=self.max_slope)
+                synthesis = analogy.synthesize(a[1], a2[1], target.used_motion(),
+                                               weights=weights, max_slope=self.max_slope)
                 results.append(_write_result(context, target, a[0], a2[0], synthesis.motion))
                 window.progress_update(done + 1)
         finally:
@@ -129,32 +132,61 @@ class _Input:
 
     def __init__(self, obj, frame_range, paws):
         self.obj = obj
-        start, end = (None, None) if tuple(frame_range) == (0, 0) else frame_range
+        self.explicit = tuple(frame_range) != (0, 0)
+        start, end = frame_range if self.explicit else (None, None)
+        self.first = armature.frame_span(obj, start, end)[0]
         self.motion, self.forward = armature.read_motion(obj, start, end)
         try:
             self.gait = gaits.analyse(obj, start, end, paws)
         except GaitAnalogyError as error:
             self.gait, self.gait_error = None, str(error)
 
+    @property
+    def used(self):
+        """The (start, stop) frames of ``motion`` to use: the chosen frames as they are, else
+        those the gait analysis picked (its steady stretch)."""
+        if self.explicit or self.gait is None:
+            return 0, self.motion.frames
+        return self.gait.used
 
-def _matched(source, target, explicit, notes):
-    """The source's motion cut to the gait phases where the target starts and ends.
+    def used_motion(self):
+        return self.motion.crop(*self.used)
 
-    Refuses a source whose footfall pattern does not fit the target's. Frames the user chose
-    (``explicit``), or motions whose strides cannot be found, are taken as they are.
+    def used_note(self):
+        """A sentence naming the frames used (the action's numbers) and why."""
+        start, stop = self.used
+        frames = f"frames {self.first + start}-{self.first + stop - 1}"
+        if self.explicit:
+            return f"{self.obj.name}: {frames}, as chosen."
+        if self.gait is None:
+            return f"{self.obj.name}: {frames}, all (strides not found: {self.gait_error})."
+        return (f"{self.obj.name}: {frames}, {self.gait.why}; "
+                f"{self.gait.pattern.describe()}.")
+
+
+def _matched(source, target, notes):
+    """The source's motion cut to the gait phases where the target's frames start and end.
+
+    Refuses a source whose gait is not the target's. Frames the user chose, or motions whose
+    strides cannot be found, are taken as they are; otherwise the source is cut from its own
+    steady stretch and the target's frames are those of its steady stretch.
     """
+    notes.append(target.used_note())
     if source.gait is None or target.gait is None:
         missing = source if source.gait is None else target
         notes.append(f"{missing.obj.name}: strides not found ({missing.gait_error}); its frames "
                      "are used as they are")
         return source.obj, source.motion
-    strides.check_compatible(source.gait.pattern, target.gait.pattern, source.obj.name,
-                             target.obj.name)
-    if explicit:
+    check_compatible(source.gait.pattern, target.gait.pattern, source.obj.name,
+                     target.obj.name)
+    if source.explicit:
+        notes.append(source.used_note())
         return source.obj, source.motion
+    notes.append(source.used_note())
     name = source.obj.name
-    _, segments, cut_notes = strides.match_ranges(target.gait.phase, {name: source.gait.phase},
-                                                  target_name=target.obj.name)
+    _, segments, cut_notes = strides.match_ranges(
+        target.gait.phase[slice(*target.used)], {name: source.gait.phase},
+        target_name=target.obj.name, source_ranges={name: source.used})
     notes.extend(cut_notes)
     return source.obj, strides.take(source.motion, segments[name])
 
@@ -178,6 +210,8 @@ def _write_result(context, target, healthy_label, affected_label, motion):
     armature.write_motion(obj, motion, name, forward=target.forward)
     obj[armature.FPS_KEY] = motion.fps
     obj[RESULT_KEY] = f"{healthy_label} : {affected_label} :: {target_obj.name}"
+    start, stop = target.used
+    obj[TARGET_FRAMES_KEY] = (target.first + start, target.first + stop - 1)
     for key, label in zip(INPUT_KEYS.values(), (healthy_label, affected_label, target_obj.name),
                           strict=True):
         obj[key] = label

@@ -1,15 +1,17 @@
 """Footskate cleanup with Blender's own IK constraints (Kovar, Schreiner and Gleicher 2002).
 
-For an armature's action: the paws' plants are found from their tips' world positions
-(:mod:`gait_analogy.footplant`) and each plant gets an empty at its target, the tip's mean
-position. Each limb chain (thigh to paw, upper arm to paw) gets one IK constraint on its paw
-bone, aimed at a target empty that follows the animated tip and is pulled onto the plant's
-empty around each plant; the IK's influence is keyed to blend in and out over a few frames
-around the plant. A pole empty per limb follows the animated knee or elbow, offset along the
-way it bends, so the IK keeps the limb's own bending plane and the joint bends the right way.
-Where a target is out of the chain's reach the root bone is lowered, eased in and out. The
-chains are then baked into the action with visual keying and the helpers removed, unless they
-are kept (the IK disabled, so the baked action plays unchanged) to be edited.
+For an armature's action: the paws are found by structure and motion
+(:func:`gait_analogy.paws.find_paws`), their plants are their stances as the one contact
+detector finds them (:func:`gait_analogy.footfalls.find_footfalls`), and each plant gets an
+empty at its target, the tip's mean position over the stance. Each limb chain (thigh to paw,
+upper arm to paw) gets one IK constraint on its paw bone, aimed at a target empty that follows
+the animated tip and is pulled onto the plant's empty around each plant; the IK's influence
+is keyed to blend in and out over a few frames around the plant. A pole empty per limb
+follows the animated knee or elbow, offset along the way it bends, so the IK keeps the limb's
+own bending plane and the joint bends the right way. Where a target is out of the chain's
+reach the root bone is lowered, eased in and out. The chains are then baked into the action
+with visual keying and the helpers removed, unless they are kept (the IK disabled, so the
+baked action plays unchanged) to be edited.
 
 Nothing changes before every check has passed; then only the given armature, its action (a
 copy of it if other objects share it) and the helper objects made here are touched.
@@ -22,8 +24,10 @@ import numpy as np
 from bpy_extras import anim_utils
 from mathutils import Vector
 
-from ..gait_analogy import footplant
+from ..gait_analogy import footfalls, footplant
+from ..gait_analogy import paws as pw
 from ..gait_analogy.errors import GaitAnalogyError
+from ..gait_analogy.paws import PAW_LABELS
 from . import animation, armature
 
 HELPER_KEY = "gait_footskate_of"  # on helper empties: the name of the armature they serve
@@ -59,8 +63,9 @@ class Cleanup:
         count = sum(len(p) for p in self.plants.values())
         before = _mean(self.sliding_before.values()) * 100
         after = _mean(self.sliding_after.values()) * 100
+        less = f" ({1 - after / before:.0%} less)" if before > 0 else ""
         text = (f"{count} plants on {len(self.plants)} paws, frames {self.frame_start}-"
-                f"{self.frame_end}: paw sliding {before:.1f} -> {after:.1f} cm/s")
+                f"{self.frame_end}: paw sliding {before:.1f} -> {after:.1f} cm/s{less}")
         if self.lowered > 0:
             text += f", root lowered up to {self.lowered * 100:.1f} cm"
         if self.copied:
@@ -73,35 +78,39 @@ def _mean(values):
     return float(np.mean(values)) if values else 0.0
 
 
-def clean_footskate(obj, *, paws=None, height=0.06, speed=0.8, min_duration=0.08, blend=0.1,
-                    keep_helpers=False) -> Cleanup:
+def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup:
     """Hold the paws of armature ``obj`` still during their plants; see the module docstring.
 
-    ``paws``: paw bone names (default: found, see :func:`footplant.limb_chains`); ``height``,
-    ``speed``, ``min_duration``: the plant thresholds of :func:`footplant.detect_plants`;
-    ``blend``: seconds over which each hold eases in and out. Returns a :class:`Cleanup`.
+    ``paws``: ``{"LH": bone, "LF": bone, "RH": bone, "RF": bone}`` (default: found, see
+    :func:`paws.find_paws`); ``blend``: seconds over which each hold eases in and out.
+    The plants are the paws' stances (:func:`footfalls.find_footfalls`). Returns a
+    :class:`Cleanup`.
     """
     action = _action(obj)
     start, end = (int(round(f)) for f in action.frame_range)
     if end - start < 2:
         raise GaitAnalogyError(f"armature {obj.name!r}: its action has fewer than 3 frames")
-    chains = _chains(obj, paws)
-    _refuse_other_constraints(obj, chains)
     fps = float(obj.get(armature.FPS_KEY, bpy.context.scene.render.fps
                         / bpy.context.scene.render.fps_base))
     if not blend >= 0:
         raise GaitAnalogyError(f"the blend time must be 0 s or more; got {blend}")
     blend = int(round(blend * fps))
     names, heads, tails = armature.joint_positions(obj, start, end)
+    bones, chains = limbs(obj, names, heads, tails, paws)
+    _refuse_other_constraints(obj, chains)
     index = {name: i for i, name in enumerate(names)}
     reach = {paw: _span(obj, chain) for paw, chain in chains.items()}
-    size = float(np.mean(list(reach.values())))
+    tips = np.stack([tails[:, index[bones[label]]] for label in PAW_LABELS], axis=1)
+    try:
+        found = footfalls.find_footfalls(tips, fps)
+    except GaitAnalogyError as error:
+        raise GaitAnalogyError(f"armature {obj.name!r}: {error}") from None
     result = Cleanup(chains, {}, start, end)
     weights, targets = {}, {}
-    for paw in chains:
+    for label in PAW_LABELS:
+        paw = bones[label]
         tip = tails[:, index[paw]]
-        plants = footplant.detect_plants(tip, fps, leg_length=size, height=height,
-                                         speed=speed, min_duration=min_duration)
+        plants = footplant.plants_of(found.stances(label), tip)
         result.plants[paw] = plants
         result.sliding_before[paw] = footplant.sliding_speed(tip, fps, plants)
         weights[paw] = footplant.influence(plants, len(tip), blend)
@@ -109,7 +118,7 @@ def clean_footskate(obj, *, paws=None, height=0.06, speed=0.8, min_duration=0.08
     if not any(result.plants.values()):
         raise GaitAnalogyError(
             f"armature {obj.name!r}: no paw of {', '.join(chains)} is ever planted; check "
-            "the paw bones or raise the height and speed thresholds"
+            "the paw bones"
         )
     held = [paw for paw in chains if result.plants[paw]]
     drop = footplant.root_drop(
@@ -174,15 +183,18 @@ def _action(obj):
     return action
 
 
-def _chains(obj, paws):
-    bones = list(obj.data.bones)
-    names = [b.name for b in bones]
-    parents = [names.index(b.parent.name) if b.parent else -1 for b in bones]
-    world = obj.matrix_world
-    heads = np.array([world @ b.head_local for b in bones])
-    tails = np.array([world @ b.tail_local for b in bones])
+def limbs(obj, names, heads, tails, paws=None):
+    """The paw bones ``{"LH": bone, ...}`` and the limb chains (paw bone -> bone names, top to
+    paw) of armature ``obj`` from its bones' world positions (frames, bones, 3) over its action
+    (``names`` as :func:`armature.joint_positions` gives); ``paws`` names them, else they are
+    found (:func:`paws.find_paws`)."""
+    parents = [names.index(obj.data.bones[n].parent.name) if obj.data.bones[n].parent else -1
+               for n in names]
+    points, point_parents, positions = pw.with_tails(names, parents, heads, tails)
     try:
-        return footplant.limb_chains(names, parents, heads, tails, paws=paws)
+        found = pw.find_paws(points, point_parents, positions, override=paws)
+        bones = {label: points[j].removesuffix(".tail") for label, j in found.items()}
+        return bones, footplant.limb_chains(names, parents, [bones[p] for p in PAW_LABELS])
     except GaitAnalogyError as error:
         raise GaitAnalogyError(f"armature {obj.name!r}: {error}") from None
 

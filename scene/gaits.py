@@ -2,7 +2,8 @@
 
 from pathlib import Path
 
-from ..gait_analogy import metrics, report, strides
+from ..gait_analogy import footfalls, metrics, report, strides
+from ..gait_analogy import paws as pw
 from ..gait_analogy.errors import GaitAnalogyError
 from . import armature
 
@@ -10,8 +11,8 @@ from . import armature
 def analyse(obj, frame_start=None, frame_end=None, paws=None):
     """The :class:`strides.Gait` of an armature's action over its frames (or the given ones).
 
-    ``paws`` optionally names the paw bones (``{"LH": bone, ...}``); otherwise the four
-    limb-chain ends nearest the ground are taken.
+    ``paws`` optionally names the paw bones (``{"LH": bone, ...}``); otherwise they are found
+    by structure and motion (:func:`paws.find_paws`).
     """
     start, end = armature.frame_span(obj, frame_start, frame_end)
     names, heads, tails = armature.joint_positions(obj, start, end)
@@ -44,19 +45,18 @@ def write_report(path, roles, *, notes=(), paws=None):
     for role, obj in roles.items():
         motion, _ = armature.read_motion(obj)
         names, heads, tails = armature.joint_positions(obj, *armature.frame_span(obj))
-        points, parents, positions = strides.with_tails(names, _parents(obj, names), heads,
-                                                        tails)
-        paw_points = strides.find_paws(points, parents, positions, override=paws)
-        tips = positions[:, [paw_points[label] for label in strides.PAW_LABELS]]
-        footfalls = strides.find_footfalls(tips, motion.fps)
+        points, parents, positions = pw.with_tails(names, _parents(obj, names), heads, tails)
+        paw_points = pw.find_paws(points, parents, positions, override=paws)
+        tips = positions[:, [paw_points[label] for label in pw.PAW_LABELS]]
+        found = footfalls.find_footfalls(tips, motion.fps)
         joint_dofs = metrics.major_joint_dofs(motion, points, parents, paw_points)
         entries.append({"role": role, "name": obj.name,
-                        **metrics.gait_figures(tips, motion.fps, footfalls),
+                        **metrics.gait_figures(tips, motion.fps, found),
                         "range_of_motion": metrics.range_of_motion(motion, joint_dofs)})
         label = f"{role}: {obj.name}"
         dofs = _figure_dofs(motion, joint_dofs)
         curves[label] = {dof: motion.curve(dof) for dof in dofs}
-        touchdowns[label] = footfalls.touchdowns("LH")
+        touchdowns[label] = found.touchdowns("LH")
         rates[label] = motion.fps
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     json_path = report.write_report_json(path, report.make_report(entries, notes))

@@ -4,8 +4,10 @@ C3D marker captures with their measurement JSON.
     python tools/make_samples.py [FOLDER]
 
 Made-up dogs from ``gait_analogy.synthetic``: three strides of a lateral-sequence walk. BVH at
-60 fps, with 0.3 degree of joint-angle noise; C3D at 100 Hz with the 63 appendix-B markers on
-the skin (``gait_analogy.synthetic_markers``: soft-tissue wobble, 1 mm noise, four short gaps)
+60 fps, with 0.3 degree of joint-angle noise, a healthy dog's paw tips then held still through
+their stances (``gait_analogy.planting``; an affected dog's condition is a change of its joint
+curves, which moves its paws); C3D at 100 Hz with the 63 appendix-B markers on the skin
+(``gait_analogy.synthetic_markers``: soft-tissue wobble, 1 mm noise, four short gaps)
 and ``<name>.json`` beside each. Fixed seeds: the files come out the same on every run.
 """
 
@@ -34,8 +36,9 @@ C3D_RATE = 100.0
 
 
 def sample_motion(breed_name, condition_name, seed, *, noise=True):
-    """The skeleton and motion of one sample (noise-free with ``noise=False``)."""
-    from gait_analogy_extension.gait_analogy import skeleton, synthetic
+    """The skeleton and motion of one sample (noise-free with ``noise=False``); a healthy
+    dog's paws are planted through their stances after the noise."""
+    from gait_analogy_extension.gait_analogy import planting, skeleton, synthetic
 
     dog = synthetic.breed(breed_name)
     motion = synthetic.walk(dog, strides=3, fps=FPS)
@@ -43,7 +46,8 @@ def sample_motion(breed_name, condition_name, seed, *, noise=True):
         motion = synthetic.apply_condition(motion, synthetic.condition(condition_name), dog)
     if noise:
         motion = synthetic.add_noise(motion, degrees=NOISE_DEG, metres=0.0, seed=seed)
-    return skeleton.canine(dog.proportions), motion
+    skel = skeleton.canine(dog.proportions)
+    return skel, motion if condition_name else planting.plant_paws(skel, motion)
 
 
 def write_bvh(path, skel, motion):

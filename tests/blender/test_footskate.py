@@ -4,7 +4,8 @@ Figures are printed (run with -s to see them) and asserted:
 - paw sliding during plants (mean horizontal paw-tip speed, cm/s) falls by at least 90 %;
 - off the plants and their blend frames, no bone rotates by more than 0.05 degrees;
 - knees and elbows: what the cleanup changes in their angle moves by at most 8 degrees a
-  frame at 60 fps, and their largest frame-to-frame change grows by at most 1 degree.
+  frame at 60 fps (13 where paws that slid 40 cm/s are held through their whole stance), and
+  their largest frame-to-frame change grows by at most 1 degree.
 """
 
 from pathlib import Path
@@ -12,7 +13,8 @@ from pathlib import Path
 import bpy
 import numpy as np
 import pytest
-from gait_analogy_extension.gait_analogy import footplant, skeleton, synthetic
+from gait_analogy_extension.gait_analogy import footfalls, footplant, skeleton, synthetic
+from gait_analogy_extension.gait_analogy.paws import PAW_LABELS
 from gait_analogy_extension.operators.footskate import PLANTS_KEY, RESULT_KEY
 from gait_analogy_extension.scene import animation, armature, files, footskate
 from mathutils import Matrix
@@ -51,19 +53,27 @@ def known_slide():
     return motion.with_values(values)
 
 
+def chains_of(obj, paws=None):
+    """The paw bones {"LH": bone, ...} and limb chains the cleanup finds on ``obj``."""
+    start, end = (int(round(f)) for f in obj.animation_data.action.frame_range)
+    return footskate.limbs(obj, *armature.joint_positions(obj, start, end), paws)
+
+
 def measure(obj, plants=None):
-    """Paw tips and knee/elbow angles per frame; plants found on the tips if not given."""
+    """Paw tips and knee/elbow angles per frame; plants found on the tips (the stances the
+    contact detector finds) if not given."""
     fps = obj.get(armature.FPS_KEY, FPS)
     action = obj.animation_data.action
     start, end = (int(round(f)) for f in action.frame_range)
     names, heads, tails = armature.joint_positions(obj, start, end)
     at = {n: i for i, n in enumerate(names)}
-    chains = footskate._chains(obj, None)
-    size = float(np.mean([footskate._span(obj, c) for c in chains.values()]))
+    bones, chains = footskate.limbs(obj, names, heads, tails)
     tips = {paw: tails[:, at[paw]] for paw in chains}
     if plants is None:
-        plants = {paw: footplant.detect_plants(tip, fps, leg_length=size)
-                  for paw, tip in tips.items()}
+        found = footfalls.find_footfalls(np.stack([tips[bones[p]] for p in PAW_LABELS], axis=1),
+                                         fps)
+        plants = {bones[p]: footplant.plants_of(found.stances(p), tips[bones[p]])
+                  for p in PAW_LABELS}
     sliding = {paw: footplant.sliding_speed(tips[paw], fps, plants[paw]) for paw in chains}
     knees = {paw: footplant.joint_angle(heads[:, at[c[0]]], heads[:, at[c[1]]],
                                         tails[:, at[c[1]]]) for paw, c in chains.items()}
@@ -78,7 +88,7 @@ def rotations(motion, bone):
 def largest_turn_off_plants(obj, plants, before, after):
     """Largest rotation (deg) of a bone between two motions on frames where no hold of its
     limb is on (every frame for bones outside the limb chains)."""
-    chains = footskate._chains(obj, None)
+    _, chains = chains_of(obj)
     free = {bone: np.ones(before.frames, bool) for bone in SKELETON.joints}
     for paw, chain in chains.items():
         held = footplant.influence(plants[paw], before.frames, BLEND).sum(axis=0) > 0
@@ -118,11 +128,16 @@ def check_cleanup(obj, label, pop_bound):
 
 def test_hip_dysplasia_paws_stop_sliding(scene):
     obj = make_dog(scene, "Lab HD", hip_dysplasia())
-    slide_before, _ = check_cleanup(obj, "hip dysplasia", pop_bound=8.0)
+    slide_before, _ = check_cleanup(obj, "hip dysplasia", pop_bound=13.0)
     assert slide_before > 20.0  # the fixture does slide: ~26 cm/s over the four paws
     assert "paw sliding" in obj[RESULT_KEY]
     shown = obj[PLANTS_KEY].to_dict()  # the plants as the action's frame numbers (from 1)
-    assert shown["rear_paw_L"] == "1-45, 69-111, 135-177"
+    ranges = [tuple(map(int, r.split("-"))) for r in shown["rear_paw_L"].split(", ")]
+    # the true stances: 62 % of each 66-frame stride (60 frames, 10 % slower), from frame 1
+    truth = [(1, 41), (67, 107), (133, 173)]
+    assert len(ranges) == 3
+    assert all(abs(a - ta) <= 2 and abs(b - tb) <= 4
+               for (a, b), (ta, tb) in zip(ranges, truth, strict=True)), ranges
 
 
 def test_a_known_slide_is_taken_out(scene):
@@ -136,7 +151,7 @@ def test_a_known_slide_is_taken_out(scene):
 def test_a_noisy_capture_is_cleaned_too(scene):
     noisy = synthetic.add_noise(hip_dysplasia(), degrees=0.3, metres=0.001, seed=4)
     obj = make_dog(scene, "Lab HD noisy", noisy)
-    check_cleanup(obj, "hip dysplasia with 0.3 deg and 1 mm noise", pop_bound=8.0)
+    check_cleanup(obj, "hip dysplasia with 0.3 deg and 1 mm noise", pop_bound=13.0)
 
 
 def test_the_root_is_lowered_where_a_plant_is_out_of_reach(scene):
@@ -210,7 +225,7 @@ def test_only_the_active_armature_and_its_limb_chains_change(scene):
     after = snapshot(bystander)
     assert after[:2] == untouched[:2] and after[2].keys() == untouched[2].keys()
     assert all(np.array_equal(after[2][k], untouched[2][k]) for k in untouched[2])
-    chains = footskate._chains(obj, None)
+    _, chains = chains_of(obj)
     limb_bones = {b for c in chains.values() for b in c}
     changed = {path.split('"')[1] for (path, _), co in snapshot(obj)[2].items()
                if not np.array_equal(co, before[(path, _)])}
@@ -290,7 +305,7 @@ def bvh_dog(scene, tmp_path, name):
 def test_any_armature_by_lowest_chains_or_by_named_paws(scene, tmp_path):
     skel, obj = bvh_dog(scene, tmp_path, "BVH dog")
     assert {pb.rotation_mode for pb in obj.pose.bones} == {"XYZ"}
-    chains = footskate._chains(obj, None)
+    bones, chains = chains_of(obj)
     expected = {skel.joints[SKELETON.index(p)] for p in skeleton.PAWS}
     assert set(chains) == expected and all(len(c) == 4 for c in chains.values())
     _, before, _, _ = measure(obj)
@@ -301,11 +316,13 @@ def test_any_armature_by_lowest_chains_or_by_named_paws(scene, tmp_path):
     assert np.mean(list(after.values())) <= 0.1 * np.mean(list(before.values()))
 
     _, other = bvh_dog(scene, tmp_path, "BVH dog 2")
-    two = sorted(expected)[:2]
-    assert bpy.ops.gait.clean_footskate(paws=", ".join(two)) == {"FINISHED"}
-    assert "on 2 paws" in other[RESULT_KEY]
+    named = ",".join(f"{label}={bone}" for label, bone in bones.items())
+    assert bpy.ops.gait.clean_footskate(paws=named) == {"FINISHED"}
+    assert "on 4 paws" in other[RESULT_KEY]
     with pytest.raises(RuntimeError, match="no bone named 'LeftToe'"):
-        bpy.ops.gait.clean_footskate(paws="LeftToe")
+        bpy.ops.gait.clean_footskate(paws=named.replace(bones["LH"], "LeftToe"))
+    with pytest.raises(RuntimeError, match="LH=bone,LF=bone,RH=bone,RF=bone"):
+        bpy.ops.gait.clean_footskate(paws=bones["LH"])
 
 
 def test_refusals_say_what_is_wrong(scene):
@@ -322,7 +339,7 @@ def test_refusals_say_what_is_wrong(scene):
     values[:, still.index("pelvis.loc_x")] = 3.0 * np.arange(frames) / FPS
     glider = make_dog(scene, "Glider", still.with_values(values))
     untouched = snapshot(glider)
-    with pytest.raises(RuntimeError, match="is ever planted"):
+    with pytest.raises(RuntimeError, match="found 0 legs.*--paws"):
         bpy.ops.gait.clean_footskate()
     assert not any(pb.constraints for pb in glider.pose.bones)
     assert not [o for o in bpy.data.objects if o.get(footskate.HELPER_KEY)]

@@ -4,7 +4,7 @@ import re
 from pathlib import Path
 
 import pytest
-from gait_analogy_extension.gait_analogy import metrics, strides, synthetic
+from gait_analogy_extension.gait_analogy import footfall_patterns, metrics, strides, synthetic
 from gait_analogy_extension.scene import armature, files
 
 SAMPLES = Path(__file__).resolve().parents[2] / "samples"
@@ -44,5 +44,5 @@ def test_healthy_and_affected_samples_are_compatible_lateral_walks(scene):
     for name in ("labrador_healthy", "labrador_hip_dysplasia", "german_shepherd_healthy"):
         patterns.append(gait_of(files.import_bvh(SAMPLES / f"{name}.bvh")).pattern)
     assert {p.name for p in patterns} == {"lateral-sequence walk"}
-    strides.check_compatible(patterns[0], patterns[2], "A", "B")
-    strides.check_compatible(patterns[1], patterns[2], "A'", "B")
+    footfall_patterns.check_compatible(patterns[0], patterns[2], "A", "B")
+    footfall_patterns.check_compatible(patterns[1], patterns[2], "A'", "B")

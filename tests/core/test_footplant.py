@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from gait_analogy import footfalls as ff
 from gait_analogy import footplant as fp
 from gait_analogy import skeleton as sk
 from gait_analogy import synthetic as sy
@@ -39,12 +40,19 @@ def assert_matches(plants, truth, tolerance):
             (plant.start, plant.stop), (a, b))
 
 
+def plants_found(tips):
+    """Plants per paw bone from the one contact detector, on tips {paw bone: (frames, 3)}."""
+    stacked = np.stack([tips[paw] for paw in sk.PAWS], axis=1)
+    footfalls = ff.find_footfalls(stacked, FPS)
+    return {paw: fp.plants_of(footfalls.stances(label), tips[paw])
+            for paw, label in zip(sk.PAWS, ff.PAW_LABELS, strict=True)}
+
+
 def test_plants_of_the_synthetic_walk_are_its_stance_phases():
     motion = sy.walk(DOG, strides=3, fps=FPS)
     tips = paw_tips(motion)
-    for paw, limb in LIMBS.items():
-        plants = fp.detect_plants(tips[paw], FPS, leg_length=LEG)
-        assert_matches(plants, true_stances(motion.frames, limb), tolerance=1)
+    for paw, plants in plants_found(tips).items():
+        assert_matches(plants, true_stances(motion.frames, LIMBS[paw]), tolerance=1)
         for plant in plants:  # the synthetic paw stands still: the target is where it stands
             np.testing.assert_allclose(plant.target, tips[paw][plant.start + 3], atol=0.003)
 
@@ -52,69 +60,33 @@ def test_plants_of_the_synthetic_walk_are_its_stance_phases():
 def test_detection_survives_marker_noise():
     motion = sy.add_noise(sy.walk(DOG, strides=3, fps=FPS), degrees=0.3, metres=0.002)
     rng = np.random.default_rng(7)
-    for paw, limb in LIMBS.items():
-        tip = paw_tips(motion)[paw] + rng.normal(scale=0.003, size=(motion.frames, 3))
-        plants = fp.detect_plants(tip, FPS, leg_length=LEG)
-        assert_matches(plants, true_stances(motion.frames, limb), tolerance=3)
+    tips = {paw: tip + rng.normal(scale=0.003, size=(motion.frames, 3))
+            for paw, tip in paw_tips(motion).items() if paw in LIMBS}
+    for paw, plants in plants_found(tips).items():
+        assert_matches(plants, true_stances(motion.frames, LIMBS[paw]), tolerance=3)
 
 
-def test_thresholds_follow_the_dog_size():
-    motion = sy.walk(DOG, strides=2, fps=FPS)
-    tip = paw_tips(motion)["rear_paw_L"]
-    small = fp.detect_plants(tip, FPS, leg_length=LEG)
-    big = fp.detect_plants(tip * 2.5, FPS, leg_length=LEG * 2.5)
-    assert [(p.start, p.stop) for p in small] == [(p.start, p.stop) for p in big]
-    # judged against a dog a quarter the size, lift-off and touch-down read as swing sooner
-    strict = fp.detect_plants(tip, FPS, leg_length=LEG / 4)
-    assert sum(p.frames for p in strict) < sum(p.frames for p in small) - 4
+def test_plants_do_not_depend_on_the_unit_of_length():
+    tips = {paw: tip for paw, tip in paw_tips(sy.walk(DOG, strides=2, fps=FPS)).items()
+            if paw in LIMBS}
+    metres = plants_found(tips)
+    centimetres = plants_found({paw: tip * 100 for paw, tip in tips.items()})
+    for paw in LIMBS:
+        assert [(p.start, p.stop) for p in metres[paw]] == [
+            (p.start, p.stop) for p in centimetres[paw]]
+        for m, cm in zip(metres[paw], centimetres[paw], strict=True):
+            np.testing.assert_allclose(cm.target, 100 * m.target, rtol=1e-9)
 
 
-def stepping_tip(noise=0.0, seed=0):
-    """A paw planted on frames 10-49 at x = 0.1 m and 90-139 at x = 0.6 m, in the air between."""
-    frame = np.arange(160)
-    tip = np.zeros((160, 3))
-    tip[:, 0] = np.interp(frame, [0, 10, 50, 90, 140, 159], [-0.2, 0.1, 0.1, 0.6, 0.6, 0.9])
-    tip[:, 2] = np.interp(frame, [0, 10, 50, 70, 90, 140, 159], [0.08, 0, 0, 0.08, 0, 0, 0.1])
-    return tip + np.random.default_rng(seed).normal(scale=noise, size=tip.shape)
-
-
-def test_known_plants_with_noise_and_a_gap():
-    for noise in (0.0, 0.002):
-        plants = fp.detect_plants(stepping_tip(noise), FPS, leg_length=0.5)
-        got = [(p.start, p.stop) for p in plants]
-        assert len(got) == 2, got
-        assert abs(got[0][0] - 10) <= 2 and abs(got[0][1] - 50) <= 3, got
-        assert abs(got[1][0] - 90) <= 3 and abs(got[1][1] - 140) <= 2, got
-        np.testing.assert_allclose(plants[0].target[:2], [0.1, 0.0], atol=0.002)
-        np.testing.assert_allclose(plants[1].target[:2], [0.6, 0.0], atol=0.002)
-    tip = stepping_tip()
-    tip[100:104] = np.nan  # a gap in the capture splits the plant, it does not bridge it
-    got = [(p.start, p.stop) for p in fp.detect_plants(tip, FPS, leg_length=0.5)]
-    assert len(got) == 3 and got[1][1] <= 100 and got[2][0] >= 104, got
-    tip[:3] = tip[-2:] = tip[::23] = np.nan  # gaps at both ends and everywhere
-    got = [(p.start, p.stop) for p in fp.detect_plants(tip, FPS, leg_length=0.5)]
-    assert got and all(np.isfinite(tip[a:b]).all() for a, b in got), got
-    for frames in (1, 2, 4):  # too short for a plant, not an error
-        assert fp.detect_plants(np.zeros((frames, 3)), FPS, leg_length=0.5) == ()
-
-
-def test_hysteresis_and_minimum_duration():
-    rng = np.random.default_rng(3)
-    frames = 240
-    tip = np.zeros((frames, 3))
-    # a paw resting right at the entry height threshold, with 4 mm of noise
-    tip[:, 2] = 0.06 * 0.5 + rng.normal(scale=0.004, size=frames)
-    one = fp.detect_plants(tip, FPS, leg_length=0.5, ground=0.0)
-    broken = fp.detect_plants(tip, FPS, leg_length=0.5, ground=0.0, exit_factor=1.0,
-                              min_duration=0)
-    assert len(one) == 1 and one[0].frames > 200
-    assert len(broken) > 10
-    # a touch of 3 frames (50 ms) is shorter than the 80 ms minimum
-    touch = np.zeros((60, 3))
-    touch[:, 2] = 0.1
-    touch[[0, 59], 2] = 0.0
-    touch[30:33, 2] = 0.0
-    assert all(p.start != 30 for p in fp.detect_plants(touch, FPS, leg_length=0.5))
+def test_a_plant_target_leaves_out_frames_without_data():
+    tip = np.zeros((40, 3))
+    tip[:, 0] = 0.3
+    tip[10:14] = np.nan
+    plants = fp.plants_of([(0, 20), (25, 30)], tip)
+    assert [(p.start, p.stop) for p in plants] == [(0, 20), (25, 30)]
+    np.testing.assert_allclose(plants[0].target, [0.3, 0.0, 0.0])
+    tip[25:30] = np.nan
+    assert len(fp.plants_of([(0, 20), (25, 30)], tip)) == 1  # a stance without data
 
 
 def test_plants_read_as_frame_ranges():
@@ -125,10 +97,7 @@ def test_plants_read_as_frame_ranges():
 
 def test_bad_input_names_the_problem():
     with pytest.raises(GaitAnalogyError, match=r"\(frames, 3\)"):
-        fp.detect_plants(np.zeros((10, 2)), FPS, leg_length=0.5)
-    with pytest.raises(GaitAnalogyError, match="leg length"):
-        fp.detect_plants(np.zeros((10, 3)), FPS, leg_length=0)
-    assert fp.detect_plants(np.full((10, 3), np.nan), FPS, leg_length=0.5) == ()
+        fp.plants_of([(0, 5)], np.zeros((10, 2)))
 
 
 def test_influence_blends_in_and_out_without_overlap():
@@ -149,33 +118,25 @@ def test_sliding_speed_in_plants():
     assert fp.sliding_speed(tip, FPS, plants) == pytest.approx(0.1)
 
 
-def canine_rest():
-    rest = SKELETON.rest_positions()
-    tails = rest.copy()
-    children = {p: j for j, p in enumerate(SKELETON.parents) if p >= 0}
-    for j, joint in enumerate(SKELETON.joints):
-        if joint in SKELETON.end_sites:
-            tails[j] = rest[j] + SKELETON.end_sites[joint]
-        elif j in children:
-            tails[j] = rest[children[j]]
-    return rest, tails
+def test_sliding_without_a_contact_detector():
+    """Frames in the lowest 10 % of the height range: a planted paw that slides 12 cm/s, then
+    lifts 20 cm and swings at 2 m/s."""
+    frame = np.arange(120)
+    tip = np.zeros((120, 3))
+    tip[:, 0] = np.where(frame < 60, 0.12 * frame / FPS, 0.12 + 2.0 * (frame - 60) / FPS)
+    tip[:, 2] = np.where(frame < 60, 0.0, 0.2)
+    assert fp.low_sliding(tip, FPS) == pytest.approx(0.12)
+    assert fp.low_sliding(tip * 100, FPS) == pytest.approx(12.0)  # any unit
 
 
-def test_limb_chains_by_name_by_lowest_leaves_and_explicit():
-    heads, tails = canine_rest()
-    named = fp.limb_chains(SKELETON.joints, SKELETON.parents, heads, tails)
-    assert named["rear_paw_L"] == ("thigh_L", "shin_L", "hock_L", "rear_paw_L")
-    assert named["front_paw_R"] == ("upper_arm_R", "forearm_R", "metacarpus_R", "front_paw_R")
-    renamed = [f"bone{j}" for j in range(len(SKELETON.joints))]
-    found = fp.limb_chains(renamed, SKELETON.parents, heads, tails)
-    as_names = {SKELETON.joints[renamed.index(p)]: tuple(SKELETON.joints[renamed.index(b)]
-                                                         for b in c) for p, c in found.items()}
-    assert as_names == named
-    short = fp.limb_chains(SKELETON.joints, SKELETON.parents, heads, tails,
-                           paws=["hock_L"], bones=4)
+def test_limb_chains_of_any_armature():
+    chains = fp.limb_chains(SKELETON.joints, SKELETON.parents, list(sk.PAWS))
+    assert chains["rear_paw_L"] == ("thigh_L", "shin_L", "hock_L", "rear_paw_L")
+    assert chains["front_paw_R"] == ("upper_arm_R", "forearm_R", "metacarpus_R", "front_paw_R")
+    short = fp.limb_chains(SKELETON.joints, SKELETON.parents, ["hock_L"], bones=4)
     assert short == {"hock_L": ("thigh_L", "shin_L", "hock_L")}  # stops under the pelvis
     with pytest.raises(GaitAnalogyError, match="no bone named 'paw_X'"):
-        fp.limb_chains(SKELETON.joints, SKELETON.parents, heads, tails, paws=["paw_X"])
+        fp.limb_chains(SKELETON.joints, SKELETON.parents, ["paw_X"])
 
 
 def test_knees_bend_forward_and_elbows_backward():

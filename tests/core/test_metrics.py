@@ -5,15 +5,16 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from gait_analogy import footfalls as ff
 from gait_analogy import metrics
+from gait_analogy import paws as pw
 from gait_analogy import skeleton as sk
-from gait_analogy import strides as st
 from gait_analogy import synthetic as sy
 from gait_analogy.motion import Motion
 
 
 def figures_of(dog, motion, **kwargs):
-    tips = st.paw_tips(sk.canine(dog.proportions), motion)
+    tips = ff.paw_tips(sk.canine(dog.proportions), motion)
     root = np.stack([motion.curve(f"pelvis.loc_{a}") for a in "xyz"], axis=1)
     return metrics.gait_figures(tips, motion.fps, body=root, **kwargs)
 
@@ -39,7 +40,7 @@ def test_figures_of_each_breed(name):
 def test_speed_from_the_paws_alone_and_a_trot():
     dog = replace(sy.breed("german_shepherd"), speed=1.6, stride_frequency=1.5, duty_factor=0.45)
     motion = sy.walk(dog, strides=4, fps=100, footfall="trot")
-    tips = st.paw_tips(sk.canine(dog.proportions), motion)
+    tips = ff.paw_tips(sk.canine(dog.proportions), motion)
     figures = metrics.gait_figures(tips, motion.fps)
     assert figures["speed_m_s"] == pytest.approx(1.6, rel=0.02)
     assert figures["cadence_strides_per_min"] == pytest.approx(90, rel=0.02)
@@ -87,8 +88,8 @@ def test_range_of_motion_of_the_major_joints_under_hip_dysplasia():
 def test_limb_joints_of_any_skeleton_use_their_widest_dof():
     skeleton = sk.canine()
     motion = sy.walk(sy.breed("labrador"), strides=2)
-    paws = {label: skeleton.index(j) for label, j in zip(st.PAW_LABELS, sk.PAWS, strict=True)}
-    dofs = metrics.limb_rom_dofs(motion, skeleton.joints, st.limb_chains(skeleton.parents, paws))
+    paws = {label: skeleton.index(j) for label, j in zip(pw.PAW_LABELS, sk.PAWS, strict=True)}
+    dofs = metrics.limb_rom_dofs(motion, skeleton.joints, pw.limb_chains(skeleton.parents, paws))
     assert dofs["LH thigh_L"] == "thigh_L.rot_y"
     assert dofs["RF forearm_R"] == "forearm_R.rot_y"
     assert len(dofs) == 18  # 4 joints a hind limb, 5 a fore limb
@@ -99,7 +100,7 @@ def test_limb_joints_of_any_skeleton_use_their_widest_dof():
 def test_major_joints_of_the_canine_skeleton_and_of_any_other():
     skeleton = sk.canine()
     motion = sy.walk(sy.breed("labrador"), strides=2)
-    paws = {label: skeleton.index(j) for label, j in zip(st.PAW_LABELS, sk.PAWS, strict=True)}
+    paws = {label: skeleton.index(j) for label, j in zip(pw.PAW_LABELS, sk.PAWS, strict=True)}
     dofs = metrics.major_joint_dofs(motion, skeleton.joints, skeleton.parents, paws)
     assert dofs == metrics.canine_rom_dofs()
     renamed = Motion(motion.values, [n.replace("thigh", "femur") for n in motion.dof_names],

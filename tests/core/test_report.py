@@ -5,9 +5,9 @@ import json
 import numpy as np
 import pytest
 
+from gait_analogy import footfalls as ff
 from gait_analogy import metrics, report
 from gait_analogy import skeleton as sk
-from gait_analogy import strides as st
 from gait_analogy import synthetic as sy
 from gait_analogy.errors import GaitAnalogyError
 
@@ -31,8 +31,8 @@ def case():
 def entries_of(case):
     entries, curves, strides = [], {}, {}
     for role, (name, dog, motion) in case.items():
-        tips = st.paw_tips(sk.canine(dog.proportions), motion)
-        footfalls = st.find_footfalls(tips, motion.fps)
+        tips = ff.paw_tips(sk.canine(dog.proportions), motion)
+        footfalls = ff.find_footfalls(tips, motion.fps)
         figures = metrics.gait_figures(tips, motion.fps, footfalls)
         rom = metrics.range_of_motion(motion, metrics.canine_rom_dofs())
         entries.append({"role": role, "name": name, **figures, "range_of_motion": rom})

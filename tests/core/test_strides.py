@@ -5,6 +5,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from gait_analogy import footfall_patterns as fpat
+from gait_analogy import footfalls as ff
+from gait_analogy import paws as pw
 from gait_analogy import skeleton as sk
 from gait_analogy import strides as st
 from gait_analogy import synthetic as sy
@@ -12,10 +15,11 @@ from gait_analogy.errors import GaitAnalogyError
 
 LAB = sy.breed("labrador")
 GALLOPER = replace(LAB, speed=3.0, stride_frequency=2.2, duty_factor=0.35)
+TROTTER = replace(LAB, speed=1.8, stride_frequency=1.8, duty_factor=0.38)
 
 
 def tips(dog, **walk):
-    return st.paw_tips(sk.canine(dog.proportions), sy.walk(dog, **walk))
+    return ff.paw_tips(sk.canine(dog.proportions), sy.walk(dog, **walk))
 
 
 def expected_touchdowns(dog, phase, offset, frames, fps):
@@ -29,27 +33,27 @@ def expected_touchdowns(dog, phase, offset, frames, fps):
 def test_touchdowns_and_duty_factor_of_a_walk_at_any_phase(phase):
     fps = 60.0
     paws = tips(LAB, strides=3.2, fps=fps, phase=phase)
-    footfalls = st.find_footfalls(paws, fps)
-    for label, limb in zip(st.PAW_LABELS, ("rear_L", "front_L", "rear_R", "front_R"),
+    footfalls = ff.find_footfalls(paws, fps)
+    for label, limb in zip(pw.PAW_LABELS, ("rear_L", "front_L", "rear_R", "front_R"),
                            strict=True):
         expected = expected_touchdowns(LAB, phase, sy.LATERAL_WALK[limb], len(paws), fps)
         found = footfalls.touchdowns(label)
         assert found.shape == expected.shape, label
         assert np.abs(found - expected).max() <= 1.0, label
-        stance = footfalls.contact[found[0]: found[-1], st.PAW_LABELS.index(label)].mean()
+        stance = footfalls.contact[found[0]: found[-1], pw.PAW_LABELS.index(label)].mean()
         assert stance == pytest.approx(LAB.duty_factor, abs=0.03), label
 
 
 def test_noise_and_gaps_do_not_move_the_footfalls():
     fps = 100.0
-    clean = st.find_footfalls(tips(LAB, strides=3, fps=fps, phase=0.4), fps)
+    clean = ff.find_footfalls(tips(LAB, strides=3, fps=fps, phase=0.4), fps)
     motion = sy.add_noise(sy.walk(LAB, strides=3, fps=fps, phase=0.4), degrees=0.3, metres=0.0)
-    noisy = st.paw_tips(sk.canine(LAB.proportions), motion)
+    noisy = ff.paw_tips(sk.canine(LAB.proportions), motion)
     rng = np.random.default_rng(5)
     noisy += rng.normal(scale=0.003, size=noisy.shape)
     noisy[rng.uniform(size=len(noisy)) < 0.05, 1] = np.nan  # left fore marker lost 5 %
-    found = st.find_footfalls(noisy, fps)
-    for label in st.PAW_LABELS:
+    found = ff.find_footfalls(noisy, fps)
+    for label in pw.PAW_LABELS:
         for a, b in ((clean.touchdowns(label), found.touchdowns(label)),
                      (clean.liftoffs(label), found.liftoffs(label))):
             assert a.shape == b.shape
@@ -60,12 +64,12 @@ def test_a_paw_that_dips_below_the_floor_in_swing_still_lands():
     """An edited motion (a synthesized B') may sink a swinging paw; its plants still count."""
     fps = 60.0
     paws = tips(LAB, strides=3, fps=fps, phase=0.2)
-    clean = st.find_footfalls(paws, fps)
+    clean = ff.find_footfalls(paws, fps)
     sunk = paws.copy()
     lifted = sunk[:, :, 2] > 0.005
     sunk[:, :, 2] = np.where(lifted, -0.6 * sunk[:, :, 2], sunk[:, :, 2] + 0.015)
-    found = st.find_footfalls(sunk, fps)
-    for label in st.PAW_LABELS:
+    found = ff.find_footfalls(sunk, fps)
+    for label in pw.PAW_LABELS:
         assert found.touchdowns(label).shape == clean.touchdowns(label).shape, label
         assert np.abs(found.touchdowns(label) - clean.touchdowns(label)).max() <= 2, label
 
@@ -74,17 +78,17 @@ def test_a_paw_with_too_little_data_is_refused():
     paws = tips(LAB, strides=2)
     paws[: len(paws) * 2 // 3, 2] = np.nan
     with pytest.raises(GaitAnalogyError, match="right hind paw"):
-        st.find_footfalls(paws, 60.0)
+        ff.find_footfalls(paws, 60.0)
 
 
 def test_a_carried_limb_never_lands():
     paws = tips(LAB, strides=2)
     paws[:, 1, 2] += 0.1  # left fore held 10 cm up
-    footfalls = st.find_footfalls(paws, 60.0)
+    footfalls = ff.find_footfalls(paws, 60.0)
     assert not footfalls.contact[:, 1].any()
     assert footfalls.contact[:, 0].mean() > 0.5
     with pytest.raises(GaitAnalogyError, match="left fore"):
-        st.footfall_pattern(footfalls)
+        fpat.footfall_pattern(footfalls)
 
 
 @pytest.mark.parametrize(
@@ -92,8 +96,8 @@ def test_a_carried_limb_never_lands():
     [
         ("lateral_walk", LAB, "lateral-sequence walk", ("LH", "LF", "RH", "RF")),
         ("diagonal_walk", LAB, "diagonal-sequence walk", ("LH", "RF", "RH", "LF")),
-        ("trot", LAB, "trot", None),
-        ("pace", LAB, "pace", None),
+        ("trot", TROTTER, "trot", None),
+        ("pace", TROTTER, "pace", None),
         ("lateral_walk", replace(LAB, duty_factor=0.4, speed=1.6, stride_frequency=1.6),
          "amble", ("LH", "LF", "RH", "RF")),
         ("transverse_gallop", GALLOPER, "transverse gallop", ("LH", "RH", "LF", "RF")),
@@ -104,14 +108,14 @@ def test_footfall_patterns_are_named(footfall, dog, name, order):
     fps = 60.0
     motion = sy.add_noise(sy.walk(dog, strides=3, fps=fps, phase=0.6, footfall=footfall),
                           degrees=0.3, metres=0.0)
-    pattern = st.footfall_pattern(st.find_footfalls(st.paw_tips(sk.canine(dog.proportions),
+    pattern = fpat.footfall_pattern(ff.find_footfalls(ff.paw_tips(sk.canine(dog.proportions),
                                                                 motion), fps))
     assert pattern.name == name
     if order:
         assert pattern.order == order
     for limb, label in zip(("front_L", "rear_R", "front_R"), ("LF", "RH", "RF"), strict=True):
         true_lag = sy._footfall(footfall)[limb]
-        assert st._circular(pattern.lags[label] - true_lag) < 0.05
+        assert fpat.circular(pattern.lags[label] - true_lag) < 0.05
     assert pattern.duty_factor == pytest.approx(dog.duty_factor, abs=0.04)
     assert pattern.stride_period == pytest.approx(1 / dog.stride_frequency, rel=0.03)
 
@@ -126,28 +130,62 @@ def test_affected_walks_stay_lateral_walks_compatible_with_healthy_ones(name, co
     affected = sy.add_noise(sy.apply_condition(healthy, sy.condition(condition)),
                             degrees=0.3, metres=0.0)
     skeleton = sk.canine(dog.proportions)
-    patterns = [st.footfall_pattern(st.find_footfalls(st.paw_tips(skeleton, m), m.fps))
+    patterns = [fpat.footfall_pattern(ff.find_footfalls(ff.paw_tips(skeleton, m), m.fps))
                 for m in (healthy, affected)]
     assert [p.name for p in patterns] == ["lateral-sequence walk"] * 2
-    st.check_compatible(*patterns, "A", "A'")
+    fpat.check_compatible(*patterns, "A", "A'")
     expected = sy.condition(condition).duration_scale / dog.stride_frequency
     assert patterns[1].stride_period == pytest.approx(expected, rel=0.03)
 
 
 def pattern_of(footfall, dog=LAB):
-    return st.footfall_pattern(st.find_footfalls(tips(dog, strides=3, footfall=footfall), 60.0))
+    return fpat.footfall_pattern(ff.find_footfalls(tips(dog, strides=3, footfall=footfall), 60.0))
 
 
-def test_incompatible_patterns_are_refused_naming_both():
-    walk, gallop, trot = pattern_of("lateral_walk"), pattern_of("transverse_gallop", GALLOPER), (
-        pattern_of("trot"))
-    with pytest.raises(GaitAnalogyError, match="lateral-sequence walk.*transverse gallop"):
-        st.check_compatible(walk, gallop, "A", "B")
-    with pytest.raises(GaitAnalogyError, match="B is a trot"):
-        st.check_compatible(walk, trot, "A", "B")
-    with pytest.raises(GaitAnalogyError, match="rotary gallop"):
-        st.check_compatible(gallop, pattern_of("rotary_gallop", GALLOPER))
-    st.check_compatible(walk, pattern_of("lateral_walk", sy.breed("german_shepherd")))
+def test_incompatible_gaits_are_refused_with_both_duty_factors_and_lags():
+    walk, gallop, trot = (pattern_of("lateral_walk"), pattern_of("transverse_gallop", GALLOPER),
+                          pattern_of("trot", TROTTER))
+    with pytest.raises(GaitAnalogyError, match=r"A is a lateral-sequence walk \(LH LF RH RF; "
+                       r"duty factors LH 0\.6\d .*lags LF \+0\.2\d .*B is a transverse gallop "
+                       r"\(.*duty factors LH 0\.3\d"):
+        fpat.check_compatible(walk, gallop, "A", "B")
+    with pytest.raises(GaitAnalogyError, match="B is a trot.*a walk is not a trot"):
+        fpat.check_compatible(walk, trot, "A", "B")
+    with pytest.raises(GaitAnalogyError, match="a trot is not a gallop"):
+        fpat.check_compatible(trot, gallop)
+    fpat.check_compatible(gallop, pattern_of("rotary_gallop", GALLOPER))  # both gallops
+    fpat.check_compatible(walk, pattern_of("lateral_walk", sy.breed("german_shepherd")))
+    fpat.check_compatible(walk, pattern_of("diagonal_walk"))  # walks of either sequence
+
+
+@pytest.mark.parametrize("footfall", ["trot", "pace"])
+def test_trot_and_pace_couplets_with_each_paw_down_most_of_the_stride_are_walks(footfall):
+    pattern = pattern_of(footfall)  # the Labrador's paws are down 62 % of the stride
+    assert pattern.gait == "walk" and pattern.name.endswith("walk")
+    fpat.check_compatible(pattern, pattern_of("lateral_walk"))
+
+
+@pytest.mark.parametrize("shift", [0.1, 0.2])
+def test_a_walk_with_one_limb_moved_early_is_still_a_walk(shift):
+    """A lame walk: the right hind lands 0.1 or 0.2 of a stride early (a lag of 0.4 or 0.3,
+    where a sound walk has 0.5); it stays a walk, analogous to the sound one."""
+    lame = {**sy.LATERAL_WALK, "rear_R": 0.5 - shift}
+    sound, limping = pattern_of("lateral_walk"), pattern_of(lame)
+    assert limping.gait == "walk" and limping.name == "lateral-sequence walk"
+    assert fpat.circular(limping.lags["RH"] - (0.5 - shift)) < 0.03
+    fpat.check_compatible(sound, limping, "A", "A'")
+
+
+def test_gaits_at_the_border_of_the_walk_are_analogous():
+    """An amble with each paw down 42 % against a walk at 48 %: one gait measured either side
+    of the walk's border on the gait plot."""
+    fast = replace(LAB, duty_factor=0.42, speed=1.4, stride_frequency=1.4)
+    slow = replace(LAB, duty_factor=0.49, speed=1.2, stride_frequency=1.3)
+    amble, walk = pattern_of("lateral_walk", fast), pattern_of("lateral_walk", slow)
+    assert (amble.gait, walk.gait) == ("amble", "walk")
+    fpat.check_compatible(amble, walk)
+    with pytest.raises(GaitAnalogyError, match="an amble is not a walk"):
+        fpat.check_compatible(amble, pattern_of("lateral_walk"))  # 0.62: far from the border
 
 
 def canine_points(dog, motion, heading_deg=0.0):
@@ -166,7 +204,7 @@ def canine_points(dog, motion, heading_deg=0.0):
 @pytest.mark.parametrize("heading", [0.0, 90.0, 200.0])
 def test_paws_of_an_armature_are_found_and_named(heading):
     names, parents, points = canine_points(LAB, sy.walk(LAB, strides=2), heading)
-    paws = st.find_paws(names, parents, points)
+    paws = pw.find_paws(names, parents, points)
     assert {label: names[j] for label, j in paws.items()} == {
         "LH": "rear_paw_L.tail", "LF": "front_paw_L.tail",
         "RH": "rear_paw_R.tail", "RF": "front_paw_R.tail",
@@ -182,7 +220,7 @@ def test_paws_on_a_treadmill_and_with_toes():
             parents.append(names.index(paw))
             tip = points[:, names.index(f"{paw}.tail")]
             points = np.concatenate([points, (tip + [0.0, shift, 0.004])[:, None]], axis=1)
-    paws = st.find_paws(names, parents, points)
+    paws = pw.find_paws(names, parents, points)
     assert names[paws["LH"]].startswith("rear_paw_L.")
     assert names[paws["RF"]].startswith("front_paw_R.")
     assert names[paws["LF"]] == "front_paw_L.tail"
@@ -191,28 +229,28 @@ def test_paws_on_a_treadmill_and_with_toes():
 
 def test_paws_named_by_the_user():
     names, parents, points = canine_points(LAB, sy.walk(LAB, strides=1))
-    override = st.parse_paws("LH=rear_paw_L, LF=front_paw_L, RH=rear_paw_R, RF=front_paw_R")
-    paws = st.find_paws(names, parents, points, override=override)
-    assert [names[paws[label]] for label in st.PAW_LABELS] == [f"{p}.tail" for p in sk.PAWS]
-    paws = st.find_paws(names[:-4], parents[:-4], points[:, :-4], override=override)
-    assert [names[paws[label]] for label in st.PAW_LABELS] == list(sk.PAWS)
+    override = pw.parse_paws("LH=rear_paw_L, LF=front_paw_L, RH=rear_paw_R, RF=front_paw_R")
+    paws = pw.find_paws(names, parents, points, override=override)
+    assert [names[paws[label]] for label in pw.PAW_LABELS] == [f"{p}.tail" for p in sk.PAWS]
+    paws = pw.find_paws(names[:-4], parents[:-4], points[:, :-4], override=override)
+    assert [names[paws[label]] for label in pw.PAW_LABELS] == list(sk.PAWS)
     with pytest.raises(GaitAnalogyError, match="no bone named 'hoof'"):
-        st.find_paws(names, parents, points, override={**override, "LH": "hoof"})
+        pw.find_paws(names, parents, points, override={**override, "LH": "hoof"})
     with pytest.raises(GaitAnalogyError, match="LH=bone"):
-        st.parse_paws("LH=a,LF=b")
+        pw.parse_paws("LH=a,LF=b")
 
 
 def test_too_few_chain_ends_is_a_clear_error():
     points = np.zeros((10, 3, 3))
     points[:, 1, 0], points[:, 2, 0] = 0.3, -0.3
-    with pytest.raises(GaitAnalogyError, match="only 2 separate chain ends"):
-        st.find_paws(["root", "a", "b"], [-1, 0, 0], points)
+    with pytest.raises(GaitAnalogyError, match="only 2 chain ends.*--paws LH=bone"):
+        pw.find_paws(["root", "a", "b"], [-1, 0, 0], points)
 
 
 def test_limb_chains_of_the_canine_skeleton():
     skeleton = sk.canine()
-    paws = {label: skeleton.index(j) for label, j in zip(st.PAW_LABELS, sk.PAWS, strict=True)}
-    chains = st.limb_chains(skeleton.parents, paws)
+    paws = {label: skeleton.index(j) for label, j in zip(pw.PAW_LABELS, sk.PAWS, strict=True)}
+    chains = pw.limb_chains(skeleton.parents, paws)
     assert [skeleton.joints[j] for j in chains["LH"]] == [
         "thigh_L", "shin_L", "hock_L", "rear_paw_L"]
     assert [skeleton.joints[j] for j in chains["RF"]] == [
@@ -222,11 +260,11 @@ def test_limb_chains_of_the_canine_skeleton():
 @pytest.mark.parametrize("phase", [0.0, 0.45, 0.9])
 def test_stride_phase_counts_strides_from_the_left_hind_touchdown(phase):
     fps = 60.0
-    footfalls = st.find_footfalls(tips(LAB, strides=2.5, fps=fps, phase=phase), fps)
+    footfalls = ff.find_footfalls(tips(LAB, strides=2.5, fps=fps, phase=phase), fps)
     stride_phase = st.stride_phase(footfalls)
     touchdowns = footfalls.touchdowns("LH")
     np.testing.assert_allclose(stride_phase[touchdowns], np.arange(touchdowns.size))
-    assert st._circular(stride_phase[0] - phase) < 0.02
+    assert fpat.circular(stride_phase[0] - phase) < 0.02
     assert stride_phase[-1] - stride_phase[0] == pytest.approx(
         (footfalls.frames - 1) / fps * LAB.stride_frequency, abs=0.03)
     assert np.all(np.diff(stride_phase) > 0)
@@ -235,7 +273,7 @@ def test_stride_phase_counts_strides_from_the_left_hind_touchdown(phase):
 def phase_of(dog, **walk):
     motion = sy.walk(dog, **walk)
     skeleton = sk.canine(dog.proportions)
-    return motion, st.stride_phase(st.find_footfalls(st.paw_tips(skeleton, motion), motion.fps))
+    return motion, st.stride_phase(ff.find_footfalls(ff.paw_tips(skeleton, motion), motion.fps))
 
 
 def test_sources_are_cut_to_the_phases_where_the_target_starts_and_ends():
@@ -247,7 +285,7 @@ def test_sources_are_cut_to_the_phases_where_the_target_starts_and_ends():
     span = target[-1] - target[0]
     for name, phase in (("A", a), ("A'", a2)):
         [(start, stop)] = segments[name]
-        assert st._circular(phase[start] - target[0]) < 0.02
+        assert fpat.circular(phase[start] - target[0]) < 0.02
         assert phase[stop - 1] - phase[start] == pytest.approx(span, abs=0.02)
     assert any("2.60 strides" in note for note in notes)
 
@@ -258,9 +296,9 @@ def test_a_short_source_repeats_whole_strides_or_is_refused():
     _, segments, notes = st.match_ranges(target, {"A": short})
     pieces = segments["A"]
     assert len(pieces) >= 2
-    assert st._circular(short[pieces[0][0]] - target[0]) < 0.02
+    assert fpat.circular(short[pieces[0][0]] - target[0]) < 0.02
     for (_, stop), (start, _) in zip(pieces, pieces[1:], strict=False):
-        assert st._circular(short[stop] - short[start]) < 0.02  # each join keeps the phase
+        assert fpat.circular(short[stop] - short[start]) < 0.02  # each join keeps the phase
     frames = np.concatenate([np.arange(a, b) for a, b in pieces])
     assert len(frames) == pytest.approx(len(target), abs=2)
     assert any("repeated" in note for note in notes)
@@ -278,7 +316,7 @@ def test_a_target_range_chosen_by_the_user():
     b_range, segments, _ = st.match_ranges(target, {"A": a}, target_range=(30, 120))
     assert b_range == (30, 120)
     [(start, stop)] = segments["A"]
-    assert st._circular(a[start] - target[30]) < 0.02
+    assert fpat.circular(a[start] - target[30]) < 0.02
     assert stop - start == pytest.approx(90, abs=1)
     with pytest.raises(GaitAnalogyError, match="frame range 120..30"):
         st.match_ranges(target, {"A": a}, target_range=(120, 30))
@@ -287,7 +325,7 @@ def test_a_target_range_chosen_by_the_user():
 def test_bone_tails_become_the_chain_ends():
     heads = np.zeros((2, 3, 3))
     tails = np.ones((2, 3, 3))
-    names, parents, points = st.with_tails(["root", "a", "b"], [-1, 0, 0], heads, tails)
+    names, parents, points = pw.with_tails(["root", "a", "b"], [-1, 0, 0], heads, tails)
     assert names == ["root", "a", "b", "a.tail", "b.tail"]
     assert parents == [-1, 0, 0, 1, 2]
     assert points.shape == (2, 5, 3) and points[:, 3:].min() == 1.0
@@ -295,11 +333,11 @@ def test_bone_tails_become_the_chain_ends():
 
 def test_stride_phase_of_a_motion_with_one_or_no_reference_touchdown():
     fps = 60.0
-    footfalls = st.find_footfalls(tips(LAB, strides=1.3, fps=fps, phase=0.5), fps)
+    footfalls = ff.find_footfalls(tips(LAB, strides=1.3, fps=fps, phase=0.5), fps)
     assert footfalls.touchdowns("LH").size == 1
     phase = st.stride_phase(footfalls)
     assert phase[-1] - phase[0] == pytest.approx((footfalls.frames - 1) / fps, abs=0.03)
-    assert st._circular(phase[0] - 0.5) < 0.02
+    assert fpat.circular(phase[0] - 0.5) < 0.02
     contact = footfalls.contact.copy()
     contact[:, 0] = True  # the left hind never lifts
     with pytest.raises(GaitAnalogyError, match="left hind paw never touches down"):
@@ -322,8 +360,8 @@ def test_analyse_an_armature_from_its_bone_heads_and_tails():
     for joint, tip in ends.items():
         tails[:, skeleton.index(joint)] = tip
     gait = st.analyse(skeleton.joints, skeleton.parents, heads, tails, motion.fps)
-    assert [gait.names[gait.paws[label]] for label in st.PAW_LABELS] == [
+    assert [gait.names[gait.paws[label]] for label in pw.PAW_LABELS] == [
         f"{paw}.tail" for paw in sk.PAWS]
     assert gait.pattern.name == "lateral-sequence walk"
     assert gait.tips.shape == (motion.frames, 4, 3)
-    assert st._circular(gait.phase[0] - 0.25) < 0.02
+    assert fpat.circular(gait.phase[0] - 0.25) < 0.02

@@ -1,6 +1,7 @@
 """batch.py synthesize with C3D captures, C3D and report outputs, and refused inputs."""
 
 import json
+from dataclasses import replace
 
 import bpy
 import numpy as np
@@ -18,7 +19,8 @@ CASE = ("--healthy", SAMPLES / "labrador_healthy.c3d",
 
 def test_c3d_captures_in_bvh_c3d_and_report_out(run_batch, tmp_path):
     done = run_batch("synthesize", *CASE, "--export-bvh", tmp_path / "gsd_hd.bvh",
-                     "--export-c3d", tmp_path / "gsd_hd.c3d", "--report", tmp_path / "gsd_hd.json")
+                     "--export-c3d", tmp_path / "gsd_hd.c3d", "--report", tmp_path / "gsd_hd.json",
+                     "--no-cleanup")  # the true dog's paws slide (see test_batch_synthesize)
     assert done.returncode == 0, done.stderr
     truth, joints = true_positions("german_shepherd", "hip_dysplasia")
     error, ratio = position_error_cm(tmp_path / "gsd_hd.bvh", truth, joints)
@@ -50,7 +52,7 @@ def test_no_cleanup_leaves_the_synthesized_footskate(run_batch, tmp_path):
 
 def write_gait(path, footfall):
     batch.empty_scene()
-    dog = synthetic.breed("labrador")
+    dog = replace(synthetic.breed("labrador"), speed=3.0, stride_frequency=2.2, duty_factor=0.35)
     motion = synthetic.walk(dog, strides=3, footfall=footfall)
     obj = armature.create_armature(bpy.context.scene.collection, path.stem,
                                    skeleton.canine(dog.proportions), motion)

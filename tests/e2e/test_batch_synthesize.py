@@ -49,8 +49,11 @@ def test_synthesized_dog_matches_the_known_affected_dog(run_batch, tmp_path, hea
     inputs = [SAMPLES / f"{name}.bvh" for name in (healthy, affected, target)]
     before = [p.read_bytes() for p in inputs]
     out = tmp_path / "b_prime.bvh"
+    # The true affected dog's paws slide where its condition changed its joint curves; the
+    # footskate cleanup, which holds B''s paws through their stances, is checked on its own.
     done = run_batch("synthesize", "--healthy", inputs[0], "--affected", inputs[1],
-                     "--target", inputs[2], "--export-bvh", out, "--out", tmp_path / "r.blend")
+                     "--target", inputs[2], "--export-bvh", out, "--out", tmp_path / "r.blend",
+                     "--no-cleanup")
     assert done.returncode == 0, done.stderr
     assert out.is_file() and (tmp_path / "r.blend").is_file()
     assert "Frame Time: 0.016667" in out.read_text(), "B' keeps B's 60 fps"

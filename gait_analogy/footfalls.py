@@ -1,0 +1,308 @@
+"""Footfalls: when each paw is on the ground, from its tip's height and speed.
+
+The one contact detector of the extension: strides, gait names, the report and the footskate
+cleanup all use :func:`find_footfalls`. Paw trajectories are arrays (frames, 4, 3) of paw-tip
+positions in metres, Z-up, paws in the order ``PAW_LABELS`` = LH, LF, RH, RF. Frames are 0-based
+indices; a range is ``(start, stop)`` like a slice (``stop`` excluded).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.ndimage import gaussian_filter1d
+
+from . import skeleton as sk
+from .errors import GaitAnalogyError
+from .motion import Motion
+from .paws import PAW_LABELS, PAW_NAMES
+
+_SMOOTH_S = 0.02  # Gaussian smoothing of paw trajectories before detection (s)
+_MIN_VALID = 0.5  # fraction of frames a paw must have data in
+
+
+def _paw_index(paw) -> int:
+    if isinstance(paw, str):
+        if paw not in PAW_LABELS:
+            raise GaitAnalogyError(f"unknown paw {paw!r}; paws are {', '.join(PAW_LABELS)}")
+        return PAW_LABELS.index(paw)
+    return int(paw)
+
+
+@dataclass(frozen=True)
+class Footfalls:
+    """Which paws are planted on which frames.
+
+    ``contact`` is a boolean array (frames, 4), True where the paw (LH, LF, RH, RF) is in
+    stance; ``fps`` the frame rate (frames per second).
+    """
+
+    contact: np.ndarray
+    fps: float
+
+    @property
+    def frames(self) -> int:
+        return self.contact.shape[0]
+
+    def touchdowns(self, paw) -> np.ndarray:
+        """Frames (int array) that begin a stance of ``paw`` (a label or 0..3) after frame 0."""
+        c = self.contact[:, _paw_index(paw)]
+        return np.flatnonzero(c[1:] & ~c[:-1]) + 1
+
+    def liftoffs(self, paw) -> np.ndarray:
+        """Frames (int array) that begin a swing of ``paw`` after frame 0."""
+        c = self.contact[:, _paw_index(paw)]
+        return np.flatnonzero(~c[1:] & c[:-1]) + 1
+
+    def stances(self, paw) -> list:
+        """(start, stop) frame ranges of the stances of ``paw``, cut at the motion's ends."""
+        return [(int(a), int(b)) for a, b in _runs(self.contact[:, _paw_index(paw)])]
+
+
+def paw_tips(skeleton: sk.Skeleton, motion: Motion, paws: tuple = sk.PAWS) -> np.ndarray:
+    """World positions (frames, 4, 3) in metres of the end sites of ``paws`` (LH, LF, RH, RF
+    joints; by default the canine skeleton's), by forward kinematics."""
+    positions, rotations = sk.forward_kinematics(skeleton, motion)
+    ends = sk.end_positions(skeleton, positions, rotations)
+    return np.stack([ends[paw] for paw in paws], axis=1)
+
+
+def find_footfalls(
+    paw_tips: np.ndarray,
+    fps: float,
+    *,
+    size: float | None = None,
+    min_stance: float = 0.04,
+    min_swing: float = 0.08,
+) -> Footfalls:
+    """Find when each paw is planted, from its height and horizontal speed.
+
+    Parameters
+    ----------
+    paw_tips : (frames, 4, 3) array
+        Paw-tip positions (metres, Z-up), paws in the order LH, LF, RH, RF. NaN marks a gap;
+        gaps are bridged linearly (each paw needs data in at least half the frames).
+    fps : float
+        Frames per second.
+    size : float, optional
+        A length for the dog's size (metres): the thresholds scale with it. By default the
+        median distance between the hind and fore paw of a side (about the trunk's length).
+    min_stance, min_swing : float
+        Shortest stance and swing (seconds, never under 2 frames); shorter ones are noise:
+        short swings are merged into the stances around them, then short stances dropped,
+        also at the motion's ends (so no touchdown or lift-off is placed on a few frames
+        there that cannot be told apart).
+
+    Returns
+    -------
+    Footfalls
+
+    A paw counts as landing when it is low and slow and as lifting when it is high or fast
+    (hysteresis). Low and high are 4 % and 8 % of ``size`` above the paw's own ground level
+    (its median height over its slowest 30 % of frames), or a quarter and a half of its usual
+    clearance (the 95th percentile) if that is more; slow and fast are 0.2 and 0.4 ``size``/s
+    plus a quarter and a half of the dog's speed, or a quarter and a half of the way from the
+    paw's slow to its fast speeds (10th and 90th percentiles) if that is more. A paw whose
+    ground level is more than 15 % of ``size`` above the lowest paw's never lands (a limb
+    carried). Each stance's ends are then moved to where the paw, for at least ``min_swing``,
+    leaves the position it had at its slowest frame near that end by more than 1.5 % of
+    ``size`` (or 4.5 standard deviations of the noise left on the lightly smoothed tips, if that
+    is more; plus the drift of a paw that slides), so that the stance and swing durations do
+    not depend on the thresholds. Made for overground walks (on a treadmill the paws do not
+    stop).
+    """
+    tips = _checked_tips(paw_tips, fps)
+    frames = tips.shape[0]
+    sigma = _SMOOTH_S * fps
+    smooth = _smooth(tips, sigma)
+    if size is None:
+        size = _body_length(smooth)
+    if not size > 0:
+        raise GaitAnalogyError(f"the dog's size must be a positive length; got {size}")
+    duration = (frames - 1) / fps
+    speed = float(np.linalg.norm(smooth[-1, :, :2].mean(0) - smooth[0, :, :2].mean(0)) / duration)
+    horizontal = np.linalg.norm(np.gradient(smooth[:, :, :2], axis=0) * fps, axis=2)
+    noise = _raw_noise(tips, smooth, sigma)
+    # The stance ends are placed on lightly smoothed tips: heavy smoothing drags a fast paw's
+    # approach into its planted frames.
+    fine_sigma = 0.75 * sigma
+    fine = _smooth(tips, fine_sigma)
+    noise *= _gain(fine_sigma)
+    # Ground level: the paw's height where it is slowest (its plants), not its lowest point, so
+    # a paw that dips below the floor in swing (an edited or synthesized motion) still lands.
+    slowest = horizontal <= np.percentile(horizontal, 30, axis=0)
+    ground = np.array([np.median(smooth[slowest[:, p], p, 2]) for p in range(4)])
+    min_frames = max(2, int(round(min_stance * fps)))
+    min_swing_frames = max(2, int(round(min_swing * fps)))
+    contact = np.zeros((frames, 4), dtype=bool)
+    for p in range(4):
+        if ground[p] - ground.min() > 0.15 * size:
+            continue
+        height = smooth[:, p, 2] - ground[p]
+        clearance = np.percentile(height, 95)
+        slow, fast = np.percentile(horizontal[:, p], [10, 90])
+        thresholds = (
+            max(0.04 * size, 0.25 * clearance),
+            max(0.08 * size, 0.5 * clearance),
+            max(0.2 * size + 0.25 * speed, slow + 0.25 * (fast - slow)),
+            max(0.4 * size + 0.5 * speed, slow + 0.5 * (fast - slow)),
+        )
+        coarse = _hysteresis(height, horizontal[:, p], *thresholds)
+        tolerance = max(0.015 * size, 4.5 * noise[p])
+        refined = _refine(coarse, fine[:, p], horizontal[:, p], tolerance,
+                          (min_frames, min_swing_frames))
+        merged = ~_drop_short(~refined, min_swing_frames, ends=True)
+        contact[:, p] = _drop_short(merged, min_frames, ends=True)
+    return Footfalls(contact, float(fps))
+
+
+def _checked_tips(paw_tips, fps):
+    tips = np.array(paw_tips, dtype=np.float64)
+    if tips.ndim != 3 or tips.shape[1:] != (4, 3):
+        raise GaitAnalogyError(
+            f"paw trajectories must be (frames, 4, 3) for LH, LF, RH, RF; got {tips.shape}"
+        )
+    if not fps > 0:
+        raise GaitAnalogyError(f"frame rate must be positive; got {fps}")
+    if tips.shape[0] < 3:
+        raise GaitAnalogyError(f"footfalls need at least 3 frames; got {tips.shape[0]}")
+    frame_numbers = np.arange(tips.shape[0])
+    for p, label in enumerate(PAW_LABELS):
+        valid = np.all(np.isfinite(tips[:, p]), axis=1)
+        if valid.mean() < _MIN_VALID:
+            raise GaitAnalogyError(
+                f"the {PAW_NAMES[label]} paw ({label}) has data in only {valid.sum()} of "
+                f"{tips.shape[0]} frames; footfalls need at least half"
+            )
+        for axis in range(3):
+            tips[~valid, p, axis] = np.interp(
+                frame_numbers[~valid], frame_numbers[valid], tips[valid, p, axis]
+            )
+    return tips
+
+
+def _smooth(tips, sigma):
+    """Gaussian smoothing over frames (sigma in frames; none under half a frame)."""
+    return gaussian_filter1d(tips, sigma, axis=0, mode="nearest") if sigma >= 0.5 else tips
+
+
+def _raw_noise(tips, smooth, sigma):
+    """Standard deviation (m, per axis) of white noise on the tips, (4,).
+
+    From the residual ``tips - smooth`` (the median length of a 3-D Gaussian vector is 1.54
+    sigma; white noise of deviation s leaves s * |d - w| in the residual, d the unit impulse
+    and w the filter's kernel).
+    """
+    residual = np.median(np.linalg.norm(tips - smooth, axis=2), axis=0) / 1.54
+    if sigma < 0.5:
+        return residual
+    impulse = _impulse(sigma)
+    return residual / np.linalg.norm(impulse - gaussian_filter1d(impulse, sigma))
+
+
+def _impulse(sigma):
+    impulse = np.zeros(int(8 * max(sigma, 1.0)) * 2 + 1)
+    impulse[impulse.size // 2] = 1.0
+    return impulse
+
+
+def _gain(sigma):
+    """By how much a Gaussian filter of ``sigma`` frames scales white noise's deviation."""
+    return float(np.linalg.norm(gaussian_filter1d(_impulse(sigma), sigma))) if sigma >= 0.5 else 1.0
+
+
+def _body_length(tips):
+    """Median distance (m) between the hind and the fore paw of each side."""
+    left = np.linalg.norm(tips[:, 0] - tips[:, 1], axis=1)
+    right = np.linalg.norm(tips[:, 2] - tips[:, 3], axis=1)
+    size = float(np.median(np.concatenate([left, right])))
+    if not size > 1e-3:
+        raise GaitAnalogyError(
+            "the hind and fore paws are at the same place; are these really four paws?"
+        )
+    return size
+
+
+def _hysteresis(height, speed, h_on, h_off, v_on, v_off):
+    """Coarse stance (frames,) bool: enter when low and slow, leave when high or fast."""
+    contact = np.zeros(height.shape, dtype=bool)
+    state = height[0] < 0.5 * (h_on + h_off) and speed[0] < 0.5 * (v_on + v_off)
+    for i, (h, v) in enumerate(zip(height, speed, strict=True)):
+        if state and (h > h_off or v > v_off):
+            state = False
+        elif not state and h < h_on and v < v_on:
+            state = True
+        contact[i] = state
+    return contact
+
+
+def _runs(mask):
+    """(start, stop) ranges of the True runs of a boolean array."""
+    padded = np.concatenate([[False], mask, [False]]).astype(np.int8)
+    edges = np.flatnonzero(np.diff(padded))
+    return list(zip(edges[::2], edges[1::2], strict=True))
+
+
+def _refine(coarse, position, speed, tolerance, min_frames):
+    """Stances whose ends are where the paw leaves its planted position by ``tolerance`` (m).
+
+    The planted position at each end of a coarse stance is where the paw was at its slowest
+    frame in that third of the stance; a paw that slides while planted may drift from it at
+    the rate it moves from one of those frames to the other. Only an excursion as long as the
+    shortest swing ends a stance (shorter ones are noise). ``min_frames``: the shortest
+    stance and swing, in frames.
+    """
+    frames = coarse.shape[0]
+    refined = np.zeros(frames, dtype=bool)
+    runs = _runs(coarse)
+    floor = 0
+    for k, (start, stop) in enumerate(runs):
+        ceiling = runs[k + 1][0] if k + 1 < len(runs) else frames
+        start = max(start, floor)
+        if stop <= start:
+            continue
+        third = max(1, (stop - start) // 3)
+        first = start + int(np.argmin(speed[start: start + third]))
+        last = stop - third + int(np.argmin(speed[stop - third: stop]))
+        drift = np.linalg.norm(position[last] - position[first]) / max(last - first, 1)
+        window = (position[floor:ceiling], np.arange(floor, ceiling), tolerance, drift)
+        # The plant: the median over a few frames from the slowest one inwards (less noisy).
+        stance, swing = min_frames
+        plant = np.median(position[first: min(first + stance, stop)], axis=0)
+        before = _away(window, plant, first, swing)[: first - floor][::-1]
+        touchdown = first - (int(np.argmax(before)) if before.any() else before.size)
+        plant = np.median(position[max(last + 1 - stance, start): last + 1], axis=0)
+        after = _away(window, plant, last, swing)[last - floor + 1:]
+        liftoff = last + 1 + (int(np.argmax(after)) if after.any() else after.size)
+        refined[touchdown:liftoff] = True
+        floor = liftoff
+    return refined
+
+
+def _away(window, plant, frame, min_frames):
+    """Frames of ``window`` where the paw is off ``plant`` (placed at ``frame``), (frames,)."""
+    positions, numbers, tolerance, drift = window
+    allowed = tolerance + drift * np.abs(numbers - frame)
+    return _drop_short(np.linalg.norm(positions - plant, axis=1) > allowed, min_frames)
+
+
+def _drop_short(mask, min_frames, *, ends=False):
+    """``mask`` without True runs shorter than ``min_frames``; runs touching an end of the
+    mask stay unless ``ends``."""
+    out = mask.copy()
+    for start, stop in _runs(mask):
+        inside = start > 0 and stop < mask.shape[0]
+        if stop - start < min_frames and (ends or inside):
+            out[start:stop] = False
+    return out
+
+
+
+def stride_period(footfalls: Footfalls) -> float:
+    """Median time (s) between successive touchdowns of the same paw, over all paws."""
+    intervals = np.concatenate([np.diff(footfalls.touchdowns(p)) for p in PAW_LABELS])
+    if intervals.size == 0:
+        raise GaitAnalogyError(
+            "no paw touches down twice: the motion is shorter than a stride, or the paws "
+            "were not found (check that they reach the ground)"
+        )
+    return float(np.median(intervals)) / footfalls.fps
