@@ -18,6 +18,7 @@ from .paws import PAW_LABELS, PAW_NAMES
 
 _SMOOTH_S = 0.02  # Gaussian smoothing of paw trajectories before detection (s)
 _MIN_VALID = 0.5  # fraction of frames a paw must have data in
+_LOW = 0.1  # a stance goes on while the paw is within this fraction of its lift above ground
 
 
 def _paw_index(paw) -> int:
@@ -73,6 +74,7 @@ def find_footfalls(
     size: float | None = None,
     min_stance: float = 0.04,
     min_swing: float = 0.08,
+    rolling: bool = False,
 ) -> Footfalls:
     """Find when each paw is planted, from its height and horizontal speed.
 
@@ -91,6 +93,11 @@ def find_footfalls(
         short swings are merged into the stances around them, then short stances dropped,
         also at the motion's ends (so no touchdown or lift-off is placed on a few frames
         there that cannot be told apart).
+    rolling : bool
+        Also count as stance the frames next to each stance where the paw is still within 10 %
+        of its highest lift above its ground level and not fast (touching down, rolling off:
+        on the ground as a viewer sees it; what the footskate cleanup holds). Off for gait
+        timing, whose touchdowns are where the paw stops.
 
     Returns
     -------
@@ -107,8 +114,8 @@ def find_footfalls(
     leaves the position it had at its slowest frame near that end by more than 1.5 % of
     ``size`` (or 4.5 standard deviations of the noise left on the lightly smoothed tips, if that
     is more; plus the drift of a paw that slides), so that the stance and swing durations do
-    not depend on the thresholds. Made for overground walks (on a treadmill the paws do not
-    stop).
+    not depend on the thresholds (then extended with ``rolling``). Made for overground walks
+    (on a treadmill the paws do not stop).
     """
     tips = _checked_tips(paw_tips, fps)
     frames = tips.shape[0]
@@ -121,15 +128,17 @@ def find_footfalls(
     duration = (frames - 1) / fps
     speed = float(np.linalg.norm(smooth[-1, :, :2].mean(0) - smooth[0, :, :2].mean(0)) / duration)
     horizontal = np.linalg.norm(np.gradient(smooth[:, :, :2], axis=0) * fps, axis=2)
-    noise = _raw_noise(tips, smooth, sigma)
+    # Ground level: the paw's height where it is slowest (its plants), not its lowest point, so
+    # a paw that dips below the floor in swing (an edited or synthesized motion) still lands.
+    # Not a paw held up while the dog stands: only frames no higher than most of the paw's.
+    slowest = (horizontal <= np.percentile(horizontal, 30, axis=0)) & (
+        smooth[:, :, 2] <= np.percentile(smooth[:, :, 2], 60, axis=0))
+    noise = _raw_noise(tips, smooth, sigma, slowest)
     # The stance ends are placed on lightly smoothed tips: heavy smoothing drags a fast paw's
     # approach into its planted frames.
     fine_sigma = 0.75 * sigma
     fine = _smooth(tips, fine_sigma)
     noise *= _gain(fine_sigma)
-    # Ground level: the paw's height where it is slowest (its plants), not its lowest point, so
-    # a paw that dips below the floor in swing (an edited or synthesized motion) still lands.
-    slowest = horizontal <= np.percentile(horizontal, 30, axis=0)
     ground = np.array([np.median(smooth[slowest[:, p], p, 2]) for p in range(4)])
     min_frames = max(2, int(round(min_stance * fps)))
     min_swing_frames = max(2, int(round(min_swing * fps)))
@@ -150,9 +159,25 @@ def find_footfalls(
         tolerance = max(0.015 * size, 4.5 * noise[p])
         refined = _refine(coarse, fine[:, p], horizontal[:, p], tolerance,
                           (min_frames, min_swing_frames))
+        if rolling:
+            lifted = np.abs(fine[:, p, 2] - ground[p])
+            low = (lifted <= _LOW * np.percentile(lifted, 99)) & (horizontal[:, p] <= fast)
+            refined = _while_low(refined, low)
         merged = ~_drop_short(~refined, min_swing_frames, ends=True)
         contact[:, p] = _drop_short(merged, min_frames, ends=True)
     return Footfalls(contact, float(fps))
+
+
+def _while_low(stance, low):
+    """Stances (frames,) bool extended over the neighbouring frames that are ``low``."""
+    out = stance.copy()
+    for start, stop in _runs(stance):
+        while start > 0 and low[start - 1] and not out[start - 1]:
+            start -= 1
+        while stop < stance.shape[0] and low[stop] and not out[stop]:
+            stop += 1
+        out[start:stop] = True
+    return out
 
 
 def _checked_tips(paw_tips, fps):
@@ -185,14 +210,16 @@ def _smooth(tips, sigma):
     return gaussian_filter1d(tips, sigma, axis=0, mode="nearest") if sigma >= 0.5 else tips
 
 
-def _raw_noise(tips, smooth, sigma):
+def _raw_noise(tips, smooth, sigma, slowest):
     """Standard deviation (m, per axis) of white noise on the tips, (4,).
 
-    From the residual ``tips - smooth`` (the median length of a 3-D Gaussian vector is 1.54
-    sigma; white noise of deviation s leaves s * |d - w| in the residual, d the unit impulse
-    and w the filter's kernel).
+    From the residual ``tips - smooth`` on each paw's ``slowest`` frames (frames, 4) bool
+    (where a fast swing's curvature does not read as noise; the median length of a 3-D
+    Gaussian vector is 1.54 sigma; white noise of deviation s leaves s * |d - w| in the
+    residual, d the unit impulse and w the filter's kernel).
     """
-    residual = np.median(np.linalg.norm(tips - smooth, axis=2), axis=0) / 1.54
+    lengths = np.linalg.norm(tips - smooth, axis=2)
+    residual = np.array([np.median(lengths[slowest[:, p], p]) for p in range(4)]) / 1.54
     if sigma < 0.5:
         return residual
     impulse = _impulse(sigma)

@@ -205,7 +205,7 @@ def joint_angle(above: np.ndarray, at: np.ndarray, below: np.ndarray) -> np.ndar
 
 
 def root_drop(roots: np.ndarray, targets: np.ndarray, weights: np.ndarray, reach: np.ndarray,
-              blend: int) -> np.ndarray:
+              blend: int, limit: float = np.inf) -> np.ndarray:
     """How far to lower the root (frames,), m, so each held paw's target is within reach.
 
     Parameters
@@ -220,6 +220,9 @@ def root_drop(roots: np.ndarray, targets: np.ndarray, weights: np.ndarray, reach
         The longest distance each chain may span (m).
     blend : int
         The lowering is eased in and out over this many frames, never less than needed.
+    limit : float
+        The most the root is lowered (m); a target still out of reach is reached as nearly as
+        the chain goes.
     """
     horizontal = np.linalg.norm(roots[..., :2] - targets[..., :2], axis=-1)
     reach = np.asarray(reach, dtype=np.float64)[:, None]
@@ -229,7 +232,7 @@ def root_drop(roots: np.ndarray, targets: np.ndarray, weights: np.ndarray, reach
     # A target farther than the reach horizontally cannot be reached by lowering alone;
     # lowering to the target's height brings it closest.
     need = np.where((weights > 0) & (horizontal >= reach), np.maximum(above, 0.0), need)
-    drop = np.maximum(np.nan_to_num(need, nan=0.0).max(axis=0), 0.0)
+    drop = np.clip(np.nan_to_num(need, nan=0.0).max(axis=0), 0.0, limit)
     if blend > 0 and drop.any():
         width = 2 * blend + 1
         held = np.pad(maximum_filter1d(drop, width, mode="nearest"), blend, mode="edge")

@@ -33,6 +33,7 @@ from . import animation, armature
 HELPER_KEY = "gait_footskate_of"  # on helper empties: the name of the armature they serve
 CONSTRAINT_NAME = "Footplant"  # the IK; "Footplant 1", ... pull its target onto plants
 _REACH = 0.97  # how far a chain may be stretched, as a fraction of its rest span
+_LOWEST = 0.05  # the root is lowered by at most this fraction of the mean limb span
 
 
 @dataclass
@@ -83,8 +84,8 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
 
     ``paws``: ``{"LH": bone, "LF": bone, "RH": bone, "RF": bone}`` (default: found, see
     :func:`paws.find_paws`); ``blend``: seconds over which each hold eases in and out.
-    The plants are the paws' stances (:func:`footfalls.find_footfalls`). Returns a
-    :class:`Cleanup`.
+    The plants are the paws' stances (:func:`footfalls.find_footfalls`, with the frames the
+    paw touches down and rolls off on). Returns a :class:`Cleanup`.
     """
     action = _action(obj)
     start, end = (int(round(f)) for f in action.frame_range)
@@ -102,7 +103,7 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
     reach = {paw: _span(obj, chain) for paw, chain in chains.items()}
     tips = np.stack([tails[:, index[bones[label]]] for label in PAW_LABELS], axis=1)
     try:
-        found = footfalls.find_footfalls(tips, fps)
+        found = footfalls.find_footfalls(tips, fps, rolling=True)
     except GaitAnalogyError as error:
         raise GaitAnalogyError(f"armature {obj.name!r}: {error}") from None
     result = Cleanup(chains, {}, start, end)
@@ -114,7 +115,7 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
         result.plants[paw] = plants
         result.sliding_before[paw] = footplant.sliding_speed(tip, fps, plants)
         weights[paw] = footplant.influence(plants, len(tip), blend)
-        targets[paw] = _held_targets(plants, weights[paw], len(tip))
+        targets[paw] = _pulled_targets(tip, plants, weights[paw])
     if not any(result.plants.values()):
         raise GaitAnalogyError(
             f"armature {obj.name!r}: no paw of {', '.join(chains)} is ever planted; check "
@@ -125,7 +126,8 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
         np.stack([heads[:, index[chains[p][0]]] for p in held]),
         np.stack([targets[p] for p in held]),
         np.stack([weights[p].sum(axis=0) for p in held]),
-        np.array([reach[p] * _REACH for p in held]), blend)
+        np.array([reach[p] * _REACH for p in held]), blend,
+        _LOWEST * float(np.mean(list(reach.values()))))
     heads[..., 2] -= drop[:, None]  # where the joints will be once the root is lowered
     tails[..., 2] -= drop[:, None]
     bends = {paw: footplant.bend_directions(heads[:, index[chains[paw][0]]],
@@ -219,12 +221,15 @@ def _span(obj, chain):
     return float(sum((b - a).length for a, b in zip(points[:-1], points[1:], strict=True)))
 
 
-def _held_targets(plants, weights, frames):
-    """(frames, 3): the target each frame's hold pulls to, NaN where the paw is free."""
-    held = np.full((frames, 3), np.nan)
+def _pulled_targets(tip, plants, weights):
+    """(frames, 3): where the IK target is on each frame, the animated tip pulled across
+    towards each plant's target by that plant's influence (its height its own); NaN where the
+    paw is free."""
+    pulled = np.full(tip.shape, np.nan)
     for plant, w in zip(plants, weights, strict=True):
-        held[w > 0] = plant.target
-    return held
+        on = w > 0
+        pulled[on] = tip[on] + w[on, None] * (plant.target - tip[on]) * [1.0, 1.0, 0.0]
+    return pulled
 
 
 def _lower_root(obj, action, start, drop):
@@ -277,6 +282,7 @@ def _hold(obj, action, paw, chain, plants, weights, top, middle, tip, bend, axes
         copy = target.constraints.new("COPY_LOCATION")
         copy.name = f"{CONSTRAINT_NAME} {i + 1}"
         copy.target = spot
+        copy.use_z = False  # held where it stands; the paw's own height (rolling) is kept
         keyed = np.flatnonzero(w > 0)
         first, last = max(keyed[0] - 1, 0), min(keyed[-1] + 1, len(w) - 1)
         animation.write_curve(target_action, target, f'constraints["{copy.name}"].influence',

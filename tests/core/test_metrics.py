@@ -38,7 +38,7 @@ def test_figures_of_each_breed(name):
 
 
 def test_speed_from_the_paws_alone_and_a_trot():
-    dog = replace(sy.breed("german_shepherd"), speed=1.6, stride_frequency=1.5, duty_factor=0.45)
+    dog = replace(sy.breed("german_shepherd"), speed=1.6, stride_frequency=1.5, duty_factor=0.4)
     motion = sy.walk(dog, strides=4, fps=100, footfall="trot")
     tips = ff.paw_tips(sk.canine(dog.proportions), motion)
     figures = metrics.gait_figures(tips, motion.fps)
@@ -46,7 +46,7 @@ def test_speed_from_the_paws_alone_and_a_trot():
     assert figures["cadence_strides_per_min"] == pytest.approx(90, rel=0.02)
     assert figures["pattern"].startswith("trot")
     duty = [paw["stance_duty_factor"] for paw in figures["paws"].values()]
-    assert np.allclose(duty, 0.45, atol=0.03)
+    assert np.allclose(duty, 0.4, atol=0.03)
 
 
 def test_slower_shorter_strides_of_muscular_dystrophy():

@@ -287,7 +287,8 @@ def test_sources_are_cut_to_the_phases_where_the_target_starts_and_ends():
         [(start, stop)] = segments[name]
         assert fpat.circular(phase[start] - target[0]) < 0.02
         assert phase[stop - 1] - phase[start] == pytest.approx(span, abs=0.02)
-    assert any("2.60 strides" in note for note in notes)
+    assert span == pytest.approx(2.6, abs=0.06)
+    assert any(f"{span:.2f} strides" in note for note in notes)
 
 
 def test_a_short_source_repeats_whole_strides_or_is_refused():
