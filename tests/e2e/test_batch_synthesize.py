@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from gait_analogy_extension.gait_analogy import skeleton, synthetic
 from gait_analogy_extension.gait_analogy.timewarp import resample
-from gait_analogy_extension.scene import armature, files
+from gait_analogy_extension.scene import armature, files, gaits
 
 import batch
 from tests.e2e.conftest import SAMPLES
@@ -105,3 +105,21 @@ def test_demo_leaves_its_results_in_the_folder_it_names(run_batch, tmp_path):
     assert f"demo results are in {tmp_path / 'demo'}" in done.stdout
     names = {p.name for p in (tmp_path / "demo").iterdir()}
     assert {"german_shepherd_hip_dysplasia.blend", "german_shepherd_hip_dysplasia.bvh"} <= names
+    held, stance = held_and_stance(tmp_path / "demo" / "german_shepherd_hip_dysplasia.bvh")
+    print(f"\ndemo B': stance {np.round(stance, 2)} of the frames (LH LF RH RF), the paw tip "
+          f"still through {np.round(held, 3)} of it")
+    assert (stance > 0.5).all()  # a walking dog's stance: about 60 % of the stride
+    assert (held > 0.95).all()  # every paw held still through its stance (but an arrival step)
+
+
+def held_and_stance(bvh_path):
+    """Per paw (LH, LF, RH, RF): the fraction of the steps between two stance frames (the
+    contact detector's) in which its tip moves slower than 2 cm/s, and the fraction of frames
+    in stance."""
+    batch.empty_scene()
+    gait = gaits.analyse(files.import_bvh(bvh_path))
+    speed = np.linalg.norm(np.diff(gait.tips[:, :, :2], axis=0), axis=2) * gait.footfalls.fps
+    contact = gait.footfalls.contact
+    inside = contact[1:] & contact[:-1]
+    held = [(speed[inside[:, p], p] < 0.02).mean() for p in range(4)]
+    return np.array(held), contact.mean(axis=0)
