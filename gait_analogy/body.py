@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import strides as st
+from . import paws as pw
 from .errors import GaitAnalogyError
 
 # Capsule radius per kind of bone, as a fraction of the hind leg's length (hip to paw tip).
@@ -34,12 +34,12 @@ def bone_kinds(parents, paws: dict, head: int) -> list:
     """The kind of each bone (a key of ``RADIUS_OF_LEG``).
 
     ``parents`` (bones,) parent indices, ``paws`` LH, LF, RH, RF -> the paw bone's index,
-    ``head`` the head bone's index. Limbs are :func:`strides.limb_chains` (their first bone
+    ``head`` the head bone's index. Limbs are :func:`paws.limb_chains` (their first bone
     "upper limb", the rest "lower limb"; a fore limb's first two where it has a scapula, one
     bone more than the hind limb), the trunk the bones the fore limbs hang from down to the
     root, the neck the bones between the trunk and the head.
     """
-    chains = st.limb_chains(parents, paws)
+    chains = pw.limb_chains(parents, paws)
     kinds = ["other"] * len(parents)
 
     def ancestry(j):
@@ -76,7 +76,7 @@ def preview_body(heads: np.ndarray, tails: np.ndarray, parents, paws: dict,
     """
     heads, tails = np.asarray(heads, dtype=np.float64), np.asarray(tails, dtype=np.float64)
     kinds = bone_kinds(parents, paws, head)
-    leg = leg_length(heads, tails, st.limb_chains(parents, paws)["LH"])
+    leg = leg_length(heads, tails, pw.limb_chains(parents, paws)["LH"])
     if not leg > 0:
         raise GaitAnalogyError("the hind limb has no length: no body can be sized from it")
     vertices, faces, bones, count = [], [], [], 0

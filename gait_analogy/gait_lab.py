@@ -1,8 +1,8 @@
 """The gait-lab figures of one motion on any rig: the gait figures, footfalls over two strides,
 joint angles over the gait cycle, symmetry, and a side-view stick figure at eight phases.
 
-The input is the motion's points (bone heads and paw tips) as :func:`strides.with_tails` gives
-them, with the paws found by :func:`strides.find_paws`. The result is one JSON-ready dict
+The input is the motion's points (bone heads and paw tips) as :func:`paws.with_tails` gives
+them, with the paws found by :func:`paws.find_paws`. The result is one JSON-ready dict
 (numpy arrays inside, see :func:`report.make_report`) with units in the key names: ``_m``
 metres, ``_s`` seconds, ``_deg`` degrees, ``_mm`` millimetres, ``_percent`` percent.
 """

@@ -11,6 +11,7 @@ skeleton.
 
 import numpy as np
 
+from . import paws as pw
 from . import strides as st
 from .errors import GaitAnalogyError
 from .landmarks import Trunk, body_axis
@@ -29,7 +30,7 @@ def major_joints(parents, paws: dict, trunk: Trunk) -> dict:
     is the shoulder; without one the shoulder's proximal segment is the trunk (towards the
     pelvis). Then come the elbow and the carpus.
     """
-    chains = st.limb_chains(parents, paws)
+    chains = pw.limb_chains(parents, paws)
     joints = {}
     for side in SIDES:
         hind, fore = chains[f"{side}H"], chains[f"{side}F"]

@@ -1,7 +1,7 @@
 """Head, pelvis and trunk of any rig, found by the skeleton's structure and the paws.
 
-Points are indexed as :func:`strides.with_tails` gives them (bone heads, then the tails of
-chain-ending bones); ``paws`` maps LH, LF, RH, RF to point indices, as :func:`strides.find_paws`
+Points are indexed as :func:`paws.with_tails` gives them (bone heads, then the tails of
+chain-ending bones); ``paws`` maps LH, LF, RH, RF to point indices, as :func:`paws.find_paws`
 returns. The trunk runs from the joint the two hind limbs share (the pelvis) to the joint the
 two fore limbs share (the thorax); the head is the chain end, other than a paw, that lies
 farthest forward along the trunk.
@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import strides as st
+from . import paws as pw
 from .errors import GaitAnalogyError
 
 
@@ -35,8 +35,8 @@ def find_trunk(parents, positions: np.ndarray, paws: dict) -> Trunk:
     metres (Z-up), ``paws`` label -> point index. Raises GaitAnalogyError for a skeleton whose
     limbs do not hang from a trunk or that has no chain end besides the paws.
     """
-    chains = st.limb_chains(parents, paws)
-    if any(not chains[label] for label in st.PAW_LABELS):
+    chains = pw.limb_chains(parents, paws)
+    if any(not chains[label] for label in pw.PAW_LABELS):
         raise GaitAnalogyError("a paw's limb shares all its joints with another limb")
     pelvis, thorax = (parents[chains[f"L{kind}"][0]] for kind in ("H", "F"))
     if pelvis < 0 or thorax < 0:

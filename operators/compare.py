@@ -40,11 +40,11 @@ class GAIT_OT_compare(bpy.types.Operator):
         return True
 
     def execute(self, context):
-        from ..gait_analogy import strides
+        from ..gait_analogy.paws import parse_paws
         from ..scene import compare
 
         try:
-            paws = strides.parse_paws(self.paws) if self.paws.strip() else None
+            paws = parse_paws(self.paws) if self.paws.strip() else None
             layout = compare.build_layout(context, roles_of_result(context.active_object),
                                           paws=paws, bodies=self.bodies,
                                           motion_paths=self.motion_paths)

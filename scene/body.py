@@ -4,7 +4,8 @@ Armature modifier, a vertex group per bone), so that playback and renders show a
 import bpy
 import numpy as np
 
-from ..gait_analogy import body, strides
+from ..gait_analogy import body
+from ..gait_analogy import paws as pw
 from ..gait_analogy.landmarks import find_trunk
 from . import armature, gaits
 
@@ -18,9 +19,9 @@ def add_preview_body(obj, collection, colour, *, paws=None, joints=None):
     over a motion that tells the paws and the head apart, as :func:`armature.joint_positions`
     gives them (by default over the action's frames). Returns the mesh object."""
     names, heads, tails = joints or armature.joint_positions(obj, *armature.frame_span(obj))
-    points, parents, positions = strides.with_tails(names, gaits.bone_parents(obj, names),
+    points, parents, positions = pw.with_tails(names, gaits.bone_parents(obj, names),
                                                     heads, tails)
-    found = strides.find_paws(points, parents, positions, override=paws)
+    found = pw.find_paws(points, parents, positions, override=paws)
     bone_count = len(names)
     paw_bones = {label: p if p < bone_count else parents[p] for label, p in found.items()}
     head = find_trunk(parents, positions, found).head

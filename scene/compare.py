@@ -14,6 +14,7 @@ import bpy
 import numpy as np
 from mathutils import Matrix
 
+from ..gait_analogy import paws as pw
 from ..gait_analogy import report, strides
 from ..gait_analogy.errors import GaitAnalogyError
 from . import animation, armature, body, files, gaits
@@ -225,9 +226,9 @@ def _touchdown_markers(scene, placed, first_frame, scale):
 def _paw_paths(copy, role, collection, positions, paws):
     """A poly curve along each paw tip's path over the layout's frames."""
     names, heads, tails = positions
-    points, parents, joints = strides.with_tails(names, gaits.bone_parents(copy, names), heads,
+    points, parents, joints = pw.with_tails(names, gaits.bone_parents(copy, names), heads,
                                                  tails)
-    found = strides.find_paws(points, parents, joints, override=paws)
+    found = pw.find_paws(points, parents, joints, override=paws)
     material = body.solid_material(f"{copy.name} path", _rgba(role))
     for label in strides.PAW_LABELS:
         track = joints[:, found[label]]

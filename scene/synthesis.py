@@ -7,10 +7,12 @@ import bpy
 
 from ..gait_analogy import analogy, strides
 from ..gait_analogy.errors import GaitAnalogyError
+from ..gait_analogy.footfall_patterns import check_compatible
 from ..gait_analogy.motion import same_dofs, scale_locations
+from ..gait_analogy.paws import parse_paws
 from ..gait_analogy.standard import standard
 from . import armature, gaits
-from .keys import INPUT_KEYS, RESULT_KEY
+from .keys import INPUT_KEYS, RESULT_KEY, TARGET_FRAMES_KEY
 
 ROLES = ("healthy", "affected", "target")
 
@@ -27,7 +29,7 @@ def synthesize(collection, names, *, ranges, standards, weights, max_slope=2, pa
     ``notes``; ``progress(done, total)`` is called as results are made.
     """
     notes = [] if notes is None else notes
-    paw_bones = strides.parse_paws(paws) if paws.strip() else None
+    paw_bones = parse_paws(paws) if paws.strip() else None
     inputs = {role: [_Input(obj, ranges[role], paw_bones)
                      for obj in _armatures(names[role], role)]
               for role in ROLES}
@@ -37,13 +39,12 @@ def synthesize(collection, names, *, ranges, standards, weights, max_slope=2, pa
         size = armature.rest_size(target.obj)
         chosen = {}
         for role in ("healthy", "affected"):
-            matched = [_matched(source, target, tuple(ranges[role]) != (0, 0), notes)
-                       for source in inputs[role]]
+            matched = [_matched(source, target, notes) for source in inputs[role]]
             chosen[role] = _normalized(matched, size, standards[role])
         jobs += [(target, a, a2) for a in chosen["healthy"] for a2 in chosen["affected"]]
     results = []
     for done, (target, a, a2) in enumerate(jobs):
-        synthesis = analogy.synthesize(a[1], a2[1], target.motion, weights=weights,
+        synthesis = analogy.synthesize(a[1], a2[1], target.used_motion(), weights=weights,
                                        max_slope=max_slope)
         results.append(_write_result(collection, target, a[0], a2[0], synthesis.motion))
         if progress is not None:
@@ -84,32 +85,60 @@ class _Input:
 
     def __init__(self, obj, frame_range, paws):
         self.obj = obj
-        start, end = (None, None) if tuple(frame_range) == (0, 0) else frame_range
+        self.explicit = tuple(frame_range) != (0, 0)
+        start, end = frame_range if self.explicit else (None, None)
+        self.first = armature.frame_span(obj, start, end)[0]
         self.motion = armature.read_motion(obj, start, end)
         try:
             self.gait = gaits.analyse(obj, start, end, paws)
         except GaitAnalogyError as error:
             self.gait, self.gait_error = None, str(error)
 
+    @property
+    def used(self):
+        """The (start, stop) frames of ``motion`` to use: the chosen frames as they are, else
+        those the gait analysis picked (its steady stretch)."""
+        if self.explicit or self.gait is None:
+            return 0, self.motion.frames
+        return self.gait.used
 
-def _matched(source, target, explicit, notes):
-    """The source's motion cut to the gait phases where the target starts and ends.
+    def used_motion(self):
+        return self.motion.crop(*self.used)
 
-    Refuses a source whose footfall pattern does not fit the target's. Frames the user chose
-    (``explicit``), or motions whose strides cannot be found, are taken as they are.
+    def used_note(self):
+        """A sentence naming the frames used (the action's numbers) and why."""
+        start, stop = self.used
+        frames = f"frames {self.first + start}-{self.first + stop - 1}"
+        if self.explicit:
+            return f"{self.obj.name}: {frames}, as chosen."
+        if self.gait is None:
+            return f"{self.obj.name}: {frames}, all (strides not found: {self.gait_error})."
+        return (f"{self.obj.name}: {frames}, {self.gait.why}; "
+                f"{self.gait.pattern.describe()}.")
+
+
+def _matched(source, target, notes):
+    """The source's motion cut to the gait phases where the target's frames start and end.
+
+    Refuses a source whose gait is not the target's. Frames the user chose, or motions whose
+    strides cannot be found, are taken as they are; otherwise the source is cut from its own
+    steady stretch and the target's frames are those of its steady stretch.
     """
+    notes.append(target.used_note())
     if source.gait is None or target.gait is None:
         missing = source if source.gait is None else target
         notes.append(f"{missing.obj.name}: strides not found ({missing.gait_error}); its frames "
                      "are used as they are")
         return source.obj, source.motion
-    strides.check_compatible(source.gait.pattern, target.gait.pattern, source.obj.name,
-                             target.obj.name)
-    if explicit:
+    check_compatible(source.gait.pattern, target.gait.pattern, source.obj.name,
+                     target.obj.name)
+    notes.append(source.used_note())
+    if source.explicit:
         return source.obj, source.motion
     name = source.obj.name
-    _, segments, cut_notes = strides.match_ranges(target.gait.phase, {name: source.gait.phase},
-                                                  target_name=target.obj.name)
+    _, segments, cut_notes = strides.match_ranges(
+        target.gait.phase[slice(*target.used)], {name: source.gait.phase},
+        target_name=target.obj.name, source_ranges={name: source.used})
     notes.extend(cut_notes)
     return source.obj, strides.take(source.motion, segments[name])
 
@@ -133,6 +162,8 @@ def _write_result(collection, target, healthy_label, affected_label, motion):
     armature.write_motion(obj, motion, name)
     obj[armature.FPS_KEY] = motion.fps
     obj[RESULT_KEY] = f"{healthy_label} : {affected_label} :: {target_obj.name}"
+    start, stop = target.used
+    obj[TARGET_FRAMES_KEY] = (target.first + start, target.first + stop - 1)
     for key, label in zip(INPUT_KEYS.values(), (healthy_label, affected_label, target_obj.name),
                           strict=True):
         obj[key] = label

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from gait_analogy_extension.gait_analogy import skeleton, synthetic
 from gait_analogy_extension.gait_analogy.timewarp import resample
-from gait_analogy_extension.scene import armature, files
+from gait_analogy_extension.scene import armature, files, gaits
 
 import batch
 from tests.e2e.conftest import SAMPLES
@@ -58,8 +58,11 @@ def test_synthesized_dog_matches_the_known_affected_dog(run_batch, tmp_path, hea
     inputs = [SAMPLES / f"{name}.bvh" for name in (healthy, affected, target)]
     before = [p.read_bytes() for p in inputs]
     out = tmp_path / "b_prime.bvh"
+    # The true affected dog's paws slide where its condition changed its joint curves; the
+    # footskate cleanup, which holds B''s paws through their stances, is checked on its own.
     done = run_batch("synthesize", "--healthy", inputs[0], "--affected", inputs[1],
-                     "--target", inputs[2], "--export-bvh", out, "--out", tmp_path / "r.blend")
+                     "--target", inputs[2], "--export-bvh", out, "--out", tmp_path / "r.blend",
+                     "--no-cleanup")
     assert done.returncode == 0, done.stderr
     assert out.is_file() and (tmp_path / "r.blend").is_file()
     assert "Frame Time: 0.016667" in out.read_text(), "B' keeps B's 60 fps"
@@ -114,6 +117,24 @@ def test_demo_leaves_its_results_in_the_folder_it_names(run_batch, tmp_path):
     names = {p.name for p in (tmp_path / "demo").iterdir()}
     assert {f"german_shepherd_hip_dysplasia.{ext}"
             for ext in ("blend", "bvh", "json", "png", "pdf", "mp4")} <= names
+    held, stance = held_and_stance(tmp_path / "demo" / "german_shepherd_hip_dysplasia.bvh")
+    print(f"\ndemo B': stance {np.round(stance, 2)} of the frames (LH LF RH RF), the paw tip "
+          f"still through {np.round(held, 3)} of it")
+    assert (stance > 0.5).all()  # a walking dog's stance: about 60 % of the stride
+    assert (held > 0.95).all()  # every paw held still through its stance (but an arrival step)
+
+
+def held_and_stance(bvh_path):
+    """Per paw (LH, LF, RH, RF): the fraction of the steps between two stance frames (the
+    contact detector's) in which its tip moves slower than 2 cm/s, and the fraction of frames
+    in stance."""
+    batch.empty_scene()
+    gait = gaits.analyse(files.import_bvh(bvh_path))
+    speed = np.linalg.norm(np.diff(gait.tips[:, :, :2], axis=0), axis=2) * gait.footfalls.fps
+    contact = gait.footfalls.contact
+    inside = contact[1:] & contact[:-1]
+    held = [(speed[inside[:, p], p] < 0.02).mean() for p in range(4)]
+    return np.array(held), contact.mean(axis=0)
 
 
 def test_preview_video_and_pdf_report_of_the_compare_layout(run_batch, tmp_path):
