@@ -112,7 +112,48 @@ _INTERPOLATION = {
 
 
 def sample_curve(fcurve, frames):
-    """Evaluate an F-curve at ``frames`` (shape (n,)); returns values of shape (n,)."""
+    """Evaluate an F-curve at ``frames`` (shape (n,)); returns values of shape (n,).
+
+    The keys are read in bulk: a frame on a key takes the key's value, a frame inside a linear
+    or constant segment (or beyond the keys with constant extrapolation) is interpolated on the
+    arrays, as Blender does; only the frames inside other segments (Bezier, easings) and curves
+    with modifiers or keys out of time order go through ``fcurve.evaluate``.
+    """
+    frames = np.asarray(frames, dtype=np.float64)
+    points = fcurve.keyframe_points
+    count = len(points)
+    if not count or len(fcurve.modifiers):
+        return _evaluate(fcurve, frames)
+    co = np.empty(2 * count, dtype=np.float32)
+    points.foreach_get("co", co)
+    keys, values = co[0::2].astype(np.float64), co[1::2].astype(np.float64)
+    if (np.diff(keys) <= 0).any():
+        return _evaluate(fcurve, frames)
+    kinds = np.empty(count, dtype=np.int32)
+    points.foreach_get("interpolation", kinds)
+    segment = np.clip(np.searchsorted(keys, frames, side="right") - 1, 0, max(count - 2, 0))
+    out = np.full(len(frames), np.nan)
+    nearest = np.searchsorted(keys, frames)
+    hit = (nearest < count) & (keys[np.minimum(nearest, count - 1)] == frames)
+    out[hit] = values[nearest[hit]]
+    outside = ~hit & ((frames < keys[0]) | (frames > keys[-1]))
+    if fcurve.extrapolation == "CONSTANT":
+        out[outside] = np.where(frames[outside] < keys[0], values[0], values[-1])
+    inside = ~hit & ~outside
+    kind = kinds[segment]
+    held = inside & (kind == _INTERPOLATION["CONSTANT"])
+    out[held] = values[segment[held]]
+    straight = inside & (kind == _INTERPOLATION["LINEAR"])
+    k = segment[straight]
+    share = (frames[straight] - keys[k]) / (keys[k + 1] - keys[k])
+    out[straight] = values[k] + share * (values[k + 1] - values[k])
+    rest = np.isnan(out)
+    out[rest] = _evaluate(fcurve, frames[rest])
+    return out
+
+
+def _evaluate(fcurve, frames):
+    """``fcurve.evaluate`` at each of ``frames`` (shape (n,)), one call a frame."""
     return np.fromiter((fcurve.evaluate(f) for f in frames), dtype=np.float64, count=len(frames))
 
 

@@ -17,7 +17,7 @@ from scipy.spatial.transform import Rotation
 from ..gait_analogy import skeleton as sk
 from ..gait_analogy.errors import GaitAnalogyError
 from ..gait_analogy.motion import Motion
-from . import animation
+from . import animation, pose_arrays
 
 FPS_KEY = "gait_analogy_fps"  # object property: a capture's own frame rate, if not the scene's
 _TAIL_LENGTH_M = 0.05
@@ -125,35 +125,6 @@ def frame_span(obj, frame_start=None, frame_end=None):
     return start, end
 
 
-def _channel(curves, path, size, default, frames):
-    """(frames, size) samples of a vector property, static ``default`` where not animated."""
-    out = np.tile(np.asarray(default, dtype=np.float64), (len(frames), 1))
-    for index in range(size):
-        fcurve = curves.get((path, index))
-        if fcurve is not None:
-            out[:, index] = animation.sample_curve(fcurve, frames)
-    return out
-
-
-def _basis_rotations(pose_bone, curves, frames):
-    """The pose bone's animated rotation relative to rest, as scipy Rotations (frames,)."""
-    base = f'pose.bones["{pose_bone.name}"].'
-    mode = pose_bone.rotation_mode
-    if mode == "QUATERNION":
-        wxyz = _channel(curves, base + "rotation_quaternion", 4, pose_bone.rotation_quaternion,
-                        frames)
-        return Rotation.from_quat(wxyz[:, [1, 2, 3, 0]])
-    if mode == "AXIS_ANGLE":
-        axis_angle = _channel(curves, base + "rotation_axis_angle", 4,
-                              pose_bone.rotation_axis_angle, frames)
-        axis = axis_angle[:, 1:] / np.maximum(
-            np.linalg.norm(axis_angle[:, 1:], axis=1, keepdims=True), 1e-12)
-        return Rotation.from_rotvec(axis * axis_angle[:, :1])
-    euler = _channel(curves, base + "rotation_euler", 3, pose_bone.rotation_euler, frames)
-    order = ["XYZ".index(axis) for axis in mode]
-    return Rotation.from_euler(mode.lower(), euler[:, order])
-
-
 def frame_rate(obj):
     """The armature's frames per second: its capture's own, else the scene's."""
     render = bpy.context.scene.render
@@ -175,13 +146,13 @@ def read_motion(obj, frame_start=None, frame_end=None):
     curves = {(fc.data_path, fc.array_index): fc for fc in animation.fcurves(action, obj)}
     root = root_bone(obj)
     pose_root = obj.pose.bones[root.name]
-    location = _channel(curves, f'pose.bones["{root.name}"].location', 3, pose_root.location,
-                        frames)
+    location = pose_arrays.channel(curves, f'pose.bones["{root.name}"].location', 3,
+                                   pose_root.location, frames)
     rest_root = np.array(root.matrix_local.to_3x3())
     columns = [np.array(root.head_local) + location @ rest_root.T]
     names = [f"{root.name}.loc_{axis}" for axis in "xyz"]
     for bone_name, frame in bone_rest_frames(obj).items():
-        basis = _basis_rotations(obj.pose.bones[bone_name], curves, frames)
+        basis = pose_arrays.basis_rotations(obj.pose.bones[bone_name], curves, frames)
         rest = Rotation.from_matrix(frame)
         columns.append(sk.euler_from_rotations(rest * basis * rest.inv()))
         names += [f"{bone_name}.rot_{axis}" for axis in "xyz"]
@@ -234,8 +205,20 @@ def _continuous_quaternions(quat):
 def bone_matrices(obj, frame_start, frame_end):
     """World matrices of every pose bone per frame: ``(names, (frames, bones, 4, 4))``.
 
-    The scene's current frame is restored afterwards.
+    From the action by forward kinematics on arrays where that is exact
+    (:func:`pose_arrays.pose_matrices`); otherwise (constraints such as live IK, drivers, NLA)
+    by stepping the scene, whose current frame is restored afterwards.
     """
+    frames = np.arange(frame_start, frame_end + 1, dtype=np.float64)
+    posed = pose_arrays.pose_matrices(obj, frames)
+    if posed is not None:
+        names, matrices = posed
+        return names, np.array(obj.matrix_world) @ matrices
+    return scene_bone_matrices(obj, frame_start, frame_end)
+
+
+def scene_bone_matrices(obj, frame_start, frame_end):
+    """:func:`bone_matrices` by Blender's own evaluation, stepping the scene frame by frame."""
     scene = bpy.context.scene
     current = scene.frame_current
     names = [bone.name for bone in obj.pose.bones]

@@ -1,0 +1,131 @@
+"""An armature's pose over many frames from its action, by forward kinematics on arrays.
+
+Blender gives a pose bone's matrix in armature space as ``parent_pose @ offset @ basis``, where
+``offset = parent_rest^-1 @ rest`` (the bones' ``matrix_local``) and ``basis`` is the bone's
+location (none for a connected bone), rotation (any mode) and scale channels composed as
+``T @ R @ S``. That holds for the
+bones' default settings (inherited rotation and full scale, local location, no constraints);
+:func:`pose_matrices` computes it for all frames at once and returns None for an armature it
+would not get exactly right, so that the caller evaluates the scene instead.
+"""
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from . import animation
+
+_TRANSFORMS = ("location", "rotation_quaternion", "rotation_euler", "rotation_axis_angle",
+               "scale")
+
+
+def channel(curves, path, size, default, frames):
+    """(frames, size) samples of a vector property, static ``default`` where not animated."""
+    out = np.tile(np.asarray(default, dtype=np.float64), (len(frames), 1))
+    for index in range(size):
+        fcurve = curves.get((path, index))
+        if fcurve is not None:
+            out[:, index] = animation.sample_curve(fcurve, frames)
+    return out
+
+
+def basis_rotations(pose_bone, curves, frames):
+    """The pose bone's animated rotation relative to rest, as scipy Rotations (frames,)."""
+    base = f'pose.bones["{pose_bone.name}"].'
+    mode = pose_bone.rotation_mode
+    if mode == "QUATERNION":
+        wxyz = channel(curves, base + "rotation_quaternion", 4, pose_bone.rotation_quaternion,
+                       frames)
+        return Rotation.from_quat(wxyz[:, [1, 2, 3, 0]])
+    if mode == "AXIS_ANGLE":
+        axis_angle = channel(curves, base + "rotation_axis_angle", 4,
+                             pose_bone.rotation_axis_angle, frames)
+        axis = axis_angle[:, 1:] / np.maximum(
+            np.linalg.norm(axis_angle[:, 1:], axis=1, keepdims=True), 1e-12)
+        return Rotation.from_rotvec(axis * axis_angle[:, :1])
+    euler = channel(curves, base + "rotation_euler", 3, pose_bone.rotation_euler, frames)
+    order = ["XYZ".index(axis) for axis in mode]
+    return Rotation.from_euler(mode.lower(), euler[:, order])
+
+
+def _plain_bone(pose_bone):
+    """True when Blender poses the bone as ``parent_pose @ offset @ basis``."""
+    bone = pose_bone.bone
+    return (not len(pose_bone.constraints) and bone.use_inherit_rotation
+            and bone.inherit_scale == "FULL" and bone.use_local_location
+            and not bone.use_relative_parent)
+
+
+def _action_alone(obj):
+    """The action whose curves alone pose ``obj`` (no NLA, drivers, blending), else None."""
+    anim = obj.animation_data
+    if anim is None or anim.action is None or len(anim.drivers) or anim.use_tweak_mode:
+        return None
+    if anim.action_influence != 1.0 or anim.action_blend_type != "REPLACE":
+        return None
+    if anim.use_nla and any(not track.mute and len(track.strips) for track in anim.nla_tracks):
+        return None
+    data_anim = obj.data.animation_data
+    if data_anim is not None and (data_anim.action is not None or len(data_anim.drivers)):
+        return None
+    return anim.action
+
+
+def _bone_curves(obj, action):
+    """{(data_path, index): F-curve} of the bones' transforms, or None if any other curve (the
+    object's own transform, say) or a muted one could change the pose."""
+    curves = {}
+    for fcurve in animation.fcurves(action, obj):
+        path = fcurve.data_path
+        if not path.startswith("pose.bones["):
+            if path.split(".")[-1].split("[")[0] in _TRANSFORMS or path.startswith("delta_"):
+                return None  # the object itself moves
+            continue
+        if fcurve.mute or (fcurve.group is not None and fcurve.group.mute):
+            return None
+        curves[(path, fcurve.array_index)] = fcurve
+    return curves
+
+
+def pose_matrices(obj, frames):
+    """Every pose bone's matrix in armature space at ``frames`` (shape (n,)), by forward
+    kinematics on the action: ``(names, (n, bones, 4, 4))``, or None when the armature has
+    something this does not reproduce (constraints, drivers, NLA, a moving object, a parent,
+    bones with other inheritance, the rest position shown)."""
+    action = _action_alone(obj)
+    if (action is None or obj.parent is not None or len(obj.constraints)
+            or obj.data.pose_position != "POSE"
+            or not all(_plain_bone(pose_bone) for pose_bone in obj.pose.bones)):
+        return None
+    curves = _bone_curves(obj, action)
+    if curves is None:
+        return None
+    frames = np.asarray(frames, dtype=np.float64)
+    pose_bones = list(obj.pose.bones)
+    index = {pose_bone.name: b for b, pose_bone in enumerate(pose_bones)}
+    matrices = np.empty((len(frames), len(pose_bones), 4, 4))
+    done = [False] * len(pose_bones)
+
+    def pose(b):
+        if done[b]:
+            return matrices[:, b]
+        pose_bone = pose_bones[b]
+        bone = pose_bone.bone
+        rest = np.array(bone.matrix_local)
+        base = f'pose.bones["{pose_bone.name}"].'
+        basis = np.zeros((len(frames), 4, 4))
+        scale = channel(curves, base + "scale", 3, pose_bone.scale, frames)
+        basis[:, :3, :3] = basis_rotations(pose_bone, curves, frames).as_matrix() * scale[:, None]
+        if not bone.use_connect:  # a connected bone's head stays on its parent's tail
+            basis[:, :3, 3] = channel(curves, base + "location", 3, pose_bone.location, frames)
+        basis[:, 3, 3] = 1.0
+        if bone.parent is None:
+            matrices[:, b] = rest @ basis
+        else:
+            offset = np.linalg.inv(np.array(bone.parent.matrix_local)) @ rest
+            matrices[:, b] = pose(index[bone.parent.name]) @ (offset @ basis)
+        done[b] = True
+        return matrices[:, b]
+
+    for b in range(len(pose_bones)):
+        pose(b)
+    return [pose_bone.name for pose_bone in pose_bones], matrices
