@@ -152,9 +152,10 @@ def read_motion(obj, frame_start=None, frame_end=None):
     columns = [np.array(root.head_local) + location @ rest_root.T]
     names = [f"{root.name}.loc_{axis}" for axis in "xyz"]
     for bone_name, frame in bone_rest_frames(obj).items():
-        basis = pose_arrays.basis_rotations(obj.pose.bones[bone_name], curves, frames)
-        rest = Rotation.from_matrix(frame)
-        columns.append(sk.euler_from_rotations(rest * basis * rest.inv()))
+        basis = pose_arrays.basis_quaternions(obj.pose.bones[bone_name], curves, frames)
+        rest = Rotation.from_matrix(frame).as_quat()
+        turned = pose_arrays.change_of_frame(rest, basis)  # R_j = B_j basis_j B_j^-1
+        columns.append(sk.euler_from_rotations(Rotation.from_quat(turned)))
         names += [f"{bone_name}.rot_{axis}" for axis in "xyz"]
     values = np.concatenate(columns, axis=1)
     return Motion(values, tuple(names), fps=frame_rate(obj), root=root.name,
@@ -177,9 +178,10 @@ def write_motion(obj, motion, action_name):
             continue
         pose_bone = obj.pose.bones[bone.name]
         pose_bone.rotation_mode = "QUATERNION"
-        rest = Rotation.from_matrix(frames_of[bone.name])
+        rest = Rotation.from_matrix(frames_of[bone.name]).as_quat()
         angles = np.stack([motion.curve(f"{bone.name}.rot_{a}") for a in "xyz"], axis=1)
-        quat = (rest.inv() * sk.rotations_from_euler(angles) * rest).as_quat()
+        quat = pose_arrays.change_of_frame(pose_arrays.inverse(rest),
+                                           sk.rotations_from_euler(angles).as_quat())
         quat = _continuous_quaternions(quat)[:, [3, 0, 1, 2]]
         path = f'pose.bones["{bone.name}"].rotation_quaternion'
         for index in range(4):

@@ -28,23 +28,59 @@ def channel(curves, path, size, default, frames):
     return out
 
 
-def basis_rotations(pose_bone, curves, frames):
-    """The pose bone's animated rotation relative to rest, as scipy Rotations (frames,)."""
+def basis_quaternions(pose_bone, curves, frames):
+    """The pose bone's animated rotation relative to rest at ``frames``, whatever its rotation
+    mode, as unit quaternions (frames, 4) in scipy's (x, y, z, w) order."""
     base = f'pose.bones["{pose_bone.name}"].'
     mode = pose_bone.rotation_mode
     if mode == "QUATERNION":
         wxyz = channel(curves, base + "rotation_quaternion", 4, pose_bone.rotation_quaternion,
                        frames)
-        return Rotation.from_quat(wxyz[:, [1, 2, 3, 0]])
-    if mode == "AXIS_ANGLE":
+        quat = wxyz[:, [1, 2, 3, 0]]
+    elif mode == "AXIS_ANGLE":
         axis_angle = channel(curves, base + "rotation_axis_angle", 4,
                              pose_bone.rotation_axis_angle, frames)
-        axis = axis_angle[:, 1:] / np.maximum(
-            np.linalg.norm(axis_angle[:, 1:], axis=1, keepdims=True), 1e-12)
-        return Rotation.from_rotvec(axis * axis_angle[:, :1])
-    euler = channel(curves, base + "rotation_euler", 3, pose_bone.rotation_euler, frames)
-    order = ["XYZ".index(axis) for axis in mode]
-    return Rotation.from_euler(mode.lower(), euler[:, order])
+        norm = np.linalg.norm(axis_angle[:, 1:], axis=1, keepdims=True)
+        half = axis_angle[:, :1] / 2
+        quat = np.concatenate([axis_angle[:, 1:] / np.maximum(norm, 1e-12) * np.sin(half),
+                               np.cos(half)], axis=1)
+        quat[norm[:, 0] == 0] = (0.0, 0.0, 0.0, 1.0)  # no axis: no rotation, as in Blender
+    else:  # Euler: the first axis of the mode turns first, about the bone's fixed axes
+        euler = channel(curves, base + "rotation_euler", 3, pose_bone.rotation_euler, frames)
+        quat = np.tile([0.0, 0.0, 0.0, 1.0], (len(frames), 1))
+        for axis in mode:
+            k = "XYZ".index(axis)
+            turn = np.zeros((len(frames), 4))
+            turn[:, k] = np.sin(euler[:, k] / 2)
+            turn[:, 3] = np.cos(euler[:, k] / 2)
+            quat = quaternion_product(turn, quat)
+    return quat / np.linalg.norm(quat, axis=1, keepdims=True)
+
+
+def quaternion_product(a, b):
+    """Hamilton products ``a b`` of quaternions (n, 4) or (4,) in (x, y, z, w) order: the
+    rotation ``b`` then ``a``. Elementwise numpy, many times faster than scipy's."""
+    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    av, aw, bv, bw = a[..., :3], a[..., 3:], b[..., :3], b[..., 3:]
+    vector = aw * bv + bw * av + np.cross(av, bv)
+    scalar = aw * bw - np.sum(av * bv, axis=-1, keepdims=True)
+    return np.concatenate([vector, scalar], axis=-1)
+
+
+def inverse(quat):
+    """The inverse of unit quaternions (n, 4) or (4,) in (x, y, z, w) order."""
+    return np.asarray(quat, dtype=np.float64) * (-1.0, -1.0, -1.0, 1.0)
+
+
+def change_of_frame(frame, quat):
+    """``frame quat frame^-1`` for unit quaternions: the rotations ``quat`` (n, 4) seen from
+    the frame turned by ``frame`` (4,), all in (x, y, z, w) order."""
+    return quaternion_product(frame, quaternion_product(quat, inverse(frame)))
+
+
+def rotation_matrices(quat):
+    """(n, 3, 3) matrices of unit quaternions (n, 4) in (x, y, z, w) order."""
+    return Rotation.from_quat(quat).as_matrix()
 
 
 def _plain_bone(pose_bone):
@@ -114,7 +150,8 @@ def pose_matrices(obj, frames):
         base = f'pose.bones["{pose_bone.name}"].'
         basis = np.zeros((len(frames), 4, 4))
         scale = channel(curves, base + "scale", 3, pose_bone.scale, frames)
-        basis[:, :3, :3] = basis_rotations(pose_bone, curves, frames).as_matrix() * scale[:, None]
+        rotation = rotation_matrices(basis_quaternions(pose_bone, curves, frames))
+        basis[:, :3, :3] = rotation * scale[:, None]
         if not bone.use_connect:  # a connected bone's head stays on its parent's tail
             basis[:, :3, 3] = channel(curves, base + "location", 3, pose_bone.location, frames)
         basis[:, 3, 3] = 1.0
