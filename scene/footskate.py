@@ -314,21 +314,11 @@ def _helper(collection, obj, name, display, size):
 
 
 def _top_axes(obj, chains, start, frames):
-    """World X and Z axes of each chain's top bone per frame: paw -> two (frames, 3) arrays."""
-    scene = bpy.context.scene
-    current = scene.frame_current
-    world = np.array(obj.matrix_world.to_3x3())
-    tops = {paw: obj.pose.bones[chain[0]] for paw, chain in chains.items()}
-    axes = {paw: (np.empty((frames, 3)), np.empty((frames, 3))) for paw in chains}
-    try:
-        for frame in range(frames):
-            scene.frame_set(start + frame)
-            for paw, bone in tops.items():
-                axes[paw][0][frame] = world @ bone.x_axis
-                axes[paw][1][frame] = world @ bone.z_axis
-    finally:
-        scene.frame_set(current)
-    return axes
+    """World X and Z axes of each chain's top bone per frame: paw -> two (frames, 3) arrays
+    (the bone matrix's columns, with its scale)."""
+    names, matrices = armature.bone_matrices(obj, start, start + frames - 1)
+    tops = {paw: names.index(chain[0]) for paw, chain in chains.items()}
+    return {paw: (matrices[:, b, :3, 0], matrices[:, b, :3, 2]) for paw, b in tops.items()}
 
 
 def _bake(obj, action, chains, start, end):

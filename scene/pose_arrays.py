@@ -86,7 +86,8 @@ def rotation_matrices(quat):
 def _plain_bone(pose_bone):
     """True when Blender poses the bone as ``parent_pose @ offset @ basis``."""
     bone = pose_bone.bone
-    return (not len(pose_bone.constraints) and bone.use_inherit_rotation
+    live = any(constraint.enabled for constraint in pose_bone.constraints)
+    return (not live and bone.use_inherit_rotation
             and bone.inherit_scale == "FULL" and bone.use_local_location
             and not bone.use_relative_parent)
 
@@ -125,7 +126,7 @@ def _bone_curves(obj, action):
 def pose_matrices(obj, frames):
     """Every pose bone's matrix in armature space at ``frames`` (shape (n,)), by forward
     kinematics on the action: ``(names, (n, bones, 4, 4))``, or None when the armature has
-    something this does not reproduce (constraints, drivers, NLA, a moving object, a parent,
+    something this does not reproduce (enabled constraints, drivers, NLA, a moving object, a parent,
     bones with other inheritance, the rest position shown)."""
     action = _action_alone(obj)
     if (action is None or obj.parent is not None or len(obj.constraints)

@@ -98,6 +98,8 @@ def test_live_constraints_are_evaluated_by_blender(scene):
     _, matrices = armature.bone_matrices(obj, 1, 10)
     _, stepped = armature.scene_bone_matrices(obj, 1, 10)
     np.testing.assert_allclose(matrices, stepped)
+    ik.enabled = False  # as the footskate cleanup leaves its helpers once baked
+    assert worst_gap_m(obj, 1, 10) < 1e-5
 
 
 def test_bulk_curve_samples_equal_blender_evaluation(scene):
