@@ -129,13 +129,15 @@ def sample_curve(fcurve, frames):
     keys, values = co[0::2].astype(np.float64), co[1::2].astype(np.float64)
     if (np.diff(keys) <= 0).any():
         return _evaluate(fcurve, frames)
-    kinds = np.empty(count, dtype=np.int32)
-    points.foreach_get("interpolation", kinds)
-    segment = np.clip(np.searchsorted(keys, frames, side="right") - 1, 0, max(count - 2, 0))
-    out = np.full(len(frames), np.nan)
     nearest = np.searchsorted(keys, frames)
     hit = (nearest < count) & (keys[np.minimum(nearest, count - 1)] == frames)
+    if hit.all():  # every frame on a key, as for captures keyed on every frame
+        return values[nearest]
+    out = np.full(len(frames), np.nan)
     out[hit] = values[nearest[hit]]
+    kinds = np.empty(count, dtype=np.int32)
+    points.foreach_get("interpolation", kinds)
+    segment = np.clip(nearest - 1, 0, max(count - 2, 0))  # the key before, for frames between
     outside = ~hit & ((frames < keys[0]) | (frames > keys[-1]))
     if fcurve.extrapolation == "CONSTANT":
         out[outside] = np.where(frames[outside] < keys[0], values[0], values[-1])
