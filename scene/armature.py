@@ -146,7 +146,7 @@ def read_motion(obj, frame_start=None, frame_end=None):
     curves = {(fc.data_path, fc.array_index): fc for fc in animation.fcurves(action, obj)}
     root = root_bone(obj)
     pose_root = obj.pose.bones[root.name]
-    location = pose_arrays.channel(curves, f'pose.bones["{root.name}"].location', 3,
+    location = pose_arrays.channel(curves, pose_root.path_from_id("location"), 3,
                                    pose_root.location, frames)
     rest_root = np.array(root.matrix_local.to_3x3())
     columns = [np.array(root.head_local) + location @ rest_root.T]
@@ -183,13 +183,13 @@ def write_motion(obj, motion, action_name):
         quat = pose_arrays.change_of_frame(pose_arrays.inverse(rest),
                                            sk.rotations_from_euler(angles).as_quat())
         quat = _continuous_quaternions(quat)[:, [3, 0, 1, 2]]
-        path = f'pose.bones["{bone.name}"].rotation_quaternion'
+        path = pose_bone.path_from_id("rotation_quaternion")
         for index in range(4):
             animation.write_curve(action, obj, path, index, frames, quat[:, index],
                                   group=bone.name)
     position = np.stack([motion.curve(f"{root.name}.loc_{a}") for a in "xyz"], axis=1)
     location = (position - np.array(root.head_local)) @ frames_of[root.name]  # B^-1 (p - head)
-    path = f'pose.bones["{root.name}"].location'
+    path = obj.pose.bones[root.name].path_from_id("location")
     for index in range(3):
         animation.write_curve(action, obj, path, index, frames, location[:, index],
                               group=root.name)

@@ -3,10 +3,10 @@
 Blender gives a pose bone's matrix in armature space as ``parent_pose @ offset @ basis``, where
 ``offset = parent_rest^-1 @ rest`` (the bones' ``matrix_local``) and ``basis`` is the bone's
 location (none for a connected bone), rotation (any mode) and scale channels composed as
-``T @ R @ S``. That holds for the
-bones' default settings (inherited rotation and full scale, local location, no constraints);
-:func:`pose_matrices` computes it for all frames at once and returns None for an armature it
-would not get exactly right, so that the caller evaluates the scene instead.
+``T @ R @ S``. That holds for the bones' default settings (inherited rotation and full scale,
+local location, no enabled constraints); :func:`pose_matrices` computes it for all frames at
+once and returns None for an armature it would not get exactly right, so that the caller
+evaluates the scene instead.
 """
 
 import numpy as np
@@ -31,7 +31,7 @@ def channel(curves, path, size, default, frames):
 def basis_quaternions(pose_bone, curves, frames):
     """The pose bone's animated rotation relative to rest at ``frames``, whatever its rotation
     mode, as unit quaternions (frames, 4) in scipy's (x, y, z, w) order."""
-    base = f'pose.bones["{pose_bone.name}"].'
+    base = pose_bone.path_from_id() + "."  # names escaped as the curves have them
     mode = pose_bone.rotation_mode
     if mode == "QUATERNION":
         wxyz = channel(curves, base + "rotation_quaternion", 4, pose_bone.rotation_quaternion,
@@ -126,8 +126,8 @@ def _bone_curves(obj, action):
 def pose_matrices(obj, frames):
     """Every pose bone's matrix in armature space at ``frames`` (shape (n,)), by forward
     kinematics on the action: ``(names, (n, bones, 4, 4))``, or None when the armature has
-    something this does not reproduce (enabled constraints, drivers, NLA, a moving object, a parent,
-    bones with other inheritance, the rest position shown)."""
+    something this does not reproduce (enabled constraints, drivers, NLA, a moving object, a
+    parent, bones with other inheritance, the rest position shown)."""
     action = _action_alone(obj)
     if (action is None or obj.parent is not None or len(obj.constraints)
             or obj.data.pose_position != "POSE"
@@ -148,7 +148,7 @@ def pose_matrices(obj, frames):
         pose_bone = pose_bones[b]
         bone = pose_bone.bone
         rest = np.array(bone.matrix_local)
-        base = f'pose.bones["{pose_bone.name}"].'
+        base = pose_bone.path_from_id() + "."  # names escaped as the curves have them
         basis = np.zeros((len(frames), 4, 4))
         scale = channel(curves, base + "scale", 3, pose_bone.scale, frames)
         rotation = rotation_matrices(basis_quaternions(pose_bone, curves, frames))

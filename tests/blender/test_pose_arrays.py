@@ -12,6 +12,7 @@ from mathutils import Matrix
 from tests.conftest import ROOT, shared_path
 
 SAMPLES = sorted((ROOT / "samples").glob("*.bvh"))
+NAMES = ("b0", "b1", 'knee "left"', "b3")
 
 
 def worst_gap_m(obj, start, end):
@@ -40,9 +41,9 @@ def test_real_dog_capture_in_centimetres_matches_blender(scene):
 
 
 def chain(scene):
-    """Four bones in a chain (two connected), rotation modes quaternion, Euler XYZ, Euler ZXY
-    and axis-angle, keyed with Bezier curves on location, rotation and scale, the object
-    turned and scaled unevenly."""
+    """Four bones in a chain (two connected, one with quotes in its name), rotation modes
+    quaternion, Euler XYZ, Euler ZXY and axis-angle, keyed with Bezier curves on location,
+    rotation and scale, the object turned and scaled unevenly."""
     data = bpy.data.armatures.new("Rig")
     obj = bpy.data.objects.new("Rig", data)
     scene.collection.objects.link(obj)
@@ -51,7 +52,7 @@ def chain(scene):
     heads = [(0, 0, 0), (0, 0.3, 0.1), (0.1, 0.6, 0.1), (0.1, 0.8, -0.2)]
     bones = []
     for k, head in enumerate(heads):
-        bone = data.edit_bones.new(f"b{k}")
+        bone = data.edit_bones.new(NAMES[k])
         bone.head = head
         bone.tail = heads[k + 1] if k + 1 < len(heads) else (0.2, 0.9, -0.4)
         bone.roll = 0.3 * k
@@ -65,7 +66,7 @@ def chain(scene):
     modes = ["QUATERNION", "XYZ", "ZXY", "AXIS_ANGLE"]
     paths = {"QUATERNION": "rotation_quaternion", "AXIS_ANGLE": "rotation_axis_angle"}
     for k, mode in enumerate(modes):
-        pose_bone = obj.pose.bones[f"b{k}"]
+        pose_bone = obj.pose.bones[NAMES[k]]
         pose_bone.rotation_mode = mode
         for frame in range(1, 41, 6):
             t = frame / 10.0 + k
