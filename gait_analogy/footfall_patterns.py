@@ -26,6 +26,7 @@ _BORDER = 0.08  # duty factor: gaits this close to the walk's border may be anal
 _BORDER_LAG = 0.15  # ... if their hind-to-fore lags differ by no more than this
 _NEAR = 0.15  # stride fraction: a paw landing this close to the left hind is looked for around it
 GAITS = ("walk", "amble", "trot", "pace", "canter", "gallop", "bound")
+SYMMETRIC_GAITS = ("walk", "amble", "trot", "pace")
 
 
 @dataclass(frozen=True)
@@ -48,6 +49,12 @@ class FootfallPattern:
     order: tuple
     stride_period: float
     strides: int
+
+    @property
+    def symmetric(self) -> bool:
+        """Whether the two paws of each pair land half a stride apart (walk, amble, trot, pace),
+        as against the gallops and bounds, whose pairs land close together."""
+        return self.gait in SYMMETRIC_GAITS
 
     @property
     def hind_fore_lag(self) -> float:
