@@ -157,8 +157,8 @@ def _footfall_page(figure, motions, _report):
         axis.set_xlim(0, 100 * diagram["strides"])
         for k in range(1, int(diagram["strides"]) + 1):
             axis.axvline(100 * k, color="grey", linewidth=0.8, linestyle="--")
-        axis.set_xlabel(f"% of the stride (stride {diagram['stride_s']:.2f} s; from the left "
-                        f"hind touchdown at frame {diagram['start_frame']})", fontsize=8)
+        axis.set_xlabel(f"% of the stride (stride {diagram['stride_s']:.2f} s; 0 % at frame "
+                        f"{diagram['start_frame']} of the motion)", fontsize=8)
         axis.grid(True, axis="x", alpha=0.3)
 
 
