@@ -23,7 +23,7 @@ import argparse
 import subprocess
 import sys
 import tempfile
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -52,14 +52,12 @@ class Case:
     """
 
     name: str
-    group: str
     files: tuple  # A, A', B paths for batch.py
     arrays: tuple  # A, A', B as Bvh for the baseline
     truth: ba.Bvh
     metres: float = 1.0
     y_up: bool = True
     product_args: tuple = ()
-    notes: list = field(default_factory=list)
 
 
 def z_up_metres(positions, metres, y_up):
@@ -148,7 +146,7 @@ def real_cases(folder):
             files = tuple(_write(m, folder, f"{name}_{r}") for m, r in
                           ((a, "A"), (a2, "A2"), (b, "B")))
             frames = () if a_frames is None else as_cut(a, a2, b)
-            cases.append(Case(f"{label}, {cond_name}", "real", files, (a, a2, b), truth,
+            cases.append(Case(f"{label}, {cond_name}", files, (a, a2, b), truth,
                               metres=0.01, product_args=("--paws", REAL_PAWS, *frames)))
     return cases
 
@@ -161,13 +159,13 @@ def made_up_cases(folder):
     truth = _synthetic_truth("hip_dysplasia", y_up=True)
     files = (SAMPLES / "labrador_healthy.bvh", SAMPLES / "labrador_hip_dysplasia.bvh",
              SAMPLES / "german_shepherd_healthy.bvh")
-    cases = [Case("made-up, own hip dysplasia", "made-up", files, (lab, own, gsd), truth,
+    cases = [Case("made-up, own hip dysplasia", files, (lab, own, gsd), truth,
                   product_args=as_cut(lab, own, gsd))]
     for cond_name, cond in co.CONDITIONS.items():
         a2, truth = co.apply(lab, cond, co.CANINE_PAWS), co.apply(gsd, cond, co.CANINE_PAWS)
         name = f"madeup_{cond_name}"
         files = (files[0], _write(a2, folder, f"{name}_A2"), files[2])
-        cases.append(Case(f"made-up, {cond_name}", "made-up", files, (lab, a2, gsd), truth,
+        cases.append(Case(f"made-up, {cond_name}", files, (lab, a2, gsd), truth,
                           product_args=as_cut(lab, a2, gsd)))
     return cases
 
@@ -187,7 +185,7 @@ def marker_cases():
                                                  "german_shepherd_healthy"))
     arrays = tuple(ba.from_motion(*markers_to_motion.motion_from_c3d(f)[:2]) for f in files)
     truth = _synthetic_truth("hip_dysplasia", y_up=False)
-    return [Case("markers, own hip dysplasia", "markers", files, arrays, truth, y_up=False)]
+    return [Case("markers, own hip dysplasia", files, arrays, truth, y_up=False)]
 
 
 def main(argv=None):

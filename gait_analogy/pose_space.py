@@ -88,7 +88,8 @@ def _travel_columns(motion: Motion) -> list:
 
 
 def to_pose_space(motion: Motion, ref: Reference) -> Motion:
-    """Rotation DOFs as rotation vectors (degrees) about ``ref``'s mean pose, in body axes."""
+    """Rotation DOFs as rotation vectors (degrees) about ``ref``'s mean pose, in body axes,
+    and the root's travel as the distance from the first frame."""
     values = motion.values.copy()
     travel = _travel_columns(motion)
     values[:, travel] = _distance(values[:, travel], motion.fps)
