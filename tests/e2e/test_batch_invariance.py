@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
+from tests.conftest import shared_path
 from tests.e2e.conftest import SAMPLES, batch_runner
 from tools import bvh_arrays as ba
 
@@ -115,3 +116,27 @@ def test_a_prime_equal_to_a_gives_b(run_batch, tmp_path, inputs):
     truth = positions_m(target)
     assert made.shape == truth.shape
     assert 100 * float(np.abs(made - truth).max()) < 0.1
+
+
+def test_the_real_dog_turned_moved_and_in_metres_gives_the_same_b_prime(run_batch, tmp_path):
+    """Another lab's rig in centimetres: three trotting strides as A, a hip-dysplasia-like A'
+    made from them, three later strides of a 10 % smaller dog as B; paws and frames given."""
+    from tools import conditions
+
+    session = ba.read(shared_path("dog-captures", "D1_009_KAN01_002.bvh"))
+    healthy = ba.cropped(session, 232, 324)
+    affected = conditions.apply(healthy, conditions.CONDITIONS["hip_dysplasia_like"],
+                                conditions.BVH_DOG_PAWS)
+    target = ba.scaled(ba.cropped(session, 385, 472), 0.9)
+    inputs = (healthy, affected, target)
+    extra = ["--paws", "LH=LeftFoot,LF=LeftHand,RH=RightFoot,RF=RightHand"]
+    for role, bvh in zip(("healthy", "affected", "target"), inputs, strict=True):
+        extra += [f"--{role}-frames", "1", str(bvh.frames)]
+    base, stdout = synthesize(run_batch, tmp_path / "cm", inputs, *extra)
+    assert "read in centimetres" in stdout
+    shifts = ([200.0, 0.0, -350.0], [-120.0, 0.0, 70.0], [410.0, 0.0, 220.0])  # cm
+    moved = [ba.scaled(ba.translated(ba.turned(bvh, angle), shift), 0.01)
+             for bvh, angle, shift in zip(inputs, (37.0, 110.0, -60.0), shifts, strict=True)]
+    result, _ = synthesize(run_batch, tmp_path / "m", moved, *extra)
+    back = ba.turned(ba.translated(result, -np.array(shifts[2]) / 100), 60.0)
+    assert max_mm(positions_m(back), positions_m(base)) < 0.1
