@@ -366,3 +366,25 @@ def test_analyse_an_armature_from_its_bone_heads_and_tails():
     assert gait.pattern.name == "lateral-sequence walk"
     assert gait.tips.shape == (motion.frames, 4, 3)
     assert fpat.circular(gait.phase[0] - 0.25) < 0.02
+
+
+def test_soft_tissue_movement_noise_and_gaps_leave_a_walk_a_walk():
+    """Marker captures of other labs: the paw markers move 1.5 cm on the skin (peak to peak,
+    at 2 Hz, each its own phase), with 3 mm noise and 5 % of each paw's frames lost in gaps of
+    6."""
+    fps = 100.0
+    clean = tips(LAB, strides=4, fps=fps, phase=0.3)
+    rng = np.random.default_rng(11)
+    t = np.arange(len(clean)) / fps
+    wobble = 0.0075 * np.sin(2 * np.pi * 2.0 * t[:, None, None] + rng.uniform(0, 6, (1, 4, 3)))
+    marked = clean + wobble * [1.0, 1.0, 0.3] + rng.normal(scale=0.003, size=clean.shape)
+    for p in range(4):
+        for start in rng.choice(len(clean) - 6, size=len(clean) // 120, replace=False):
+            marked[start:start + 6, p] = np.nan
+    truth = fpat.footfall_pattern(ff.find_footfalls(clean, fps))
+    found = fpat.footfall_pattern(ff.find_footfalls(marked, fps))
+    assert found.name == "lateral-sequence walk"
+    assert found.duty_factor == pytest.approx(truth.duty_factor, abs=0.06)
+    for label in pw.PAW_LABELS[1:]:
+        assert fpat.circular(found.lags[label] - truth.lags[label]) < 0.04, label
+    assert found.stride_period == pytest.approx(truth.stride_period, rel=0.03)
