@@ -205,7 +205,7 @@ def joint_angle(above: np.ndarray, at: np.ndarray, below: np.ndarray) -> np.ndar
 
 
 def root_drop(roots: np.ndarray, targets: np.ndarray, weights: np.ndarray, reach: np.ndarray,
-              blend: int, limit: float = np.inf) -> np.ndarray:
+              blend: int, limit=np.inf) -> np.ndarray:
     """How far to lower the root (frames,), m, so each held paw's target is within reach.
 
     Parameters
@@ -220,9 +220,10 @@ def root_drop(roots: np.ndarray, targets: np.ndarray, weights: np.ndarray, reach
         The longest distance each chain may span (m).
     blend : int
         The lowering is eased in and out over this many frames, never less than needed.
-    limit : float
-        The most the root is lowered (m); a target still out of reach is reached as nearly as
-        the chain goes.
+    limit : float or (frames,) array
+        The most the root is lowered (m), on every frame or per frame (so that paws not held
+        are not pushed into the floor); a target still out of reach is reached as nearly as the
+        chain goes.
     """
     horizontal = np.linalg.norm(roots[..., :2] - targets[..., :2], axis=-1)
     reach = np.asarray(reach, dtype=np.float64)[:, None]
@@ -236,7 +237,7 @@ def root_drop(roots: np.ndarray, targets: np.ndarray, weights: np.ndarray, reach
     if blend > 0 and drop.any():
         width = 2 * blend + 1
         held = np.pad(maximum_filter1d(drop, width, mode="nearest"), blend, mode="edge")
-        drop = np.convolve(held, np.full(width, 1.0 / width), mode="valid")
+        drop = np.minimum(np.convolve(held, np.full(width, 1.0 / width), mode="valid"), limit)
     return drop
 
 

@@ -127,8 +127,10 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
         np.stack([targets[p] for p in held]),
         np.stack([weights[p].sum(axis=0) for p in held]),
         np.array([reach[p] * _REACH for p in held]), blend,
-        _LOWEST * float(np.mean(list(reach.values()))))
+        np.minimum(_LOWEST * float(np.mean(list(reach.values()))),
+                   _room_below(tails, index, result.plants, weights)))
     heads[..., 2] -= drop[:, None]  # where the joints will be once the root is lowered
+    lift = np.outer(drop, [0.0, 0.0, 1.0])  # a held paw keeps its height: the legs bend more
     tails[..., 2] -= drop[:, None]
     bends = {paw: footplant.bend_directions(heads[:, index[chains[paw][0]]],
                                             heads[:, index[chains[paw][1]]],
@@ -146,7 +148,8 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
             chain = chains[paw]
             helpers += _hold(obj, action, paw, chain, result.plants[paw], weights[paw],
                              heads[:, index[chain[0]]], heads[:, index[chain[1]]],
-                             tails[:, index[paw]], bends[paw], axes[paw], reach[paw], start)
+                             tails[:, index[paw]] + lift, bends[paw], axes[paw], reach[paw],
+                             start)
         _bake(obj, action, chains, start, end)
     except BaseException:
         _remove(obj, action, helpers)
@@ -219,6 +222,20 @@ def _span(obj, chain):
     points = [world @ obj.data.bones[b].head_local for b in chain]
     points.append(world @ obj.data.bones[chain[-1]].tail_local)
     return float(sum((b - a).length for a, b in zip(points[:-1], points[1:], strict=True)))
+
+
+def _room_below(tails, index, plants, weights):
+    """(frames,) m: how far the root may go down before a paw not (fully) held goes below its
+    own ground level (its median height over its plants)."""
+    room = np.full(tails.shape[0], np.inf)
+    for paw, paw_plants in plants.items():
+        if not paw_plants:
+            continue
+        z = tails[:, index[paw], 2]
+        ground = np.median(np.concatenate([z[p.start:p.stop] for p in paw_plants]))
+        free = weights[paw].sum(axis=0) < 1.0
+        room[free] = np.minimum(room[free], np.maximum(z[free] - ground, 0.0))
+    return room
 
 
 def _pulled_targets(tip, plants, weights):
