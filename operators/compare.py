@@ -8,6 +8,7 @@ from bpy.props import BoolProperty, IntProperty, IntVectorProperty, StringProper
 
 from ..gait_analogy.errors import GaitAnalogyError
 from ..scene.keys import INPUT_KEYS, PREVIEW_SIZE, RESULT_KEY, find_layout
+from .guard import all_or_nothing
 
 
 def roles_of_result(obj):
@@ -39,6 +40,7 @@ class GAIT_OT_compare(bpy.types.Operator):
             return False
         return True
 
+    @all_or_nothing
     def execute(self, context):
         from ..gait_analogy import strides
         from ..scene import compare
@@ -83,6 +85,7 @@ class GAIT_OT_render_preview(bpy.types.Operator):
         context.window_manager.fileselect_add(self)
         return {"RUNNING_MODAL"}
 
+    @all_or_nothing
     def execute(self, context):
         from ..scene import preview_video
 

@@ -8,6 +8,7 @@ from bpy_extras.io_utils import ImportHelper
 
 from ..gait_analogy import GaitAnalogyError
 from ..gait_analogy.units import UNIT_NAMES
+from .guard import all_or_nothing
 
 UNITS = (
     ("auto", "From Size", "Metres, unless the skeleton is implausible for a dog in metres: "
@@ -32,6 +33,7 @@ class GAIT_OT_import_bvh(bpy.types.Operator, ImportHelper):
     unit: EnumProperty(name="Unit", items=UNITS, default="auto",
                        description="The unit of the file's lengths (BVH files do not say)")
 
+    @all_or_nothing
     def execute(self, context):
         from ..scene import files
 

@@ -125,3 +125,13 @@ def test_a_refused_synthesis_is_reported_and_adds_nothing(scene, dogs):
     with pytest.raises(RuntimeError, match="do not share their bones"):
         bpy.ops.gait.synthesize(healthy="Lab", affected="Lab HD", target="GSD")
     assert file_state(scene) == before
+
+
+def test_importing_bvh_files_of_which_one_is_bad_leaves_none_behind(scene, dogs, tmp_path):
+    (tmp_path / "lab.bvh").write_bytes((SAMPLES / "labrador_healthy.bvh").read_bytes())
+    (tmp_path / "notes.bvh").write_text("HIERARCHY\nnot a skeleton\n")
+    before = file_state(scene)
+    with pytest.raises(RuntimeError, match="notes.bvh"):
+        bpy.ops.gait.import_bvh(directory=str(tmp_path),
+                                files=[{"name": "lab.bvh"}, {"name": "notes.bvh"}])
+    assert file_state(scene) == before  # the good file's armature is not left alone either
