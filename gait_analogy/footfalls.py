@@ -18,6 +18,7 @@ from .paws import PAW_LABELS, PAW_NAMES
 
 _SMOOTH_S = 0.02  # Gaussian smoothing of paw trajectories before detection (s)
 _MIN_VALID = 0.5  # fraction of frames a paw must have data in
+_STILL = 0.005  # fraction of the dog's size per second: speeds this close are equally slow
 _LOW = 0.1  # a stance goes on while the paw is within this fraction of its lift above ground
 
 
@@ -158,7 +159,7 @@ def find_footfalls(
         coarse = _hysteresis(height, horizontal[:, p], *thresholds)
         tolerance = max(0.015 * size, 4.5 * noise[p])
         refined = _refine(coarse, fine[:, p], horizontal[:, p], tolerance,
-                          (min_frames, min_swing_frames))
+                          (min_frames, min_swing_frames), _STILL * size)
         if rolling:
             lifted = np.abs(fine[:, p, 2] - ground[p])
             low = (lifted <= _LOW * np.percentile(lifted, 99)) & (horizontal[:, p] <= fast)
@@ -269,14 +270,16 @@ def _runs(mask):
     return list(zip(edges[::2], edges[1::2], strict=True))
 
 
-def _refine(coarse, position, speed, tolerance, min_frames):
+def _refine(coarse, position, speed, tolerance, min_frames, still):
     """Stances whose ends are where the paw leaves its planted position by ``tolerance`` (m).
 
     The planted position at each end of a coarse stance is where the paw was at its slowest
     frame in that third of the stance; a paw that slides while planted may drift from it at
     the rate it moves from one of those frames to the other. Only an excursion as long as the
     shortest swing ends a stance (shorter ones are noise). ``min_frames``: the shortest
-    stance and swing, in frames.
+    stance and swing, in frames. Speeds within ``still`` (m/s) of a third's slowest count as
+    equally slow, and the lowest of those frames is taken: a paw held still does not have its
+    plant placed by differences of a micrometre.
     """
     frames = coarse.shape[0]
     refined = np.zeros(frames, dtype=bool)
@@ -288,8 +291,8 @@ def _refine(coarse, position, speed, tolerance, min_frames):
         if stop <= start:
             continue
         third = max(1, (stop - start) // 3)
-        first = start + int(np.argmin(speed[start: start + third]))
-        last = stop - third + int(np.argmin(speed[stop - third: stop]))
+        first = _slowest(position, speed, start, start + third, still)
+        last = _slowest(position, speed, stop - third, stop, still)
         drift = np.linalg.norm(position[last] - position[first]) / max(last - first, 1)
         window = (position[floor:ceiling], np.arange(floor, ceiling), tolerance, drift)
         # The plant: the median over a few frames from the slowest one inwards (less noisy).
@@ -303,6 +306,13 @@ def _refine(coarse, position, speed, tolerance, min_frames):
         refined[touchdown:liftoff] = True
         floor = liftoff
     return refined
+
+
+def _slowest(position, speed, begin, end, still):
+    """The lowest frame of ``begin:end`` among those within ``still`` of its slowest speed."""
+    window = speed[begin:end]
+    candidates = np.flatnonzero(window <= window.min() + still)
+    return begin + int(candidates[np.argmin(position[begin + candidates, 2])])
 
 
 def _away(window, plant, frame, min_frames):
