@@ -8,6 +8,8 @@ says so; inches cannot be told from centimetres by size, so a file in inches nee
 given.
 """
 
+from dataclasses import dataclass
+
 from .errors import GaitAnalogyError
 
 METRES_PER_UNIT = {"m": 1.0, "cm": 0.01, "mm": 0.001, "in": 0.0254}
@@ -15,27 +17,40 @@ UNIT_NAMES = {"m": "metres", "cm": "centimetres", "mm": "millimetres", "in": "in
 PLAUSIBLE_REACH_M = (0.2, 3.0)
 
 
-def bvh_reach(text: str) -> float:
-    """The :func:`skeleton.reach` of a BVH file's hierarchy, in the file's units."""
+@dataclass(frozen=True)
+class BvhHierarchy:
+    """A BVH file's HIERARCHY section: joint names, parent indices (root -1), rest offsets
+    (joints, 3) in the file's units, each joint's channel names, end-site offsets by joint, and
+    the index of the ``MOTION`` token in the file's whitespace-split tokens."""
+
+    joints: tuple
+    parents: tuple
+    offsets: list
+    channels: tuple
+    ends: dict
+    motion: int
+
+
+def bvh_hierarchy(tokens: list) -> BvhHierarchy:
+    """Parse the HIERARCHY of a BVH file given as its whitespace-split ``tokens``."""
     import numpy as np  # here, not at import: the import operator's unit list needs none
 
-    from . import skeleton as sk
-
-    tokens = text.split()
-    parents, offsets, ends, stack = [], [], {}, []
+    joints, parents, offsets, channels, ends, stack = [], [], [], [], {}, []
     pending_end, i = False, 0
     try:
-        while i < len(tokens) and tokens[i] != "MOTION":
+        while tokens[i] != "MOTION":
             token = tokens[i]
             if token in ("ROOT", "JOINT"):
+                joints.append(tokens[i + 1])
                 parents.append(stack[-1] if stack else -1)
+                channels.append(())
                 offsets.append(np.zeros(3))
                 i += 2
                 continue
             if token == "End":
                 pending_end = True
             elif token == "{":
-                stack.append(-2 if pending_end else len(parents) - 1)
+                stack.append(-2 if pending_end else len(joints) - 1)
             elif token == "}":
                 stack.pop()
                 pending_end = False
@@ -47,12 +62,27 @@ def bvh_reach(text: str) -> float:
                     offsets[stack[-1]] = value
                 i += 4
                 continue
+            elif token == "CHANNELS":
+                count = int(tokens[i + 1])
+                channels[stack[-1]] = tuple(tokens[i + 2 : i + 2 + count])
+                i += 2 + count
+                continue
             i += 1
     except (IndexError, ValueError):
         raise GaitAnalogyError("its HIERARCHY section cannot be read") from None
-    if not parents:
+    if not joints:
         raise GaitAnalogyError("it holds no skeleton (no ROOT joint)")
-    return sk.reach(parents, np.array(offsets), ends)
+    return BvhHierarchy(tuple(joints), tuple(parents), offsets, tuple(channels), ends, i)
+
+
+def bvh_reach(text: str) -> float:
+    """The :func:`skeleton.reach` of a BVH file's hierarchy, in the file's units."""
+    import numpy as np
+
+    from . import skeleton as sk
+
+    hierarchy = bvh_hierarchy(text.split())
+    return sk.reach(list(hierarchy.parents), np.array(hierarchy.offsets), hierarchy.ends)
 
 
 def metres_per_unit(reach: float, unit: str = "auto") -> tuple:

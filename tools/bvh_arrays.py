@@ -17,6 +17,8 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from gait_analogy.units import bvh_hierarchy
+
 ROTATION_CHANNELS = ("Xrotation", "Yrotation", "Zrotation")
 POSITION_CHANNELS = ("Xposition", "Yposition", "Zposition")
 
@@ -53,44 +55,13 @@ class Bvh:
 def read(path) -> Bvh:
     """Parse a BVH file."""
     tokens = Path(path).read_text().split()
-    joints, parents, offsets, channels, ends = [], [], [], [], {}
-    stack, i, pending_end = [], 0, False
-    while tokens[i] != "MOTION":
-        token = tokens[i]
-        if token in ("ROOT", "JOINT"):
-            joints.append(tokens[i + 1])
-            parents.append(stack[-1] if stack else -1)
-            channels.append(())
-            offsets.append(np.zeros(3))
-            i += 2
-        elif token == "End":
-            pending_end = True
-            i += 2
-        elif token == "{":
-            stack.append(-2 if pending_end else len(joints) - 1)
-            i += 1
-        elif token == "}":
-            stack.pop()
-            pending_end = False
-            i += 1
-        elif token == "OFFSET":
-            value = np.array([float(v) for v in tokens[i + 1 : i + 4]])
-            if stack[-1] == -2:
-                ends[stack[-2]] = value
-            else:
-                offsets[stack[-1]] = value
-            i += 4
-        elif token == "CHANNELS":
-            count = int(tokens[i + 1])
-            channels[stack[-1]] = tuple(tokens[i + 2 : i + 2 + count])
-            i += 2 + count
-        else:
-            i += 1
+    hierarchy = bvh_hierarchy(tokens)
+    joints, channels, i = hierarchy.joints, hierarchy.channels, hierarchy.motion
     frames = int(tokens[i + 2])
     frame_time = float(tokens[i + 5])
     width = sum(len(c) for c in channels)
     data = np.array(tokens[i + 6 : i + 6 + frames * width], dtype=np.float64)
-    return Bvh(tuple(joints), tuple(parents), np.array(offsets), tuple(channels), ends,
+    return Bvh(joints, hierarchy.parents, np.array(hierarchy.offsets), channels, hierarchy.ends,
                frame_time, data.reshape(frames, width))
 
 
