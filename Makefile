@@ -3,7 +3,8 @@
 #
 # One environment per Blender, each with its own bpy module:
 #   .venv      Python 3.11, bpy 5.0.1, numpy 1.26.4 (requirements.txt): development, `make
-#              package`, and the whole suite
+#              package`, the core and the Blender-side unit tests (e2e and packaging run on
+#              4.2, 4.5 and 5.3, which keeps `make test` under 30 minutes on 2 cores)
 #   .venv-4.2  Python 3.11, bpy 4.2.23, numpy 1.26.4 (Blender 4.2 LTS)
 #   .venv-4.5  Python 3.11, bpy 4.5.17, numpy 1.26.4 (Blender 4.5 LTS)
 #   .venv-5.3  Python 3.13, bpy 5.3.1, numpy 2 (the current Blender): `make demo`, and the
@@ -45,7 +46,7 @@ lint: $(VENV)/installed
 	$(PY) -m ruff check .
 
 test-5.0: $(VENV)/installed
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q tests/core tests/blender
 
 test-4.2 test-4.5: test-%: .venv-%/installed $(VENV)/installed
 	$(BUILD_WITH) .venv-$*/bin/python -m pytest -q $(BLENDER_TESTS)
