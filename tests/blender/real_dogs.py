@@ -2,12 +2,13 @@
 imported (Blender's BVH importer at 0.01: the files are in centimetres) and how their paw
 sliding is measured without the contact detector."""
 
-from pathlib import Path
 
 import bpy
 import numpy as np
 
-CAPTURES = Path(__file__).resolve().parents[2].parent / "shared" / "dog-captures"
+from tests.conftest import SHARED, shared_path
+
+CAPTURES = SHARED / "dog-captures"
 FEET = {"LH": "LeftFoot", "LF": "LeftHand", "RH": "RightFoot", "RF": "RightHand"}
 GAITS = {  # what the dog does in each capture (../shared/dog-captures/README.md)
     "D1_008_KAN01_001": "walk", "D1_053_KAN01_001": "walk", "D1_047z_KAN01_005": "walk",
@@ -16,10 +17,8 @@ GAITS = {  # what the dog does in each capture (../shared/dog-captures/README.md
 
 
 def capture(stem):
-    """The path of a shared capture; an AssertionError (a failure, not a skip) if missing."""
-    path = CAPTURES / f"{stem}.bvh"
-    assert path.is_file(), f"{path} is missing: the real dog captures live in ../shared"
-    return path
+    """The path of a shared capture; the calling test fails (never skips) if it is missing."""
+    return shared_path("dog-captures", f"{stem}.bvh")
 
 
 def import_centimetre_bvh(path):
