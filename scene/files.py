@@ -92,32 +92,41 @@ def export_bvh(obj, path, fps, frame_count):
     time and ``frame_count`` how many frames from the scene's start frame it holds. The
     exporter writes armature space as it is, so a temporary copy whose rest pose is turned from
     Blender's Z-up to Y-up is exported (the pose, stored relative to each bone's rest, turns with
-    it) and removed again; ``obj`` is not changed.
+    it) and removed again; ``obj`` is not changed. The copy is exported from a scene of its own:
+    the exporter steps that scene frame by frame, and the current scene would evaluate every
+    other animated object at each step too (what the copy's constraints or parent depend on is
+    evaluated all the same).
     """
     _require_addon(path, "export")
     scene = bpy.context.scene
     set_scene_rate(scene, fps)
-    view_layer = bpy.context.view_layer
+    start = scene.frame_start
+    export_scene = bpy.data.scenes.new(f"{obj.name} BVH export")
+    set_scene_rate(export_scene, fps)
+    export_scene.frame_start = start
+    view_layer = export_scene.view_layers[0]
     copy = obj.copy()
     copy.data = obj.data.copy()
-    scene.collection.objects.link(copy)
+    export_scene.collection.objects.link(copy)
     try:
-        for other in view_layer.objects:
-            other.select_set(False)
-        copy.select_set(True)
-        view_layer.objects.active = copy
-        copy.matrix_world = Matrix.Rotation(-math.pi / 2, 4, "X") @ obj.matrix_world
-        view_layer.update()
-        bpy.ops.object.transform_apply(location=False, rotation=True, scale=True)
-        Path(path).parent.mkdir(parents=True, exist_ok=True)
-        start = scene.frame_start
-        bpy.ops.export_anim.bvh(
-            filepath=str(path), check_existing=False, frame_start=start,
-            frame_end=start + frame_count - 1, global_scale=1.0, rotate_mode="NATIVE",
-            root_transform_only=True,
-        )
+        with bpy.context.temp_override(scene=export_scene, view_layer=view_layer,
+                                       active_object=copy, object=copy,
+                                       selected_objects=[copy],
+                                       selected_editable_objects=[copy]):
+            copy.select_set(True)
+            view_layer.objects.active = copy
+            copy.matrix_world = Matrix.Rotation(-math.pi / 2, 4, "X") @ obj.matrix_world
+            view_layer.update()
+            bpy.ops.object.transform_apply(location=False, rotation=True, scale=True)
+            Path(path).parent.mkdir(parents=True, exist_ok=True)
+            bpy.ops.export_anim.bvh(
+                filepath=str(path), check_existing=False, frame_start=start,
+                frame_end=start + frame_count - 1, global_scale=1.0, rotate_mode="NATIVE",
+                root_transform_only=True,
+            )
     finally:
         data = copy.data
         bpy.data.objects.remove(copy)
         bpy.data.armatures.remove(data)
+        bpy.data.scenes.remove(export_scene)
     return Path(path)
