@@ -23,6 +23,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from . import quaternions
 from . import skeleton as sk
 from .errors import GaitAnalogyError
 
@@ -206,7 +207,8 @@ def _turned_root(motion: Motion, values: np.ndarray, angle: float) -> None:
     if columns is None or angle == 0.0:
         return
     turn = Rotation.from_rotvec([0.0, 0.0, angle])
-    values[:, columns] = sk.euler_from_rotations(turn * sk.rotations_from_euler(values[:, columns]))
+    values[:, columns] = sk.euler_from_rotations(
+        quaternions.compose(turn, sk.rotations_from_euler(values[:, columns])))
 
 
 def to_analysis_space(motion: Motion) -> tuple:

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from . import quaternions
 from . import skeleton as sk
 from .motion import Motion
 
@@ -66,7 +67,8 @@ def _world(motion: Motion, local: dict) -> dict:
     def of(joint):
         if joint not in world:
             parent = parents.get(joint)
-            world[joint] = local[joint] if parent not in local else of(parent) * local[joint]
+            world[joint] = (local[joint] if parent not in local
+                            else quaternions.compose(of(parent), local[joint]))
         return world[joint]
 
     for joint in local:
@@ -94,8 +96,9 @@ def to_pose_space(motion: Motion, ref: Reference) -> Motion:
     travel = _travel_columns(motion)
     values[:, travel] = _distance(values[:, travel], motion.fps)
     for joint in ref.joints:
-        deviation = ref.mean[joint].inv() * _rotations(motion, joint)
-        vector = _continuous(deviation.as_rotvec())
+        deviation = quaternions.product(ref.mean[joint].inv().as_quat(),
+                                        _rotations(motion, joint).as_quat())
+        vector = _continuous(quaternions.rotation_vectors(deviation))
         columns = [motion.index(f"{joint}.rot_{axis}") for axis in "xyz"]
         values[:, columns] = np.degrees(ref.body[joint].apply(vector))
     return motion.with_values(values)
@@ -110,8 +113,8 @@ def from_pose_space(motion: Motion, ref: Reference) -> Motion:
     for joint in ref.joints:
         columns = [motion.index(f"{joint}.rot_{axis}") for axis in "xyz"]
         vector = ref.body[joint].inv().apply(np.radians(values[:, columns]))
-        values[:, columns] = sk.euler_from_rotations(ref.mean[joint] *
-                                                     Rotation.from_rotvec(vector))
+        values[:, columns] = sk.euler_from_rotations(
+            quaternions.compose(ref.mean[joint], Rotation.from_rotvec(vector)))
     return motion.with_values(values)
 
 

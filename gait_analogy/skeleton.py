@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from . import quaternions
 from .errors import GaitAnalogyError
 
 if TYPE_CHECKING:
@@ -33,7 +34,8 @@ PAWS = ("rear_paw_L", "front_paw_L", "rear_paw_R", "front_paw_R")
 
 def rotations_from_euler(angles: np.ndarray) -> Rotation:
     """Rotations from Euler angles (frames, 3) in degrees, columns rot_x, rot_y, rot_z."""
-    return Rotation.from_euler(EULER_ORDER, np.asarray(angles)[:, _XYZ_TO_ORDER], degrees=True)
+    radians = np.radians(np.asarray(angles, dtype=np.float64)[:, _XYZ_TO_ORDER])
+    return Rotation.from_quat(quaternions.from_euler(EULER_ORDER, radians))
 
 
 def euler_from_rotations(rotations: Rotation) -> np.ndarray:
@@ -130,7 +132,7 @@ def forward_kinematics(skeleton: Skeleton, motion: "Motion") -> tuple:
             rotations.append(local)
         else:
             positions[:, j] = positions[:, parent] + rotations[parent].apply(skeleton.offsets[j])
-            rotations.append(rotations[parent] * local)
+            rotations.append(quaternions.compose(rotations[parent], local))
     return positions, rotations
 
 

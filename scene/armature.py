@@ -14,6 +14,7 @@ import numpy as np
 from mathutils import Matrix, Vector
 from scipy.spatial.transform import Rotation
 
+from ..gait_analogy import quaternions
 from ..gait_analogy import skeleton as sk
 from ..gait_analogy.errors import GaitAnalogyError
 from ..gait_analogy.motion import Motion
@@ -154,7 +155,7 @@ def read_motion(obj, frame_start=None, frame_end=None):
     for bone_name, frame in bone_rest_frames(obj).items():
         basis = pose_arrays.basis_quaternions(obj.pose.bones[bone_name], curves, frames)
         rest = Rotation.from_matrix(frame).as_quat()
-        turned = pose_arrays.change_of_frame(rest, basis)  # R_j = B_j basis_j B_j^-1
+        turned = quaternions.change_of_frame(rest, basis)  # R_j = B_j basis_j B_j^-1
         columns.append(sk.euler_from_rotations(Rotation.from_quat(turned)))
         names += [f"{bone_name}.rot_{axis}" for axis in "xyz"]
     values = np.concatenate(columns, axis=1)
@@ -180,7 +181,7 @@ def write_motion(obj, motion, action_name):
         pose_bone.rotation_mode = "QUATERNION"
         rest = Rotation.from_matrix(frames_of[bone.name]).as_quat()
         angles = np.stack([motion.curve(f"{bone.name}.rot_{a}") for a in "xyz"], axis=1)
-        quat = pose_arrays.change_of_frame(pose_arrays.inverse(rest),
+        quat = quaternions.change_of_frame(quaternions.inverse(rest),
                                            sk.rotations_from_euler(angles).as_quat())
         quat = _continuous_quaternions(quat)[:, [3, 0, 1, 2]]
         path = pose_bone.path_from_id("rotation_quaternion")

@@ -12,6 +12,7 @@ evaluates the scene instead.
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from ..gait_analogy import quaternions
 from . import animation
 
 _TRANSFORMS = ("location", "rotation_quaternion", "rotation_euler", "rotation_axis_angle",
@@ -47,35 +48,9 @@ def basis_quaternions(pose_bone, curves, frames):
         quat[norm[:, 0] == 0] = (0.0, 0.0, 0.0, 1.0)  # no axis: no rotation, as in Blender
     else:  # Euler: the first axis of the mode turns first, about the bone's fixed axes
         euler = channel(curves, base + "rotation_euler", 3, pose_bone.rotation_euler, frames)
-        quat = np.tile([0.0, 0.0, 0.0, 1.0], (len(frames), 1))
-        for axis in mode:
-            k = "XYZ".index(axis)
-            turn = np.zeros((len(frames), 4))
-            turn[:, k] = np.sin(euler[:, k] / 2)
-            turn[:, 3] = np.cos(euler[:, k] / 2)
-            quat = quaternion_product(turn, quat)
+        quat = quaternions.from_euler(mode.lower(),
+                                      euler[:, ["XYZ".index(axis) for axis in mode]])
     return quat / np.linalg.norm(quat, axis=1, keepdims=True)
-
-
-def quaternion_product(a, b):
-    """Hamilton products ``a b`` of quaternions (n, 4) or (4,) in (x, y, z, w) order: the
-    rotation ``b`` then ``a``. Elementwise numpy, many times faster than scipy's."""
-    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
-    av, aw, bv, bw = a[..., :3], a[..., 3:], b[..., :3], b[..., 3:]
-    vector = aw * bv + bw * av + np.cross(av, bv)
-    scalar = aw * bw - np.sum(av * bv, axis=-1, keepdims=True)
-    return np.concatenate([vector, scalar], axis=-1)
-
-
-def inverse(quat):
-    """The inverse of unit quaternions (n, 4) or (4,) in (x, y, z, w) order."""
-    return np.asarray(quat, dtype=np.float64) * (-1.0, -1.0, -1.0, 1.0)
-
-
-def change_of_frame(frame, quat):
-    """``frame quat frame^-1`` for unit quaternions: the rotations ``quat`` (n, 4) seen from
-    the frame turned by ``frame`` (4,), all in (x, y, z, w) order."""
-    return quaternion_product(frame, quaternion_product(quat, inverse(frame)))
 
 
 def rotation_matrices(quat):

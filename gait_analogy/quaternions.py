@@ -1,0 +1,67 @@
+"""Unit quaternions over many frames at once, as numpy arrays in scipy's (x, y, z, w) order.
+
+scipy's ``Rotation`` takes milliseconds per call for some operations on 10,000 rotations
+(products, ``from_euler``, ``as_rotvec``), which a long capture pays per joint; these are the
+same operations elementwise in numpy. Shapes: (n, 4) or (4,) quaternions, broadcast as numpy
+does; angles in radians.
+"""
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+_AXES = "xyz"
+
+
+def product(a, b):
+    """Hamilton products ``a b``: the rotation ``b`` then ``a``."""
+    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    av, aw, bv, bw = a[..., :3], a[..., 3:], b[..., :3], b[..., 3:]
+    vector = aw * bv + bw * av + np.cross(av, bv)
+    scalar = aw * bw - np.sum(av * bv, axis=-1, keepdims=True)
+    return np.concatenate([vector, scalar], axis=-1)
+
+
+def inverse(quat):
+    """The inverse of unit quaternions."""
+    return np.asarray(quat, dtype=np.float64) * (-1.0, -1.0, -1.0, 1.0)
+
+
+def change_of_frame(frame, quat):
+    """``frame quat frame^-1``: the rotations ``quat`` seen from the frame turned by ``frame``."""
+    return product(frame, product(quat, inverse(frame)))
+
+
+def about_axis(axis, angles):
+    """Turns by ``angles`` (n,) radians about the fixed axis ``axis`` ("x", "y" or "z")."""
+    angles = np.asarray(angles, dtype=np.float64)
+    quat = np.zeros((len(angles), 4))
+    quat[:, _AXES.index(axis)] = np.sin(angles / 2)
+    quat[:, 3] = np.cos(angles / 2)
+    return quat
+
+
+def from_euler(order, angles):
+    """Rotations from Euler angles (n, 3) in radians about fixed axes (extrinsic, as scipy's
+    lower-case ``order`` such as "zxy"): column k turns about ``order[k]``, the first first."""
+    angles = np.asarray(angles, dtype=np.float64)
+    quat = about_axis(order[0], angles[:, 0])
+    for k in (1, 2):
+        quat = product(about_axis(order[k], angles[:, k]), quat)
+    return quat
+
+
+def rotation_vectors(quat):
+    """Rotation vectors (n, 3) in radians, angles within [0, pi], of unit quaternions (n, 4)."""
+    quat = np.asarray(quat, dtype=np.float64)
+    quat = np.where(quat[:, 3:] < 0, -quat, quat)  # the same rotation, by at most half a turn
+    sine = np.linalg.norm(quat[:, :3], axis=1)
+    angle = 2 * np.arctan2(sine, quat[:, 3])
+    scale = np.full_like(angle, 2.0)  # angle / sine tends to 2 towards no rotation
+    turned = sine > 1e-12
+    scale[turned] = angle[turned] / sine[turned]
+    return quat[:, :3] * scale[:, None]
+
+
+def compose(a: Rotation, b: Rotation) -> Rotation:
+    """``a * b`` of scipy rotations (one or many each), by :func:`product`."""
+    return Rotation.from_quat(product(a.as_quat(), b.as_quat()))
