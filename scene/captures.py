@@ -5,7 +5,6 @@ from pathlib import Path
 import bpy
 import numpy as np
 
-from ..gait_analogy import c3d, marker_transfer, markers_to_motion
 from ..gait_analogy.errors import GaitAnalogyError
 from ..gait_analogy.markers import normal_label, segment_of
 from . import armature, files
@@ -18,6 +17,8 @@ def import_c3d_armature(path):
     markers, 3) in metres with NaN where a marker is not seen, frame for frame with the
     armature's action.
     """
+    from ..gait_analogy import markers_to_motion  # scipy.signal: only C3D inputs need it
+
     path = Path(path)
     if not path.is_file():
         raise GaitAnalogyError(f"{path}: no such file")
@@ -40,6 +41,8 @@ def export_c3d(result_obj, path, *, target_obj, markers=None):
     attached to its segment of the target and carried onto B' by forward kinematics; without,
     the markers are B''s joint positions (bone heads, and the tips of chain-ending bones).
     """
+    from ..gait_analogy import c3d, marker_transfer
+
     start, end = armature.frame_span(result_obj)
     if markers is None:
         names, heads, tails = armature.joint_positions(result_obj, start, end)
