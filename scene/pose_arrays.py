@@ -134,7 +134,7 @@ def pose_matrices(obj, frames):
         if bone.parent is None:
             matrices[:, b] = rest @ basis
         else:
-            offset = np.linalg.inv(np.array(bone.parent.matrix_local)) @ rest
+            offset = np.array(bone.parent.matrix_local.inverted()) @ rest
             matrices[:, b] = pose(index[bone.parent.name]) @ (offset @ basis)
         done[b] = True
         return matrices[:, b]

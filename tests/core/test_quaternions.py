@@ -1,0 +1,43 @@
+"""The numpy quaternion operations give scipy's rotations, to rounding."""
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from gait_analogy import quaternions
+
+RNG = np.random.default_rng(7)
+
+
+def _matrices(quat):
+    return Rotation.from_quat(quat).as_matrix()
+
+
+@pytest.mark.parametrize("order", ["zxy", "xyz", "zyx", "yzx"])
+def test_from_euler_is_scipys_extrinsic_rotation(order):
+    angles = RNG.uniform(-np.pi, np.pi, (500, 3))
+    ours = _matrices(quaternions.from_euler(order, angles))
+    np.testing.assert_allclose(ours, Rotation.from_euler(order, angles).as_matrix(), atol=1e-12)
+
+
+def test_products_of_one_and_many_rotations():
+    many, others = Rotation.random(300, random_state=1), Rotation.random(300, random_state=2)
+    one = Rotation.random(random_state=3)
+    for a, b in [(many, others), (one, many), (many, one)]:
+        np.testing.assert_allclose(quaternions.compose(a, b).as_matrix(), (a * b).as_matrix(),
+                                   atol=1e-12)
+    turned = quaternions.change_of_frame(one.as_quat(), many.as_quat())
+    np.testing.assert_allclose(_matrices(turned), (one * many * one.inv()).as_matrix(),
+                               atol=1e-12)
+
+
+def test_rotation_vectors_from_no_turn_to_half_a_turn():
+    axes = RNG.normal(size=(400, 3))
+    axes /= np.linalg.norm(axes, axis=1, keepdims=True)
+    angles = np.concatenate([[0.0, 1e-10, 1e-6], RNG.uniform(0, np.pi, 396), [np.pi]])
+    rotations = Rotation.from_rotvec(axes * angles[:, None])
+    for quat in (rotations.as_quat(), -rotations.as_quat()):  # both signs of each rotation
+        vectors = quaternions.rotation_vectors(quat)
+        np.testing.assert_allclose(_matrices(Rotation.from_rotvec(vectors).as_quat()),
+                                   rotations.as_matrix(), atol=1e-12)
+        np.testing.assert_allclose(np.linalg.norm(vectors, axis=1), angles, atol=1e-9)
