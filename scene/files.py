@@ -27,6 +27,18 @@ def bvh_frame_rate(path):
     raise GaitAnalogyError(f"{path}: not a BVH motion (no valid 'Frame Time:' line)")
 
 
+def _hierarchy_text(path):
+    """A BVH file's text up to its line with the MOTION keyword (all of it if it has none):
+    what its hierarchy is parsed from, without reading megabytes of motion."""
+    lines = []
+    with open(path, encoding="utf-8", errors="replace") as handle:
+        for line in handle:
+            lines.append(line)
+            if "MOTION" in line.split():
+                break
+    return "".join(lines)
+
+
 def _nice_rate(fps):
     """A whole-number rate where the file's rounded frame time lands within 0.01 % of it."""
     whole = round(fps)
@@ -49,7 +61,7 @@ def import_bvh(path, *, unit="auto", report=None):
     _require_addon(path, "import")
     fps = bvh_frame_rate(path)
     try:
-        reach = units.bvh_reach(path.read_text(encoding="utf-8", errors="replace"))
+        reach = units.bvh_reach(_hierarchy_text(path))
         scale, note = units.metres_per_unit(reach, unit)
     except GaitAnalogyError as error:
         raise GaitAnalogyError(f"{path}: not a readable BVH file ({error})") from None
