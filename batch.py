@@ -170,12 +170,13 @@ def run_synthesize(args):
         line = f"B' {index + 1}: {obj.name!r} ({obj[RESULT_KEY]})"
         if not args.no_cleanup:
             line += ", " + _clean_footskate(obj, args.paws)
-        motion = armature.read_motion(obj)
-        line += f", {motion.frames} frames at {motion.fps:g} fps"
+        first, last = armature.frame_span(obj)
+        frames, fps = last - first + 1, armature.frame_rate(obj)
+        line += f", {frames} frames at {fps:g} fps"
         inputs = {role: bpy.data.objects.get(obj[key]) for role, key in INPUT_KEYS.items()}
         if args.export_bvh:
             path = files.export_bvh(obj, _numbered(args.export_bvh, index, len(results)),
-                                    motion.fps, motion.frames)
+                                    fps, frames)
             line += f", BVH {path}"
         if args.export_c3d:
             path = captures.export_c3d(obj, _numbered(args.export_c3d, index, len(results)),
