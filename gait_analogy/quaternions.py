@@ -63,6 +63,23 @@ def rotation_vectors(quat):
     return quat[:, :3] * scale[:, None]
 
 
+def matrices(quat):
+    """(n, 3, 3) rotation matrices of quaternions (n, 4), normalised first."""
+    quat = np.asarray(quat, dtype=np.float64)
+    x, y, z, w = np.moveaxis(quat / np.linalg.norm(quat, axis=-1, keepdims=True), -1, 0)
+    out = np.empty(quat.shape[:-1] + (3, 3))
+    out[..., 0, 0] = 1 - 2 * (y * y + z * z)
+    out[..., 0, 1] = 2 * (x * y - z * w)
+    out[..., 0, 2] = 2 * (x * z + y * w)
+    out[..., 1, 0] = 2 * (x * y + z * w)
+    out[..., 1, 1] = 1 - 2 * (x * x + z * z)
+    out[..., 1, 2] = 2 * (y * z - x * w)
+    out[..., 2, 0] = 2 * (x * z - y * w)
+    out[..., 2, 1] = 2 * (y * z + x * w)
+    out[..., 2, 2] = 1 - 2 * (x * x + y * y)
+    return out
+
+
 def compose(a: Rotation, b: Rotation) -> Rotation:
     """``a * b`` of scipy rotations (one or many each), by :func:`product`."""
     return Rotation.from_quat(product(a.as_quat(), b.as_quat()))

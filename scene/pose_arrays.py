@@ -10,7 +10,6 @@ evaluates the scene instead.
 """
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from ..gait_analogy import quaternions
 from . import animation
@@ -51,11 +50,6 @@ def basis_quaternions(pose_bone, curves, frames):
         quat = quaternions.from_euler(mode.lower(),
                                       euler[:, ["XYZ".index(axis) for axis in mode]])
     return quat / np.linalg.norm(quat, axis=1, keepdims=True)
-
-
-def rotation_matrices(quat):
-    """(n, 3, 3) matrices of unit quaternions (n, 4) in (x, y, z, w) order."""
-    return Rotation.from_quat(quat).as_matrix()
 
 
 def _plain_bone(pose_bone):
@@ -126,7 +120,7 @@ def pose_matrices(obj, frames):
         base = pose_bone.path_from_id() + "."  # names escaped as the curves have them
         basis = np.zeros((len(frames), 4, 4))
         scale = channel(curves, base + "scale", 3, pose_bone.scale, frames)
-        rotation = rotation_matrices(basis_quaternions(pose_bone, curves, frames))
+        rotation = quaternions.matrices(basis_quaternions(pose_bone, curves, frames))
         basis[:, :3, :3] = rotation * scale[:, None]
         if not bone.use_connect:  # a connected bone's head stays on its parent's tail
             basis[:, :3, 3] = channel(curves, base + "location", 3, pose_bone.location, frames)

@@ -41,3 +41,9 @@ def test_rotation_vectors_from_no_turn_to_half_a_turn():
         np.testing.assert_allclose(_matrices(Rotation.from_rotvec(vectors).as_quat()),
                                    rotations.as_matrix(), atol=1e-12)
         np.testing.assert_allclose(np.linalg.norm(vectors, axis=1), angles, atol=1e-9)
+
+
+def test_matrices_of_quaternions_of_any_length():
+    rotations = Rotation.random(200, random_state=4)
+    np.testing.assert_allclose(quaternions.matrices(3.0 * rotations.as_quat()),
+                               rotations.as_matrix(), atol=1e-12)
