@@ -61,3 +61,31 @@ def test_the_export_operator_writes_the_active_armature(scene, tmp_path):
     assert f"Frames: {motion.frames}" in path.read_text()
     bpy.context.view_layer.objects.active = None
     assert not bpy.ops.gait.export_bvh.poll()
+
+
+def test_an_export_keeps_what_constraints_on_other_objects_add(scene, tmp_path):
+    """The exporter steps a scene of its own; a Copy Location onto an animated empty of the
+    user's scene still moves the exported root (by the empty's 30 cm along X)."""
+    import bpy
+
+    skel, motion = lab()
+    obj = armature.create_armature(scene.collection, "Lab", skel, motion)
+    empty = bpy.data.objects.new("lead", None)
+    scene.collection.objects.link(empty)
+    for frame, x in ((1, 0.0), (motion.frames, 0.3)):
+        empty.location = (x, 0.0, 0.0)
+        empty.keyframe_insert("location", frame=frame)
+    plain = _root_positions(files.export_bvh(obj, tmp_path / "plain.bvh", 60.0, motion.frames))
+    follow = obj.pose.bones[skel.root].constraints.new("COPY_LOCATION")
+    follow.target, follow.use_offset = empty, True
+    led = _root_positions(files.export_bvh(obj, tmp_path / "led.bvh", 60.0, motion.frames))
+    moved = led - plain  # BVH is Y-up: Blender's X stays X
+    assert np.abs(moved[0]).max() < 1e-4
+    assert abs(moved[-1, 0] - 0.3) < 1e-4 and np.abs(moved[-1, 1:]).max() < 1e-4
+    assert len(bpy.data.scenes) == 1
+
+
+def _root_positions(path):
+    """(frames, 3) root positions of a BVH file written by the exporter."""
+    lines = path.read_text().split("MOTION")[1].strip().splitlines()[2:]
+    return np.array([[float(v) for v in line.split()[:3]] for line in lines])
