@@ -191,7 +191,10 @@ def _output_scene(views, cameras, frames, size, path):
         strip.scene_camera = cameras[view]
         strip.transform.offset_x = shift * width
         strip.blend_type = "ALPHA_OVER"
-        strip.frame_final_end = frames[1] + 1
+        if hasattr(strip, "right_handle"):  # 5.1 on; frame_final_end is deprecated there
+            strip.right_handle = frames[1] + 1
+        else:
+            strip.frame_final_end = frames[1] + 1
     settings = output.render.image_settings
     if hasattr(settings, "media_type"):  # 5.0: movies are a media type of their own
         settings.media_type = "VIDEO"
