@@ -3,8 +3,9 @@
 Points are indexed as :func:`paws.with_tails` gives them (bone heads, then the tails of
 chain-ending bones); ``paws`` maps LH, LF, RH, RF to point indices, as :func:`paws.find_paws`
 returns. The trunk runs from the joint the two hind limbs share (the pelvis) to the joint the
-two fore limbs share (the thorax); the head is the chain end, other than a paw, that lies
-farthest forward along the trunk.
+two fore limbs share (the thorax); the nose is the chain end, other than a paw, that lies
+farthest forward along the trunk (never the tail or the ears, however low they hang), and the
+head is the joint it hangs from. Strides, reports and the compare layout all use this one finder.
 """
 
 from dataclasses import dataclass
@@ -19,13 +20,14 @@ from .errors import GaitAnalogyError
 class Trunk:
     """Point indices: ``hips`` (left, right hip joint centres), ``shoulders`` (left, right
     first joints of the fore limbs), ``pelvis`` and ``thorax`` (the joints the hind and the fore
-    limbs hang from), ``head`` (the head bone's first joint)."""
+    limbs hang from), ``head`` (the head bone's first joint), ``nose`` (its chain end)."""
 
     hips: tuple
     shoulders: tuple
     pelvis: int
     thorax: int
     head: int
+    nose: int
 
 
 def find_trunk(parents, positions: np.ndarray, paws: dict) -> Trunk:
@@ -33,7 +35,7 @@ def find_trunk(parents, positions: np.ndarray, paws: dict) -> Trunk:
 
     ``parents`` (points,) parent indices, ``positions`` (frames, points, 3) world positions in
     metres (Z-up), ``paws`` label -> point index. Raises GaitAnalogyError for a skeleton whose
-    limbs do not hang from a trunk or that has no chain end besides the paws.
+    limbs do not hang from a trunk or that has no chain end ahead of the fore limbs.
     """
     chains = pw.limb_chains(parents, paws)
     if any(not chains[label] for label in pw.PAW_LABELS):
@@ -44,18 +46,20 @@ def find_trunk(parents, positions: np.ndarray, paws: dict) -> Trunk:
     in_limbs = {j for chain in chains.values() for j in chain}
     has_child = {p for p in parents if p >= 0}
     ends = [j for j in range(len(parents)) if j not in has_child and j not in in_limbs]
-    if not ends:
-        raise GaitAnalogyError("the skeleton has no chain end besides the paws: no head")
     positions = np.asarray(positions, dtype=np.float64)
     axis = body_axis(positions[:, pelvis], positions[:, thorax])
     ahead = [np.median(np.einsum("fi,fi->f", positions[:, e] - positions[:, thorax], axis))
              for e in ends]
-    tip = ends[int(np.argmax(ahead))]
-    head = parents[tip] if parents[tip] >= 0 else tip
+    if not ends or max(ahead) <= 0:
+        raise GaitAnalogyError(
+            "no chain end lies ahead of the fore legs: the rig has no head to follow"
+        )
+    nose = ends[int(np.argmax(ahead))]
+    head = parents[nose] if parents[nose] >= 0 else nose
     return Trunk(
         hips=(chains["LH"][0], chains["RH"][0]),
         shoulders=(chains["LF"][0], chains["RF"][0]),
-        pelvis=int(pelvis), thorax=int(thorax), head=int(head),
+        pelvis=int(pelvis), thorax=int(thorax), head=int(head), nose=int(nose),
     )
 
 

@@ -77,33 +77,6 @@ def find_paws(names, parents, positions: np.ndarray, *, up=(0.0, 0.0, 1.0),
     return {label: paws[label] for label in PAW_LABELS}
 
 
-def landmarks(names, parents, positions: np.ndarray, paws: dict, *, up=(0.0, 0.0, 1.0)) -> dict:
-    """The pelvis, the shoulder girdle and the head, found like the paws: point indices.
-
-    ``{"pelvis": i, "shoulders": i, "head": i}``: the pelvis and the shoulder girdle are the
-    points where the hind and the fore limb chains join; the head is the chain end (not a paw)
-    that is farthest ahead of the shoulder girdle in the direction the dog faces (its nose,
-    where the rig has one). ``paws`` as :func:`find_paws` gives. Raises GaitAnalogyError for a
-    rig without a chain ahead of the fore legs.
-    """
-    view = _View(list(names), parents, positions, up)
-    pelvis = _joining_point(parents, paws["LH"], paws["RH"])
-    shoulders = _joining_point(parents, paws["LF"], paws["RF"])
-    forward = view.facing(positions[:, shoulders] - positions[:, pelvis])
-    used = set(_line(parents, paws["LH"])) | set(_line(parents, paws["LF"])) | set(
-        _line(parents, paws["RH"])) | set(_line(parents, paws["RF"]))
-    others = [e for e in chain_ends(parents) if e not in used]
-    ahead = {e: float(np.median(np.sum((positions[:, e] - positions[:, shoulders]) * forward,
-                                       axis=1))) for e in others}
-    ahead = {e: d for e, d in ahead.items() if d > 0}
-    if not ahead:
-        raise GaitAnalogyError(
-            "no chain end lies ahead of the fore legs: the rig has no head to follow"
-        )
-    head = max(ahead, key=ahead.get)
-    return {"pelvis": pelvis, "shoulders": shoulders, "head": head}
-
-
 def paws_by_name(names, override) -> dict:
     """``{"LH": name, ...}`` -> point indices; a bone stands for its tail where there is one."""
     if set(override) != set(PAW_LABELS):

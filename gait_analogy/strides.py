@@ -22,6 +22,7 @@ from . import paws as pw
 from .errors import GaitAnalogyError
 from .footfall_patterns import FootfallPattern, footfall_pattern, landings, reference_strides
 from .footfalls import Footfalls, find_footfalls, stride_period
+from .landmarks import find_trunk
 from .motion import Motion
 from .paws import PAW_LABELS, PAW_NAMES
 
@@ -137,14 +138,15 @@ def analyse(names, parents, heads, tails, fps: float, *, override: dict | None =
     """
     names, parents, points = pw.with_tails(names, parents, heads, tails)
     paws = pw.find_paws(names, parents, points, up=up, override=override)
-    marks = pw.landmarks(names, parents, points, paws, up=up)
+    trunk = find_trunk(parents, points, paws)
+    marks = {"pelvis": trunk.pelvis, "shoulders": trunk.thorax, "head": trunk.nose}
     tips = points[:, [paws[label] for label in PAW_LABELS]]
     footfalls = find_footfalls(tips, fps)
-    trunk = float(np.median(np.linalg.norm(points[:, marks["shoulders"]]
-                                           - points[:, marks["pelvis"]], axis=1)))
-    pelvis = points[:, marks["pelvis"]]
-    stretches = steady_stretches(footfalls, pelvis, trunk)
-    moving = moving_strides(footfalls, pelvis, trunk)
+    length = float(np.median(np.linalg.norm(points[:, trunk.thorax] - points[:, trunk.pelvis],
+                                            axis=1)))
+    pelvis = points[:, trunk.pelvis]
+    stretches = steady_stretches(footfalls, pelvis, length)
+    moving = moving_strides(footfalls, pelvis, length)
     used, why = _used(footfalls, stretches, moving, pelvis)
     pattern = footfall_pattern(footfalls, [used])
     return Gait(paws, marks, names, tips, footfalls, stretches, used, why, pattern,

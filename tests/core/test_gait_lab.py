@@ -167,7 +167,7 @@ def test_joint_angle_range_and_its_symmetry_index():
     wanted = {"L": 130 + 20 * np.cos(cycle), "R": 130 + 15 * np.cos(cycle)}
     heading = np.radians(35.0)
     forward = np.array([np.cos(heading), np.sin(heading), 0.0])
-    trunk = Trunk(hips=(1, 4), shoulders=(1, 4), pelvis=0, thorax=7, head=7)
+    trunk = Trunk(hips=(1, 4), shoulders=(1, 4), pelvis=0, thorax=7, head=7, nose=7)
     pos = np.zeros((400, 8, 3))
     pos[:, 7] = 0.5 * forward + [0, 0, 0.5]
     joints = {}

@@ -14,6 +14,7 @@ from gait_analogy import skeleton as sk
 from gait_analogy import strides as st
 from gait_analogy import synthetic as sy
 from gait_analogy.errors import GaitAnalogyError
+from gait_analogy.landmarks import find_trunk
 from tests.core.test_strides import canine_points
 
 LAB = sy.breed("labrador")
@@ -71,8 +72,9 @@ def test_never_the_tail_or_the_ears_even_when_they_hang_lower(heading):
     assert {names[e] for e in lowest} & {"Tail1", "Ear_L0", "Ear_R0"}  # the old trap
     paws = pw.find_paws(names, parents, points)
     assert found(names, paws) == PAW_TAILS
-    marks = found(names, pw.landmarks(names, parents, points, paws))
-    assert marks == {"pelvis": "pelvis", "shoulders": "thorax", "head": "head.tail"}
+    trunk = find_trunk(parents, points, paws)
+    assert [names[j] for j in (trunk.pelvis, trunk.thorax, trunk.head, trunk.nose)] == \
+        ["pelvis", "thorax", "head", "head.tail"]
 
 
 def test_toes_on_every_paw_and_names_that_mislead():
