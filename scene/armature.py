@@ -242,10 +242,16 @@ def joint_positions(obj, frame_start, frame_end):
     Returns ``(names, heads, tails)`` with arrays of shape (frames, bones, 3) in metres.
     """
     names, matrices = bone_matrices(obj, frame_start, frame_end)
+    return (names, *heads_and_tails(obj, names, matrices))
+
+
+def heads_and_tails(obj, names, matrices):
+    """The heads and tails (frames, bones, 3) of the bones ``names`` of ``obj`` from their world
+    matrices (frames, bones, 4, 4), as :func:`bone_matrices` gives them."""
     lengths = np.array([obj.data.bones[name].length for name in names])
     heads = matrices[..., :3, 3]
     tails = heads + matrices[..., :3, 1] * lengths[None, :, None]  # a bone points along its Y
-    return names, heads, tails
+    return heads, tails
 
 
 def copy_armature(source, name, collection):

@@ -21,14 +21,13 @@ from dataclasses import dataclass, field
 
 import bpy
 import numpy as np
-from bpy_extras import anim_utils
 from mathutils import Vector
 
 from ..gait_analogy import footfalls, footplant
 from ..gait_analogy import paws as pw
 from ..gait_analogy.errors import GaitAnalogyError
 from ..gait_analogy.paws import PAW_LABELS
-from . import animation, armature
+from . import animation, armature, visual_bake
 
 HELPER_KEY = "gait_footskate_of"  # on helper empties: the name of the armature they serve
 CONSTRAINT_NAME = "Footplant"  # the IK; "Footplant 1", ... pull its target onto plants
@@ -96,7 +95,8 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
     if not blend >= 0:
         raise GaitAnalogyError(f"the blend time must be 0 s or more; got {blend}")
     blend = int(round(blend * fps))
-    names, heads, tails = armature.joint_positions(obj, start, end)
+    names, matrices = armature.bone_matrices(obj, start, end)
+    heads, tails = armature.heads_and_tails(obj, names, matrices)
     bones, chains = limbs(obj, names, heads, tails, paws)
     _refuse_other_constraints(obj, chains)
     index = {name: i for i, name in enumerate(names)}
@@ -135,22 +135,32 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
     bends = {paw: footplant.bend_directions(heads[:, index[chains[paw][0]]],
                                             heads[:, index[chains[paw][1]]],
                                             tails[:, index[paw]]) for paw in held}
-    axes = _top_axes(obj, {paw: chains[paw] for paw in held}, start, len(heads))
+    axes = {paw: (matrices[:, index[chains[paw][0]], :3, 0],
+                  matrices[:, index[chains[paw][0]], :3, 2]) for paw in held}
     # Everything is checked: from here on the scene changes.
     remove_helpers(obj)
     action = _own_action(obj, action, result)
     if drop.any():
         _lower_root(obj, action, start, drop)
         result.lowered = float(drop.max())
-    helpers = []
+    helpers, held_targets = [], {}
     try:
         for paw in held:
             chain = chains[paw]
-            helpers += _hold(obj, action, paw, chain, result.plants[paw], weights[paw],
-                             heads[:, index[chain[0]]], heads[:, index[chain[1]]],
-                             tails[:, index[paw]] + lift, bends[paw], axes[paw], reach[paw],
-                             start)
-        _bake(obj, action, chains, start, end)
+            tip = tails[:, index[paw]] + lift
+            made, held_targets[paw] = _hold(
+                obj, action, paw, chain, weights[paw], heads[:, index[chain[0]]],
+                heads[:, index[chain[1]]], tip, targets[paw], bends[paw], axes[paw],
+                reach[paw], start)
+            helpers += made
+        holding = np.flatnonzero(np.any([weights[p].sum(axis=0) > 0 for p in held], axis=0))
+        visual_bake.bake_rotations(obj, action, [b for p in held for b in chains[p]],
+                                   start + holding, (start, end))
+        if keep_helpers:
+            for paw in held:
+                helpers += _editable_plants(obj, held_targets[paw], paw, result.plants[paw],
+                                            weights[paw], tails[:, index[paw]] + lift,
+                                            reach[paw], start)
     except BaseException:
         _remove(obj, action, helpers)
         raise
@@ -268,16 +278,14 @@ def _lower_root(obj, action, start, drop):
                               group=root.name)
 
 
-def _hold(obj, action, paw, chain, plants, weights, top, middle, tip, bend, axes, reach,
+def _hold(obj, action, paw, chain, weights, top, middle, tip, pulled, bend, axes, reach,
           start):
-    """Plant targets, pole and the IK constraint for one paw; returns the helpers made.
+    """The pole, the target and the IK constraint for one paw: ``(helpers made, target)``.
 
-    Each plant has its own empty (move it to move the plant). The IK constraint aims at one
-    target empty per paw that follows the animated paw tip and is pulled onto the plant's
-    empty by a Copy Location constraint per plant, with the plant's influence ramp: the
-    target slides smoothly from the animated tip onto the plant and back, while the IK's own
-    influence blends the solved chain in and out. (Blender's IK does not leave a chain alone
-    at zero influence, so there is one IK constraint per paw, not one per plant.)
+    The IK aims at one target empty per paw, keyed where the paw is held (``pulled``, the
+    animated ``tip`` pulled onto each plant by its influence; the tip where NaN), while the
+    IK's own influence blends the solved chain in and out. (Blender's IK does not leave a
+    chain alone at zero influence, so there is one IK constraint per paw, not one per plant.)
     """
     collection = obj.users_collection[0] if obj.users_collection else bpy.context.collection
     frames = start + np.arange(len(tip), dtype=np.float64)
@@ -287,23 +295,7 @@ def _hold(obj, action, paw, chain, plants, weights, top, middle, tip, bend, axes
     for axis in range(3):
         animation.write_curve(pole_action, pole, "location", axis, frames, placed[:, axis])
     target = _helper(collection, obj, f"{obj.name} {paw} target", "PLAIN_AXES", reach * 0.1)
-    target_action = animation.new_action(target, target.name)
-    for axis in range(3):  # the paw as animated; each plant's Copy Location pulls it in
-        animation.write_curve(target_action, target, "location", axis, frames, tip[:, axis])
-    helpers = [pole, target]
-    for i, (plant, w) in enumerate(zip(plants, weights, strict=True)):
-        spot = _helper(collection, obj, f"{obj.name} {paw} plant {i + 1}", "SPHERE",
-                       reach * 0.05)
-        spot.location = Vector(plant.target)
-        helpers.append(spot)
-        copy = target.constraints.new("COPY_LOCATION")
-        copy.name = f"{CONSTRAINT_NAME} {i + 1}"
-        copy.target = spot
-        copy.use_z = False  # held where it stands; the paw's own height (rolling) is kept
-        keyed = np.flatnonzero(w > 0)
-        first, last = max(keyed[0] - 1, 0), min(keyed[-1] + 1, len(w) - 1)
-        animation.write_curve(target_action, target, f'constraints["{copy.name}"].influence',
-                              0, frames[first : last + 1], w[first : last + 1])
+    _key_location(target, np.where(np.isnan(pulled), tip, pulled), frames)
     pole_angles = footplant.pole_angles(axes[0], axes[1], top, tip, placed)
     bone = obj.pose.bones[paw]
     constraint = bone.constraints.new("IK")
@@ -318,7 +310,41 @@ def _hold(obj, action, paw, chain, plants, weights, top, middle, tip, bend, axes
                           group=CONSTRAINT_NAME)
     animation.write_curve(action, obj, path + "pole_angle", 0, frames, pole_angles,
                           group=CONSTRAINT_NAME)
-    return helpers
+    return [pole, target], target
+
+
+def _key_location(empty, positions, frames):
+    """Key an empty's location (positions (frames, 3), world) on ``frames``, in its own action."""
+    empty_action = (empty.animation_data.action if empty.animation_data
+                    and empty.animation_data.action else animation.new_action(empty, empty.name))
+    for axis in range(3):
+        animation.write_curve(empty_action, empty, "location", axis, frames, positions[:, axis])
+
+
+def _editable_plants(obj, target, paw, plants, weights, tip, reach, start):
+    """For a kept cleanup: an empty per plant (move it to move the plant) that pulls the paw's
+    target onto it with a Copy Location constraint keyed with the plant's influence, the
+    target itself keyed on the animated tip again: the same targets, to edit. Returns the
+    empties."""
+    collection = target.users_collection[0]
+    frames = start + np.arange(len(tip), dtype=np.float64)
+    _key_location(target, tip, frames)
+    spots = []
+    for i, (plant, w) in enumerate(zip(plants, weights, strict=True)):
+        spot = _helper(collection, obj, f"{obj.name} {paw} plant {i + 1}", "SPHERE",
+                       reach * 0.05)
+        spot.location = Vector(plant.target)
+        spots.append(spot)
+        copy = target.constraints.new("COPY_LOCATION")
+        copy.name = f"{CONSTRAINT_NAME} {i + 1}"
+        copy.target = spot
+        copy.use_z = False  # held where it stands; the paw's own height (rolling) is kept
+        keyed = np.flatnonzero(w > 0)
+        first, last = max(keyed[0] - 1, 0), min(keyed[-1] + 1, len(w) - 1)
+        animation.write_curve(target.animation_data.action, target,
+                              f'constraints["{copy.name}"].influence', 0,
+                              frames[first : last + 1], w[first : last + 1])
+    return spots
 
 
 def _helper(collection, obj, name, display, size):
@@ -328,46 +354,6 @@ def _helper(collection, obj, name, display, size):
     empty[HELPER_KEY] = obj.name
     collection.objects.link(empty)
     return empty
-
-
-def _top_axes(obj, chains, start, frames):
-    """World X and Z axes of each chain's top bone per frame: paw -> two (frames, 3) arrays
-    (the bone matrix's columns, with its scale)."""
-    names, matrices = armature.bone_matrices(obj, start, start + frames - 1)
-    tops = {paw: names.index(chain[0]) for paw, chain in chains.items()}
-    return {paw: (matrices[:, b, :3, 0], matrices[:, b, :3, 2]) for paw, b in tops.items()}
-
-
-def _bake(obj, action, chains, start, end):
-    """Bake the chain bones' visual rotations on every frame into ``action``."""
-    bones = {b for chain in chains.values() for b in chain}
-    selected = {pb.name: _selected(pb) for pb in obj.pose.bones}
-    try:
-        for pb in obj.pose.bones:
-            _select(pb, pb.name in bones)
-        options = anim_utils.BakeOptions(
-            only_selected=True, do_pose=True, do_object=False, do_visual_keying=True,
-            do_constraint_clear=False, do_parents_clear=False, do_clean=False,
-            do_location=False, do_rotation=True, do_scale=False, do_bbone=False,
-            do_custom_props=False,
-        )
-        anim_utils.bake_action(obj, action=action, frames=range(start, end + 1),
-                               bake_options=options)
-    finally:
-        for pb in obj.pose.bones:
-            _select(pb, selected[pb.name])
-
-
-def _selected(pose_bone):
-    # Blender 5.0 keeps the selection on the pose bone; 4.2 on the bone.
-    return pose_bone.select if hasattr(pose_bone, "select") else pose_bone.bone.select
-
-
-def _select(pose_bone, state):
-    if hasattr(pose_bone, "select"):
-        pose_bone.select = state
-    else:
-        pose_bone.bone.select = state
 
 
 def remove_helpers(obj):
