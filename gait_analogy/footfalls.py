@@ -161,8 +161,9 @@ def find_footfalls(
         refined = _refine(coarse, fine[:, p], horizontal[:, p], tolerance,
                           (min_frames, min_swing_frames), _STILL * size)
         if rolling:
-            lifted = np.abs(fine[:, p, 2] - ground[p])
-            low = (lifted <= _LOW * np.percentile(lifted, 99)) & (horizontal[:, p] <= fast)
+            lifted = fine[:, p, 2] - ground[p]
+            low = (lifted <= _LOW * np.percentile(np.abs(lifted), 99)) & (
+                (horizontal[:, p] <= fast) | (lifted <= 0.0))
             refined = _while_low(refined, low)
         merged = ~_drop_short(~refined, min_swing_frames, ends=True)
         contact[:, p] = _drop_short(merged, min_frames, ends=True)

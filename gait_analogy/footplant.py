@@ -54,26 +54,74 @@ def plants_of(stances, tip: np.ndarray) -> tuple:
                  if np.isfinite(tip[a:b]).all(axis=1).any())
 
 
-def influence(plants: tuple, frames: int, blend: int) -> np.ndarray:
-    """Each plant's constraint influence (plants, frames), 1 on the plant, 0 far from it.
+def influence(plants: tuple, frames: int, blend) -> np.ndarray:
+    """Each plant's share of the hold (plants, frames): 1 on the plant, 0 far from it.
 
-    The influence rises over ``blend`` frames before the plant and falls over ``blend``
-    frames after it with a smooth step (zero slope at both ends). Ramps are shortened where
-    two plants of the same paw are closer than ``2 * blend`` so they never overlap.
+    ``blend``: frames over which a hold eases in before and out after its plant (a smooth
+    step, zero slope at both ends), one number for all or a (rise, fall) pair per plant (as
+    :func:`release_frames` gives). Where two plants of a paw are closer than the fall of the
+    first and the rise of the second, the hold passes from one to the other across the whole
+    gap: the shares add up to 1 there, and never to more anywhere.
     """
-    if blend < 0:
+    ramps = np.broadcast_to(np.asarray(blend, dtype=np.int64), (len(plants), 2))
+    if (ramps < 0).any():
         raise GaitAnalogyError(f"blend must be 0 frames or more; got {blend}")
     weights = np.zeros((len(plants), frames))
     for i, plant in enumerate(plants):
-        gap_before = plant.start - plants[i - 1].stop if i > 0 else 2 * blend
-        gap_after = plants[i + 1].start - plant.stop if i + 1 < len(plants) else 2 * blend
-        before, after = min(blend, gap_before // 2), min(blend, gap_after // 2)
         weights[i, plant.start : plant.stop] = 1.0
-        rise = np.arange(max(plant.start - before, 0), plant.start)
-        weights[i, rise] = _smoothstep((rise - (plant.start - before - 1)) / (before + 1))
-        fall = np.arange(plant.stop, min(plant.stop + after, frames))
-        weights[i, fall] = _smoothstep((plant.stop + after - fall) / (after + 1))
+        rise, fall = ramps[i]
+        if i > 0 and plant.start - plants[i - 1].stop <= ramps[i - 1][1] + rise:
+            rise = 0  # crossed over from the plant before, below
+        frame = np.arange(max(plant.start - rise, 0), plant.start)
+        weights[i, frame] = _smoothstep((frame - (plant.start - rise - 1)) / (rise + 1))
+        following = plants[i + 1] if i + 1 < len(plants) else None
+        if following is not None and following.start - plant.stop <= fall + ramps[i + 1][0]:
+            gap = following.start - plant.stop
+            frame = np.arange(plant.stop, following.start)
+            weights[i + 1, frame] = _smoothstep((frame - plant.stop + 1) / (gap + 1))
+            weights[i, frame] = 1.0 - weights[i + 1, frame]
+            continue
+        frame = np.arange(plant.stop, min(plant.stop + fall, frames))
+        weights[i, frame] = _smoothstep((plant.stop + fall - frame) / (fall + 1))
     return weights
+
+
+def release_frames(tip: np.ndarray, plants: tuple, blend: int, frames_per_metre: float):
+    """(plants, 2) frames over which each hold eases in and out: ``blend``, or more where the
+    paw is held far from where it is animated at the plant's first (last) frame, so that the
+    hold moves it back onto its path at no more than 1 / ``frames_per_metre`` metres a frame."""
+    tip = _as_positions(tip)
+    ramps = np.full((len(plants), 2), int(blend), dtype=np.int64)
+    for i, plant in enumerate(plants):
+        for k, frame in enumerate((plant.start, plant.stop - 1)):
+            away = np.linalg.norm(plant.target[:2] - tip[frame, :2])
+            if np.isfinite(away):
+                ramps[i, k] = max(blend, int(np.ceil(away * frames_per_metre)))
+    return ramps
+
+
+def held_path(tip: np.ndarray, plants: tuple, weights: np.ndarray) -> np.ndarray:
+    """Where each plant holds the paw tip (frames, 3) horizontally, NaN where it is free.
+
+    On a plant: its target. Over the blends the tip keeps moving as animated, shifted by the
+    offset it was held by at the plant's first (last) frame, scaled by the influence
+    ``weights`` (plants, frames, as :func:`influence` gives; where it passes from one plant
+    to the next across a gap, from the one offset to the other): a paw that leaves its plant
+    fast leaves with its own speed, never held back and then pulled after it. The height is
+    the tip's own (the paw rolls as animated).
+    """
+    tip = _as_positions(tip)
+    shift = np.zeros(tip.shape)
+    for plant, w in zip(plants, weights, strict=True):
+        offset = np.zeros(tip.shape)
+        offset[: plant.start] = plant.target - tip[plant.start]
+        offset[plant.start : plant.stop] = plant.target - tip[plant.start : plant.stop]
+        offset[plant.stop :] = plant.target - tip[plant.stop - 1]
+        shift += w[:, None] * offset
+    shift[:, 2] = 0.0
+    held = tip + shift
+    held[np.sum(weights, axis=0) == 0] = np.nan
+    return held
 
 
 def _smoothstep(x):

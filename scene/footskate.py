@@ -33,6 +33,7 @@ HELPER_KEY = "gait_footskate_of"  # on helper empties: the name of the armature 
 CONSTRAINT_NAME = "Footplant"  # the IK; "Footplant 1", ... pull its target onto plants
 _REACH = 0.97  # how far a chain may be stretched, as a fraction of its rest span
 _LOWEST = 0.05  # the root is lowered by at most this fraction of the mean limb span
+_RELEASE = 1.0  # a hold brings the paw back onto its path at most this many limb spans a second
 
 
 @dataclass
@@ -52,6 +53,7 @@ class Cleanup:
     pop_after: float = 0.0
     pop_added: float = 0.0  # largest frame-to-frame change of what the cleanup did to one
     lowered: float = 0.0  # largest lowering of the root
+    holds: dict = field(default_factory=dict)  # per paw bone, the hold's influence (frames,)
     helpers: tuple = ()  # names of the helper objects kept
 
     def ranges(self) -> dict:
@@ -114,8 +116,9 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
         plants = footplant.plants_of(found.stances(label), tip)
         result.plants[paw] = plants
         result.sliding_before[paw] = footplant.sliding_speed(tip, fps, plants)
-        weights[paw] = footplant.influence(plants, len(tip), blend)
-        targets[paw] = _pulled_targets(tip, plants, weights[paw])
+        weights[paw] = hold_weights(obj, chains, tip, plants, fps, blend)
+        result.holds[paw] = weights[paw].sum(axis=0)
+        targets[paw] = footplant.held_path(tip, plants, weights[paw])
     if not any(result.plants.values()):
         raise GaitAnalogyError(
             f"armature {obj.name!r}: no paw of {', '.join(chains)} is ever planted; check "
@@ -143,14 +146,15 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
     if drop.any():
         _lower_root(obj, action, start, drop)
         result.lowered = float(drop.max())
-    helpers, held_targets = [], {}
+    helpers, held_targets, paths = [], {}, {}
     try:
         for paw in held:
             chain = chains[paw]
             tip = tails[:, index[paw]] + lift
+            paths[paw] = np.where(np.isnan(targets[paw]), tip, targets[paw])
             made, held_targets[paw] = _hold(
                 obj, action, paw, chain, weights[paw], heads[:, index[chain[0]]],
-                heads[:, index[chain[1]]], tip, targets[paw], bends[paw], axes[paw],
+                heads[:, index[chain[1]]], tip, paths[paw], bends[paw], axes[paw],
                 reach[paw], start)
             helpers += made
         holding = np.flatnonzero(np.any([weights[p].sum(axis=0) > 0 for p in held], axis=0))
@@ -159,8 +163,7 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
         if keep_helpers:
             for paw in held:
                 helpers += _editable_plants(obj, held_targets[paw], paw, result.plants[paw],
-                                            weights[paw], tails[:, index[paw]] + lift,
-                                            reach[paw], start)
+                                            weights[paw], paths[paw], reach[paw], start)
     except BaseException:
         _remove(obj, action, helpers)
         raise
@@ -175,6 +178,16 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
     _, heads_after, tails_after = armature.joint_positions(obj, start, end)
     _figures(result, index, fps, weights, heads, tails, heads_after, tails_after)
     return result
+
+
+def hold_weights(obj, chains, tip, plants, fps, blend):
+    """Each plant's share of the hold of a paw tip (frames, 3) of armature ``obj`` with limb
+    ``chains`` (plants, frames; :func:`footplant.influence`): eased in and out over ``blend``
+    frames, or longer where the paw is held far from its animated path, so that it goes back
+    onto it at no more than ``_RELEASE`` mean limb spans a second."""
+    span = float(np.mean([_span(obj, chain) for chain in chains.values()]))
+    ramps = footplant.release_frames(tip, plants, blend, fps / (_RELEASE * span))
+    return footplant.influence(plants, len(tip), ramps)
 
 
 def _own_action(obj, action, result):
@@ -248,17 +261,6 @@ def _room_below(tails, index, plants, weights):
     return room
 
 
-def _pulled_targets(tip, plants, weights):
-    """(frames, 3): where the IK target is on each frame, the animated tip pulled across
-    towards each plant's target by that plant's influence (its height its own); NaN where the
-    paw is free."""
-    pulled = np.full(tip.shape, np.nan)
-    for plant, w in zip(plants, weights, strict=True):
-        on = w > 0
-        pulled[on] = tip[on] + w[on, None] * (plant.target - tip[on]) * [1.0, 1.0, 0.0]
-    return pulled
-
-
 def _lower_root(obj, action, start, drop):
     """Add a world-space lowering (frames,) m to the root bone's location curves."""
     root = armature.root_bone(obj)
@@ -278,13 +280,13 @@ def _lower_root(obj, action, start, drop):
                               group=root.name)
 
 
-def _hold(obj, action, paw, chain, weights, top, middle, tip, pulled, bend, axes, reach,
+def _hold(obj, action, paw, chain, weights, top, middle, tip, path, bend, axes, reach,
           start):
     """The pole, the target and the IK constraint for one paw: ``(helpers made, target)``.
 
-    The IK aims at one target empty per paw, keyed where the paw is held (``pulled``, the
-    animated ``tip`` pulled onto each plant by its influence; the tip where NaN), while the
-    IK's own influence blends the solved chain in and out. (Blender's IK does not leave a
+    The IK aims at one target empty per paw, keyed on ``path`` (frames, 3), where the paw is
+    held (:func:`footplant.held_path`; the animated ``tip`` where free), while the IK's own
+    influence blends the solved chain in and out. (Blender's IK does not leave a
     chain alone at zero influence, so there is one IK constraint per paw, not one per plant.)
     """
     collection = obj.users_collection[0] if obj.users_collection else bpy.context.collection
@@ -295,7 +297,7 @@ def _hold(obj, action, paw, chain, weights, top, middle, tip, pulled, bend, axes
     for axis in range(3):
         animation.write_curve(pole_action, pole, "location", axis, frames, placed[:, axis])
     target = _helper(collection, obj, f"{obj.name} {paw} target", "PLAIN_AXES", reach * 0.1)
-    _key_location(target, np.where(np.isnan(pulled), tip, pulled), frames)
+    _key_location(target, path, frames)
     pole_angles = footplant.pole_angles(axes[0], axes[1], top, tip, placed)
     bone = obj.pose.bones[paw]
     constraint = bone.constraints.new("IK")
@@ -321,15 +323,14 @@ def _key_location(empty, positions, frames):
         animation.write_curve(empty_action, empty, "location", axis, frames, positions[:, axis])
 
 
-def _editable_plants(obj, target, paw, plants, weights, tip, reach, start):
-    """For a kept cleanup: an empty per plant (move it to move the plant) that pulls the paw's
-    target onto it with a Copy Location constraint keyed with the plant's influence, the
-    target itself keyed on the animated tip again: the same targets, to edit. Returns the
-    empties."""
+def _editable_plants(obj, target, paw, plants, weights, path, reach, start):
+    """For a kept cleanup: an empty per plant (move it to move the plant), whose location a
+    Copy Location constraint of the paw's target adds, scaled by the plant's influence, to the
+    target's keyed path (``path``, where the paw is held, less that share of each plant's
+    empty): the same targets as baked, to edit. Returns the empties."""
     collection = target.users_collection[0]
-    frames = start + np.arange(len(tip), dtype=np.float64)
-    _key_location(target, tip, frames)
-    spots = []
+    frames = start + np.arange(len(path), dtype=np.float64)
+    spots, keyed_path = [], path.copy()
     for i, (plant, w) in enumerate(zip(plants, weights, strict=True)):
         spot = _helper(collection, obj, f"{obj.name} {paw} plant {i + 1}", "SPHERE",
                        reach * 0.05)
@@ -338,12 +339,15 @@ def _editable_plants(obj, target, paw, plants, weights, tip, reach, start):
         copy = target.constraints.new("COPY_LOCATION")
         copy.name = f"{CONSTRAINT_NAME} {i + 1}"
         copy.target = spot
+        copy.use_offset = True  # adds the empty's location, times the influence
         copy.use_z = False  # held where it stands; the paw's own height (rolling) is kept
+        keyed_path[:, :2] -= w[:, None] * plant.target[:2]
         keyed = np.flatnonzero(w > 0)
         first, last = max(keyed[0] - 1, 0), min(keyed[-1] + 1, len(w) - 1)
         animation.write_curve(target.animation_data.action, target,
                               f'constraints["{copy.name}"].influence', 0,
                               frames[first : last + 1], w[first : last + 1])
+    _key_location(target, keyed_path, frames)
     return spots
 
 

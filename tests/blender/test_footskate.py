@@ -85,28 +85,29 @@ def rotations(motion, bone):
     return skeleton.rotations_from_euler(angles)
 
 
-def largest_turn_off_plants(obj, plants, before, after):
+def largest_turn_off_plants(obj, plants, tips, before, after):
     """Largest rotation (deg) of a bone between two motions on frames where no hold of its
-    limb is on (every frame for bones outside the limb chains)."""
+    limb is on (every frame for bones outside the limb chains); ``tips``: the paw tips before."""
     _, chains = chains_of(obj)
     free = {bone: np.ones(before.frames, bool) for bone in SKELETON.joints}
     for paw, chain in chains.items():
-        held = footplant.influence(plants[paw], before.frames, BLEND).sum(axis=0) > 0
+        held = footskate.hold_weights(obj, chains, tips[paw], plants[paw], FPS, BLEND).sum(
+            axis=0) > 0
         for bone in chain:
             free[bone] = ~held
     return max(np.degrees((rotations(before, b).inv() * rotations(after, b)).magnitude())
-               [free[b]].max() for b in SKELETON.joints)
+               [free[b]].max(initial=0.0) for b in SKELETON.joints)
 
 
 def check_cleanup(obj, label, pop_bound):
     before_motion = armature.read_motion(obj)
-    plants, before, knees_before, _ = measure(obj)
+    plants, before, knees_before, tips = measure(obj)
     assert bpy.ops.gait.clean_footskate() == {"FINISHED"}
     _, after, knees_after, _ = measure(obj, plants)
     after_motion = armature.read_motion(obj)
     slide_before = np.mean(list(before.values())) * 100
     slide_after = np.mean(list(after.values())) * 100
-    turned = largest_turn_off_plants(obj, plants, before_motion, after_motion)
+    turned = largest_turn_off_plants(obj, plants, tips, before_motion, after_motion)
     added = max(np.abs(np.diff(knees_after[p] - knees_before[p])).max() for p in plants)
     pop_before = max(np.abs(np.diff(k)).max() for k in knees_before.values())
     pop_after = max(np.abs(np.diff(k)).max() for k in knees_after.values())
@@ -133,10 +134,12 @@ def test_hip_dysplasia_paws_stop_sliding(scene):
     assert "paw sliding" in obj[RESULT_KEY]
     shown = obj[PLANTS_KEY].to_dict()  # the plants as the action's frame numbers (from 1)
     ranges = [tuple(map(int, r.split("-"))) for r in shown["rear_paw_L"].split(", ")]
-    # the true stances: 62 % of each 66-frame stride (60 frames, 10 % slower), from frame 1
+    # the true stances: 62 % of each 66-frame stride (60 frames, 10 % slower), from frame 1;
+    # each plant holds the whole stance and at most the 4 frames either side where the paw,
+    # touching down or rolling off, is already (still) at its ground level
     truth = [(1, 41), (67, 107), (133, 173)]
     assert len(ranges) == 3
-    assert all(abs(a - ta) <= 2 and abs(b - tb) <= 4
+    assert all(ta - 4 <= a <= ta + 2 and tb - 2 <= b <= tb + 4
                for (a, b), (ta, tb) in zip(ranges, truth, strict=True)), ranges
 
 

@@ -46,10 +46,11 @@ def test_a_walk_with_one_limb_moved_early_is_still_a_walk(scene):
     footfall_patterns.check_compatible(gait.pattern, lame, "A", "A'")
 
 
-@pytest.mark.parametrize("stem", ["D1_008_KAN01_001", "D1_009_KAN01_002", "D1_010_KAN01_002"])
+@pytest.mark.parametrize("stem", sorted(GAITS))
 def test_the_cleanup_takes_out_most_of_the_sliding(scene, stem):
     """By a measure the contact detector plays no part in: each paw tip's mean horizontal
-    speed over the runs of frames within the lowest 10 % of its height range."""
+    speed over the runs of frames within the lowest 10 % of its height range, over the whole
+    session (the two long ones with their stops, turns and paws swept along the floor)."""
     obj = import_centimetre_bvh(capture(stem))
     bones = list(bones_of(gaits.analyse(obj)).values())
     before = low_sliding(obj, bones)
