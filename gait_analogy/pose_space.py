@@ -138,6 +138,29 @@ def features(motion: Motion) -> np.ndarray:
     return values
 
 
+def matched_spreads(source: np.ndarray, target: np.ndarray) -> tuple:
+    """Features (frames, features) of two subjects, each column about its subject's mean and
+    brought to the two subjects' mean spread (RMS): the same shapes, amplitude set aside.
+
+    Two dogs, or one dog walking slower, swing a joint through ranges of different size; an
+    alignment on the features as they are lingers where the larger swing peaks and hurries
+    elsewhere, off the gait phase. Scaled like this, the frames of A and B that correspond
+    are those at the same point of each curve's own swing. Each column keeps the weight of
+    its mean spread, so the large limb motions still set the phase.
+    """
+    source_centred = source - source.mean(axis=0)
+    target_centred = target - target.mean(axis=0)
+    source_spread = np.sqrt(np.mean(source_centred ** 2, axis=0))
+    target_spread = np.sqrt(np.mean(target_centred ** 2, axis=0))
+    spread = 0.5 * (source_spread + target_spread)
+    floor = _SPREAD_FLOOR * max(float(spread.max(initial=0.0)), 1e-12)
+    return (source_centred * (spread / np.maximum(source_spread, floor)),
+            target_centred * (spread / np.maximum(target_spread, floor)))
+
+
+_SPREAD_FLOOR = 1e-6  # of the largest column's spread: a column that does not move
+
+
 def _distance(speed, fps):
     """Distance from the first frame (frames, 2) of per-frame forward-step speeds (frames, 2)."""
     return np.vstack([np.zeros((1, 2)), np.cumsum(speed[:-1] / fps, axis=0)])
