@@ -175,7 +175,8 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     The motions are taken as they are (crop them to corresponding strides first). A and A'
     should already be carried onto B's proportions (:func:`motion.scale_locations`). B' has
     B's frame rate and DOF order. Curves are fitted and aligned in pose space
-    (:mod:`pose_space`): A and A' about A's mean pose, B about its own.
+    (:mod:`pose_space`): A and A' about A's mean pose, B about its own; A is aligned to B by
+    the shapes of their curves (:func:`pose_space.matched_spreads`), A' to A as they are.
     """
     (b_motion, travel), (a_motion, _), (a2_motion, _) = analysed_together(target, healthy,
                                                                            affected)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from gait_analogy import analogy, skeleton, synthetic
+from gait_analogy import analogy, pose_space, skeleton, synthetic, timewarp
 from gait_analogy.motion import Motion, scale_locations
 from gait_analogy.timewarp import resample
 
@@ -163,3 +163,16 @@ def test_motions_with_different_dofs_are_refused(labrador):
     fewer = Motion(labrador.values[:, :-3], labrador.dof_names[:-3], fps=labrador.fps)
     with pytest.raises(ValueError, match="same DOFs"):
         analogy.synthesize(labrador, labrador, fewer)
+
+
+def test_a_dog_swinging_further_is_aligned_by_the_phase_of_its_swing():
+    """A faster walk swings a joint through a larger range; frames of the same phase of the
+    swing still correspond (within a frame), as they do not on the features as they are."""
+    phase = np.linspace(0, 3, 181)[:, None] * 2 * np.pi  # three strides, 60 frames each
+    slow = np.hstack([20 * np.sin(phase), 10 * np.cos(phase) ** 3])
+    fast = np.hstack([45 * np.sin(phase), 12 * np.cos(phase) ** 3])
+    matched = timewarp.align(*pose_space.matched_spreads(slow, fast))
+    as_they_are = timewarp.align(slow, fast)
+    frames = np.arange(181)
+    assert np.abs(matched.source_time - frames).max() <= 1.0
+    assert np.abs(as_they_are.source_time - frames).max() > 3.0
