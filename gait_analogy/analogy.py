@@ -175,7 +175,8 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     The motions are taken as they are (crop them to corresponding strides first). A and A'
     should already be carried onto B's proportions (:func:`motion.scale_locations`). B' has
     B's frame rate and DOF order. Curves are fitted and aligned in pose space
-    (:mod:`pose_space`): A and A' about A's mean pose, B about its own.
+    (:mod:`pose_space`): A and A' about A's mean pose, B about its own; A is aligned to B by
+    the shapes of their curves (:func:`pose_space.matched_spreads`), A' to A as they are.
     """
     (b_motion, travel), (a_motion, _), (a2_motion, _) = analysed_together(target, healthy,
                                                                            affected)
@@ -185,9 +186,10 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     a2_motion = pose_space.to_pose_space(a2_motion, a_reference)
     b_features = pose_space.features(b_motion)
     a_features, a2_features = pose_space.features(a_motion), pose_space.features(a2_motion)
-    healthy_alignment = timewarp.align(a_features, b_features, max_slope=max_slope)
+    a_shape, b_shape = pose_space.matched_spreads(a_features, b_features)
+    healthy_alignment = timewarp.align(a_shape, b_shape, max_slope=max_slope)
     affected_alignment = timewarp.align(a2_features, a_features, max_slope=max_slope)
-    healthy_time = timewarp.refine(a_features, b_features, healthy_alignment)
+    healthy_time = timewarp.refine(a_shape, b_shape, healthy_alignment)
     affected_on_healthy = timewarp.refine(a2_features, a_features, affected_alignment)
     affected_time = np.interp(healthy_time, np.arange(a_motion.frames), affected_on_healthy)
     warped_healthy = timewarp.resample(a_motion.values, healthy_time)
