@@ -145,7 +145,7 @@ def run_synthesize(args):
     """Import the inputs, run the synthesis operator, clean up, write what was asked for."""
     from gait_analogy_extension.gait_analogy.paws import parse_paws
     from gait_analogy_extension.scene import armature, captures, files, gaits
-    from gait_analogy_extension.scene.keys import INPUT_KEYS, RESULT_KEY
+    from gait_analogy_extension.scene.keys import INPUT_KEYS, RESULT_KEY, TARGET_FRAMES_KEY
 
     if args.preview and args.no_compare:
         raise BadInput("--preview renders the compare layout: leave out --no-compare")
@@ -167,7 +167,8 @@ def run_synthesize(args):
                  affected_range=args.affected_frames, target_range=args.target_frames)
     results = [obj for obj in bpy.data.objects if obj not in before and RESULT_KEY in obj]
     for index, obj in enumerate(results):
-        line = f"B' {index + 1}: {obj.name!r} ({obj[RESULT_KEY]})"
+        first, last = obj[TARGET_FRAMES_KEY]
+        line = f"B' {index + 1}: {obj.name!r} ({obj[RESULT_KEY]}; B's frames {first}-{last})"
         if not args.no_cleanup:
             line += ", " + _clean_footskate(obj, args.paws)
         motion = armature.read_motion(obj)

@@ -8,6 +8,12 @@ baseline (``benchmarks/baseline.py``), and scored against the true B' by joint p
 - ``recovered`` = 1 - err(B') / err(B): 1 is the true B', 0 no better than leaving B as it is;
 - ``dur``: B''s duration against the true B''s (%).
 
+B' spans the frames of B the product chose (on an uncut session its steady stretch; batch.py
+prints them): it is scored against the true B' over the same stretch, the truth's frames that
+show those frames of B through the condition's own time map, and B over them is what "no
+better than leaving B as it is" means. The baseline's B' spans all of B and is scored against
+all of the true B'.
+
 Cases: the shared real dog (``../shared/dog-captures``, centimetres, another lab's rig),
 cut at strides (given to batch.py as whole frame ranges, so that it takes them as cut) and
 uncut, its paws named (``--paws``), with the conditions of ``tools/conditions.py``
@@ -20,6 +26,7 @@ printed as refused with its reason.
 """
 
 import argparse
+import re
 import subprocess
 import sys
 import tempfile
@@ -56,6 +63,7 @@ class Case:
     arrays: tuple  # A, A', B as Bvh for the baseline
     truth: ba.Bvh
     metres: float = 1.0
+    truth_times: np.ndarray | None = None  # the condition's time map (conditions.apply_timed)
     y_up: bool = True
     product_args: tuple = ()
 
@@ -80,21 +88,31 @@ def error_cm(result, truth):
     return 100 * float(np.sqrt(np.mean(np.sum((same.reshape(truth.shape) - truth) ** 2, 2))))
 
 
-def score(case, result, metres, y_up):
-    """(recovered, err cm, duration error %) of a result Bvh against the case's truth."""
-    joints = case.truth.joints
-    truth = joint_positions(case.truth, joints, case.metres, case.y_up)
-    target = joint_positions(case.arrays[2], joints, case.metres, case.y_up)
-    made = joint_positions(result, joints, metres, y_up)
-    error = error_cm(made, truth)
-    recovered = 1 - error / error_cm(target, truth)
-    duration = 100 * (result.frames * result.frame_time
-                      / (case.truth.frames * case.truth.frame_time) - 1)
+def score(case, result, metres, y_up, stretch=None):
+    """(recovered, err cm, duration error %) of a result Bvh against the case's truth.
+
+    ``stretch``: B's frames (start, stop) that the result spans, all of B by default; the
+    truth is taken over the frames that show them (the case's ``truth_times``).
+    """
+    truth, target = case.truth, case.arrays[2]
+    if stretch is not None and stretch != (0, target.frames):
+        if case.truth_times is None:
+            raise ValueError(f"{case.name}: B' spans B's frames {stretch}, and the truth's "
+                             "frames for them are not known")
+        truth = ba.cropped(truth, *co.corresponding(case.truth_times, *stretch))
+        target = ba.cropped(target, *stretch)
+    joints = truth.joints
+    true = joint_positions(truth, joints, case.metres, case.y_up)
+    error = error_cm(joint_positions(result, joints, metres, y_up), true)
+    recovered = 1 - error / error_cm(joint_positions(target, joints, case.metres, case.y_up),
+                                     true)
+    duration = 100 * (result.frames * result.frame_time / (truth.frames * truth.frame_time) - 1)
     return recovered, error, duration
 
 
 def run_product(case, folder):
-    """B' by batch.py, as a Bvh (metres, Y-up), or the reason it was refused."""
+    """(B' by batch.py as a Bvh (metres, Y-up), B's frames (start, stop) it spans, None), or
+    (None, None, the reason it was refused)."""
     out = folder / f"{case.name}_product.bvh"
     command = [sys.executable, str(ROOT / "batch.py"), "synthesize", "--no-cleanup",
                "--healthy", str(case.files[0]), "--affected", str(case.files[1]),
@@ -103,8 +121,10 @@ def run_product(case, folder):
     if done.returncode != 0:
         lines = [line for line in done.stderr.splitlines() if "error" in line] or \
             done.stderr.splitlines()[-1:]
-        return None, lines[-1].removeprefix("gait-analogy: error: ") if lines else "failed"
-    return ba.read(out), None
+        return None, None, lines[-1].removeprefix("gait-analogy: error: ") if lines \
+            else "failed"
+    (first, last), = re.findall(r"B's frames (\d+)-(\d+)", done.stdout)
+    return ba.read(out), (int(first) - 1, int(last)), None
 
 
 def _write(bvh, folder, name):
@@ -142,12 +162,13 @@ def real_cases(folder):
         for cond_name, cond in conditions.items():
             name = f"{label}, {cond_name}".replace(" ", "_").replace(",", "")
             a2 = co.apply(a, cond, co.BVH_DOG_PAWS)
-            truth = co.apply(b, cond, co.BVH_DOG_PAWS)
+            truth, times = co.apply_timed(b, cond, co.BVH_DOG_PAWS)
             files = tuple(_write(m, folder, f"{name}_{r}") for m, r in
                           ((a, "A"), (a2, "A2"), (b, "B")))
             frames = () if a_frames is None else as_cut(a, a2, b)
             cases.append(Case(f"{label}, {cond_name}", files, (a, a2, b), truth,
-                              metres=0.01, product_args=("--paws", REAL_PAWS, *frames)))
+                              metres=0.01, truth_times=times,
+                              product_args=("--paws", REAL_PAWS, *frames)))
     return cases
 
 
@@ -162,11 +183,12 @@ def made_up_cases(folder):
     cases = [Case("made-up, own hip dysplasia", files, (lab, own, gsd), truth,
                   product_args=as_cut(lab, own, gsd))]
     for cond_name, cond in co.CONDITIONS.items():
-        a2, truth = co.apply(lab, cond, co.CANINE_PAWS), co.apply(gsd, cond, co.CANINE_PAWS)
+        a2 = co.apply(lab, cond, co.CANINE_PAWS)
+        truth, times = co.apply_timed(gsd, cond, co.CANINE_PAWS)
         name = f"madeup_{cond_name}"
         files = (files[0], _write(a2, folder, f"{name}_A2"), files[2])
         cases.append(Case(f"made-up, {cond_name}", files, (lab, a2, gsd), truth,
-                          product_args=as_cut(lab, a2, gsd)))
+                          truth_times=times, product_args=as_cut(lab, a2, gsd)))
     return cases
 
 
@@ -203,18 +225,22 @@ def main(argv=None):
         for case in cases:
             if args.only not in case.name:
                 continue
-            result, refused = run_product(case, folder)
+            result, stretch, refused = run_product(case, folder)
             line = f"{case.name:44} "
             if result is None:
                 line += f"{'refused':>22}"
             else:
-                line += "{:7.2f} {:7.2f} {:+6.1f}".format(*score(case, result, 1.0, True))
+                line += "{:7.2f} {:7.2f} {:+6.1f}".format(*score(case, result, 1.0, True,
+                                                                  stretch))
             baseline = plain_analogy(*case.arrays)
             line += " {:7.2f} {:7.2f} {:+6.1f}".format(*score(case, baseline, case.metres,
                                                               case.y_up))
             print(line, flush=True)
             if refused:
                 print(f"    product refused: {refused}", flush=True)
+            elif stretch != (0, case.arrays[2].frames):
+                print(f"    B' spans B's frames {stretch[0] + 1}-{stretch[1]} of "
+                      f"{case.arrays[2].frames}", flush=True)
 
 
 if __name__ == "__main__":

@@ -107,11 +107,18 @@ class Capture:
         return phase
 
     def sagittal(self, joint, below):
-        """Angle (radians, unwrapped) of the segment from ``joint`` to ``below`` about left."""
+        """Angle (radians, (frames,)) of the segment from ``joint`` to ``below`` about left,
+        from straight down, within half a turn of its circular mean.
+
+        Not unwrapped frame to frame: over a session of thousands of frames, turning and
+        stopping, an unwrapped angle collects whole turns and a range cut about its mean
+        would then swing the leg by a third of a turn.
+        """
         d = self.positions[:, below] - self.positions[:, joint] if below is not None else \
             self.tips[self._label_of(joint)] - self.positions[:, joint]
-        angle = np.arctan2(np.einsum("ij,ij->i", d, self.forward), d @ self.up)
-        return np.unwrap(angle)
+        angle = np.arctan2(np.einsum("ij,ij->i", d, self.forward), -(d @ self.up))
+        mean = np.angle(np.mean(np.exp(1j * angle)))
+        return mean + np.angle(np.exp(1j * (angle - mean)))
 
     def _label_of(self, joint):
         return next(label for label, chain in self.chains.items() if joint in chain)
@@ -167,6 +174,12 @@ def _shifted(rotations, phase, lead):
 
 def apply(bvh: ba.Bvh, cond: Condition, paws: dict, up: int = 1) -> ba.Bvh:
     """``bvh`` with ``cond``: the truly affected motion of the same dog, same hierarchy."""
+    return apply_timed(bvh, cond, paws, up)[0]
+
+
+def apply_timed(bvh: ba.Bvh, cond: Condition, paws: dict, up: int = 1) -> tuple:
+    """(affected Bvh, its time map): ``times[k]`` (float frames of ``bvh``) is the healthy
+    motion's moment that the affected motion's frame ``k`` shows (see :func:`corresponding`)."""
     cap = Capture(bvh, paws, up)
     rotations = list(cap.rotations)
     root = cap.root.copy()
@@ -194,7 +207,8 @@ def apply(bvh: ba.Bvh, cond: Condition, paws: dict, up: int = 1) -> ba.Bvh:
         side = 1.0 if label == "LF" else -1.0
         _turn(cap, rotations, chain[0], cap.forward,
               side * np.radians(cond.front_wide_deg) * window)
-    return _retimed(ba.with_motion(bvh, rotations, root), reference, cond)
+    times = _retiming(bvh.frames, reference, cond)
+    return _retimed(ba.with_motion(bvh, rotations, root), times), times
 
 
 def _lame(cap, rotations, cond):
@@ -218,14 +232,28 @@ def _lame(cap, rotations, cond):
     _turn(cap, rotations, 0, cap.forward, side * np.radians(cond.hike_deg) * stance)
 
 
-def _retimed(bvh, phase, cond):
-    """Each stride ``slower`` times as long, time hurried and lingered inside it."""
-    frames = np.arange(bvh.frames, dtype=np.float64)
-    out = int(np.floor((bvh.frames - 1) * cond.slower)) + 1
+def _retiming(count, phase, cond):
+    """Source times (float frames, (out frames,)) of the affected frames: each stride
+    ``slower`` times as long, time hurried and lingered inside it (``phase``: (count,))."""
+    frames = np.arange(count, dtype=np.float64)
+    out = int(np.floor((count - 1) * cond.slower)) + 1
     clock = np.arange(out) / cond.slower
     source_phase = np.interp(clock, frames, phase)
     warped = source_phase + cond.hurry / (2 * np.pi) * np.sin(2 * np.pi * source_phase)
-    times = np.clip(np.interp(warped, phase, frames), 0, bvh.frames - 1)
+    return np.clip(np.interp(warped, phase, frames), 0, count - 1)
+
+
+def corresponding(times, start, stop):
+    """The affected frames (start, stop), a slice, that show the healthy frames ``start`` to
+    ``stop - 1``, through the time map ``times`` of :func:`apply_timed`."""
+    frames = np.arange(len(times), dtype=np.float64)
+    first, last = np.interp([start, stop - 1], times, frames)
+    return int(round(first)), int(round(last)) + 1
+
+
+def _retimed(bvh, times):
+    """``bvh`` played at ``times`` (float frames, (out frames,))."""
+    frames = np.arange(bvh.frames, dtype=np.float64)
     rotations = [Slerp(frames, r)(times) for r in ba.local_rotations(bvh)]
     root = ba.root_positions(bvh)
     root = np.stack([np.interp(times, frames, root[:, k]) for k in range(3)], axis=1)
