@@ -207,8 +207,62 @@ def apply_timed(bvh: ba.Bvh, cond: Condition, paws: dict, up: int = 1) -> tuple:
         side = 1.0 if label == "LF" else -1.0
         _turn(cap, rotations, chain[0], cap.forward,
               side * np.radians(cond.front_wide_deg) * window)
+    affected = _planted(ba.with_motion(bvh, rotations, root), cap, cond)
     times = _retiming(bvh.frames, reference, cond)
-    return _retimed(ba.with_motion(bvh, rotations, root), times), times
+    return _retimed(affected, times), times
+
+
+def _planted(affected, healthy, cond):
+    """``affected`` (frame for frame with the ``healthy`` Capture) with each paw on the floor
+    through its stance, as the healthy paw is: a raised pelvis, a pitched trunk or a hip's
+    cut range would otherwise leave a paw hovering or sunk while it carries the body.
+
+    Each stance frame of a paw (its healthy tip within the lowest 25 % of its height range;
+    the lame limb's at its own, earlier, phase), blended in and out over 0.05 s, gets the
+    healthy tip's height back: the limb's middle joint bends or straightens to the new
+    distance from the limb's top, and the top turns the tip onto it.
+    """
+    cap = Capture(affected, {label: affected.joints[j] for label, j in healthy.paws.items()},
+                  int(np.argmax(healthy.up)))
+    rotations = list(cap.rotations)
+    frames = np.arange(affected.frames, dtype=np.float64)
+    for label in PAW_LABELS:
+        healthy_height = healthy.tips[label] @ healthy.up
+        if label == cond.lame:
+            phase = healthy.phase[label]
+            moment = np.clip(np.interp(phase + cond.early, phase, frames), 0, frames[-1])
+            healthy_height = np.interp(moment, frames, healthy_height)
+        low, high = np.percentile(healthy_height, [1, 99])
+        stance = (healthy_height <= low + 0.25 * (high - low)).astype(np.float64)
+        weight = np.clip(gaussian_filter1d(stance, 0.05 * affected.fps), 0, 1) * stance.max()
+        tip = cap.tips[label]
+        lift = weight * (healthy_height - tip @ cap.up)
+        top, middle = cap.chains[label][0], cap.chains[label][1]
+        _reach(cap, rotations, top, middle, tip, tip + np.outer(lift, cap.up))
+    return ba.with_motion(affected, rotations, cap.root)
+
+
+def _reach(cap, rotations, top, middle, tip, goal):
+    """Turn joints ``top`` and ``middle`` so that ``tip`` (frames, 3) comes to ``goal``:
+    ``middle`` bends in the limb's plane to the goal's distance from ``top``, then ``top``
+    turns the tip onto the goal."""
+    hip, knee = cap.positions[:, top], cap.positions[:, middle]
+    upper, lower = hip - knee, tip - knee
+    l1, l2 = np.linalg.norm(upper, axis=1), np.linalg.norm(lower, axis=1)
+    normal = np.cross(upper, lower)
+    normal /= np.maximum(np.linalg.norm(normal, axis=1, keepdims=True), 1e-12)
+
+    def inner(distance):
+        return np.arccos(np.clip((l1 ** 2 + l2 ** 2 - distance ** 2) / (2 * l1 * l2), -1, 1))
+
+    bend = inner(np.linalg.norm(goal - hip, axis=1)) - inner(np.linalg.norm(tip - hip, axis=1))
+    _turn(cap, rotations, middle, normal, bend)
+    reached = knee + Rotation.from_rotvec(normal * bend[:, None]).apply(lower) - hip
+    wanted = goal - hip
+    axis = np.cross(reached, wanted)
+    sine = np.linalg.norm(axis, axis=1)
+    angle = np.arctan2(sine, np.einsum("ij,ij->i", reached, wanted))
+    _turn(cap, rotations, top, axis / np.maximum(sine, 1e-12)[:, None], angle)
 
 
 def _lame(cap, rotations, cond):
