@@ -15,6 +15,7 @@ Conventions:
 """
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -30,6 +31,21 @@ _TURN_DEG = 45.0  # ... and turn by less than this (degrees per stride)
 _DUTY_STEP = 0.15  # ... and their mean duty factors by less than this (one gait)
 _LONGEST = 1.6  # a stride longer than this many median strides holds a stop
 _MOVING = 0.3  # a stride's body speed must reach this many trunk lengths per second
+
+
+class Stride(NamedTuple):
+    """A left hind stride of a moving dog: frames ``start`` to ``stop - 1``; the body's
+    ``speed`` (m/s) and ``heading`` of travel (degrees); the paws' mean ``duty`` factor; its
+    ``duration`` (s); ``turn``: the heading of travel at its end against that at its start
+    (degrees, positive to the left; each over a stride's time, so the body's sway cancels)."""
+
+    start: int
+    stop: int
+    speed: float
+    heading: float
+    duty: float
+    duration: float
+    turn: float
 
 
 @dataclass(frozen=True)
@@ -66,15 +82,15 @@ def steady_stretches(footfalls: Footfalls, body: np.ndarray, size: float) -> lis
         run.append(stride)
     if run:
         runs.append(run)
-    stretches = [Stretch(r[0][0], r[-1][1], len(r), float(np.median([s[2] for s in r])),
-                         abs(_turn(r[-1][3] - r[0][3]))) for r in runs]
+    stretches = [Stretch(r[0].start, r[-1].stop, len(r), float(np.median([s.speed for s in r])),
+                         abs(_turn(r[-1].heading - r[0].heading))) for r in runs]
     return sorted(stretches, key=lambda s: (-s.strides, s.start))
 
 
 def moving_strides(footfalls: Footfalls, body: np.ndarray, size: float) -> list:
     """The left hind strides in which every paw lands once, the body moves (see
     :func:`steady_stretches`) and that last no more than 1.6 times the median stride (no
-    stop within): ``(start, stop, speed m/s, heading deg, mean duty factor)``."""
+    stop within), as :class:`Stride`."""
     body = np.asarray(body, dtype=np.float64)
     strides = []
     pairs = reference_strides(footfalls)
@@ -85,17 +101,30 @@ def moving_strides(footfalls: Footfalls, body: np.ndarray, size: float) -> list:
         speed = float(np.linalg.norm(travel)) * footfalls.fps / (b - a)
         once = all(landed[p][k] is not None for p in PAW_LABELS)
         if once and b - a <= _LONGEST * usual and speed >= _MOVING * size and np.isfinite(speed):
-            strides.append((a, b, speed, float(np.degrees(np.arctan2(travel[1], travel[0]))),
-                            float(footfalls.contact[a:b].mean())))
+            strides.append(Stride(a, b, speed, _heading(travel),
+                                  float(footfalls.contact[a:b].mean()), (b - a) / footfalls.fps,
+                                  _turn(_heading_at(body, b, b - a)
+                                        - _heading_at(body, a, b - a))))
     return strides
 
 
+def _heading(travel):
+    return float(np.degrees(np.arctan2(travel[1], travel[0])))
+
+
+def _heading_at(body, frame, period):
+    """The heading (degrees) of the body's travel over the stride ``period`` (frames) centred
+    on ``frame`` (cut at the motion's ends): over a whole stride the body's sway cancels."""
+    a, b = max(frame - period // 2, 0), min(frame + period // 2, len(body) - 1)
+    return _heading(body[b, :2] - body[a, :2])
+
+
 def _continues(previous, stride):
-    a, b, speed, heading, duty = stride
-    pa, pb, p_speed, p_heading, p_duty = previous
-    return (pb == a and abs((b - a) / (pb - pa) - 1) < _EVEN
-            and abs(speed / p_speed - 1) < _EVEN and abs(_turn(heading - p_heading)) < _TURN_DEG
-            and abs(duty - p_duty) < _DUTY_STEP)
+    return (previous.stop == stride.start
+            and abs(stride.duration / previous.duration - 1) < _EVEN
+            and abs(stride.speed / previous.speed - 1) < _EVEN
+            and abs(_turn(stride.heading - previous.heading)) < _TURN_DEG
+            and abs(stride.duty - previous.duty) < _DUTY_STEP)
 
 
 def _turn(degrees):
@@ -111,7 +140,9 @@ class Gait:
     positions (m); ``footfalls``; ``stretches``: the steady stretches, longest first;
     ``used``: the (start, stop) frames to analyse and match (all frames when the whole
     motion is steady, else the longest stretch); ``why``: a sentence saying why those;
-    ``pattern``: the footfall pattern over ``used``; ``phase``: (frames,) stride phase.
+    ``pattern``: the footfall pattern over ``used``; ``phase``: (frames,) stride phase;
+    ``strides``: the strides in which the dog moves (:func:`moving_strides`); ``size``: the
+    trunk's length (m).
     """
 
     paws: dict
@@ -124,6 +155,12 @@ class Gait:
     why: str
     pattern: FootfallPattern
     phase: np.ndarray
+    strides: list
+    size: float
+
+    def strides_within(self, frames: tuple) -> list:
+        """The moving strides (:class:`Stride`) inside ``frames`` (start, stop)."""
+        return [s for s in self.strides if frames[0] <= s.start and s.stop <= frames[1]]
 
 
 def analyse(names, parents, heads, tails, fps: float, *, override: dict | None = None,
@@ -148,7 +185,7 @@ def analyse(names, parents, heads, tails, fps: float, *, override: dict | None =
     used, why = _used(footfalls, stretches, moving, pelvis)
     pattern = footfall_pattern(footfalls, [used])
     return Gait(paws, marks, names, tips, footfalls, stretches, used, why, pattern,
-                stride_phase(footfalls))
+                stride_phase(footfalls), moving, trunk)
 
 
 def _used(footfalls, stretches, moving, body):
@@ -321,6 +358,54 @@ def _cut(phase, name, begin, span, target_name, repeat, notes, offset=0):
         f"whole strides are repeated to cover them (frames {listed})."
     )
     return cuts
+
+
+def matching_strides(source: Gait, like: list, like_size: float, begin: float,
+                     span: float) -> tuple | None:
+    """The whole strides of one of ``source``'s steady stretches to cut ``span`` strides from
+    stride phase ``begin`` (0..1) from, those most like the strides ``like``.
+
+    ``like``: :class:`Stride` list of the motion to match (the target's strides, or the
+    healthy strides already chosen), of a dog whose trunk is ``like_size`` m long. Strides
+    are compared one by one where there are as many, else on average: speed relative to the
+    trunk, turn, duration and duty factor, each against the tolerance of a steady stretch
+    (30 %, 45 degrees, 30 %, 0.15). Returns ``((start, stop), strides)``: the frames (the
+    last touchdown included) and the :class:`Stride` list; None when no steady stretch
+    holds enough strides.
+    """
+    needed = max(1, int(np.ceil(begin + span - _PHASE_SLACK)))
+    wanted = _features(like, like_size)
+    best = None
+    for stretch in source.stretches:
+        inside = source.strides_within((stretch.start, stretch.stop))
+        for k in range(len(inside) - needed + 1):
+            window = inside[k:k + needed]
+            have = _features(window, source.size)
+            if len(window) != len(like):
+                have, want = have.mean(axis=0), wanted.mean(axis=0)
+            else:
+                want = wanted
+            cost = float(np.mean(np.sum((have - want) ** 2, axis=-1)))
+            if best is None or cost < best[0]:
+                best = (cost, window)
+    if best is None:
+        return None
+    window = best[1]
+    return (window[0].start, min(window[-1].stop + 1, source.footfalls.frames)), window
+
+
+def _features(strides, size):
+    """(strides, 4) speed, turn, duration, duty factor of each stride, in steady tolerances."""
+    return np.array([[np.log(s.speed / size) / _EVEN, s.turn / _TURN_DEG,
+                      np.log(s.duration) / _EVEN, s.duty / _DUTY_STEP] for s in strides])
+
+
+def describe_strides(strides: list) -> str:
+    """E.g. ``"3 strides at 0.71 m/s, 0.84 s each, turning 4 degrees a stride"``."""
+    return (f"{len(strides)} stride{'s' if len(strides) != 1 else ''} at "
+            f"{np.mean([s.speed for s in strides]):.2f} m/s, "
+            f"{np.mean([s.duration for s in strides]):.2f} s each, turning "
+            f"{round(float(np.mean([s.turn for s in strides])))} degrees a stride")
 
 
 def take(motion: Motion, segments: list) -> Motion:

@@ -4,6 +4,7 @@ Each B' is a new armature with B's bones and its own action; the inputs are only
 """
 
 import bpy
+import numpy as np
 
 from ..gait_analogy import analogy, strides
 from ..gait_analogy.errors import GaitAnalogyError
@@ -37,10 +38,14 @@ def synthesize(collection, names, *, ranges, standards, weights, max_slope=2, pa
     for target in inputs["target"]:
         _check_bones(target, inputs["healthy"] + inputs["affected"])
         size = armature.rest_size(target.obj)
+        # A is matched to B's strides, A' to the strides chosen of the first A (the same dog:
+        # the strides most like them, so that what differs is the condition).
+        like = target.like()
         chosen = {}
         for role in ("healthy", "affected"):
-            matched = [_matched(source, target, notes) for source in inputs[role]]
-            chosen[role] = _normalized(matched, size, standards[role])
+            matched = [_matched(source, target, notes, like) for source in inputs[role]]
+            like = matched[0][2] or like
+            chosen[role] = _normalized([m[:2] for m in matched], size, standards[role])
         jobs += [(target, a, a2) for a in chosen["healthy"] for a2 in chosen["affected"]]
     results = []
     for done, (target, a, a2) in enumerate(jobs):
@@ -105,6 +110,13 @@ class _Input:
     def used_motion(self):
         return self.motion.crop(*self.used)
 
+    def like(self):
+        """(strides, trunk length m) of the frames used, for sources to match; None without a
+        gait."""
+        if self.gait is None:
+            return None
+        return self.gait.strides_within(self.used), self.gait.size
+
     def used_note(self):
         """A sentence naming the frames used (the action's numbers) and why."""
         start, stop = self.used
@@ -117,30 +129,44 @@ class _Input:
                 f"{self.gait.pattern.describe()}.")
 
 
-def _matched(source, target, notes):
-    """The source's motion cut to the gait phases where the target's frames start and end.
+def _matched(source, target, notes, like):
+    """(armature, the source's motion cut to the gait phases where the target's frames start
+    and end, (the source's strides used, its trunk length m) or None).
 
     Refuses a source whose gait is not the target's. Frames the user chose, or motions whose
-    strides cannot be found, are taken as they are; otherwise the source is cut from its own
-    steady stretch and the target's frames are those of its steady stretch.
+    strides cannot be found, are taken as they are; otherwise the source is cut from the whole
+    strides of its steady stretches most like ``like`` ((strides, trunk length m), see
+    :func:`strides.matching_strides`), or from its longest steady stretch where none holds
+    enough strides; the target's frames are those of its steady stretch.
     """
     notes.append(target.used_note())
     if source.gait is None or target.gait is None:
         missing = source if source.gait is None else target
         notes.append(f"{missing.obj.name}: strides not found ({missing.gait_error}); its frames "
                      "are used as they are")
-        return source.obj, source.motion
+        return source.obj, source.motion, None
     check_compatible(source.gait.pattern, target.gait.pattern, source.obj.name,
                      target.obj.name)
     notes.append(source.used_note())
     if source.explicit:
-        return source.obj, source.motion
+        return source.obj, source.motion, None
     name = source.obj.name
+    phase = target.gait.phase[slice(*target.used)]
+    window = None
+    if like is not None and like[0]:
+        window = strides.matching_strides(source.gait, *like, float(np.mod(phase[0], 1.0)),
+                                          float(phase[-1] - phase[0]))
+    if window is not None:
+        start, stop = window[0]
+        notes.append(f"{name}: frames {source.first + start}-{source.first + stop - 1}, "
+                     f"{strides.describe_strides(window[1])}: of its steady strides those "
+                     f"most like {strides.describe_strides(like[0])}.")
     _, segments, cut_notes = strides.match_ranges(
-        target.gait.phase[slice(*target.used)], {name: source.gait.phase},
-        target_name=target.obj.name, source_ranges={name: source.used})
+        phase, {name: source.gait.phase}, target_name=target.obj.name,
+        source_ranges={name: window[0] if window is not None else source.used})
     notes.extend(cut_notes)
-    return source.obj, strides.take(source.motion, segments[name])
+    return source.obj, strides.take(source.motion, segments[name]), \
+        (window[1], source.gait.size) if window is not None else None
 
 
 def _normalized(pairs, target_size, as_standard):

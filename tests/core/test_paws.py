@@ -170,3 +170,34 @@ def test_the_source_is_cut_from_its_own_steady_stretch():
     (a, b), = segments["A"]
     assert source.used[0] <= a < b <= source.used[1]
     assert f"frames {a}-{b - 1}" in notes[-1]
+
+
+def analysed(motion):
+    skeleton, heads, tails = bone_positions(motion)
+    return st.analyse(skeleton.joints, skeleton.parents, heads, tails, FPS)
+
+
+@pytest.mark.parametrize("walk, speed", [("slow", LAB.speed), ("fast", 0.9)])
+def test_a_source_is_cut_from_the_strides_most_like_the_target(walk, speed):
+    """An uncut session walks 3 strides slowly and 6 fast: a target walking like either is
+    matched to that walk's strides, not to the longest stretch."""
+    motion, long_walk = session()
+    source = analysed(motion)
+    dog = LAB if walk == "slow" else replace(LAB, speed=0.9, stride_frequency=1.15)
+    target = analysed(sy.walk(dog, strides=3.3, fps=FPS, phase=0.4))
+    like = target.strides_within(target.used)
+    (start, stop), chosen = st.matching_strides(source, like, target.size, 0.4, 1.6)
+    assert len(chosen) == 2
+    assert (start >= long_walk) == (walk == "fast")
+    assert all(s.speed == pytest.approx(speed, rel=0.05) for s in chosen)
+    assert all(abs(s.turn) < 2 for s in chosen)
+    assert chosen[0].start == start and chosen[-1].stop == stop - 1
+
+
+def test_no_source_stretch_holding_the_target_strides_is_said():
+    motion, _ = session()
+    source = analysed(motion)
+    like = source.strides_within(source.used)
+    assert st.matching_strides(source, like, source.size, 0.0, 5.5) is None
+    assert st.describe_strides(like[:2]) == (
+        f"2 strides at 0.90 m/s, {like[0].duration:.2f} s each, turning 0 degrees a stride")
