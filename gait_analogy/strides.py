@@ -394,6 +394,35 @@ def matching_strides(source: Gait, like: list, like_size: float, begin: float,
     return (window[0].start, min(window[-1].stop + 1, source.footfalls.frames)), window
 
 
+_NEAR_PLACEMENT = 0.2  # strides: how far a cut may move to the paw placement of the other's
+
+
+def nearest_placement(tips: np.ndarray, frame: int, like_tips: np.ndarray, like_frame: int,
+                      period: int) -> int:
+    """The frame within a fifth of a stride of ``frame`` at which the paws of ``tips`` are
+    placed most like those of ``like_tips`` at ``like_frame``.
+
+    ``tips``, ``like_tips``: (frames, 4, 3) paw tips (m) of two motions of one dog; placement
+    is the four tips about their centre, turned so that the direction of travel (over a
+    stride, ``period`` frames) is +X. Touchdowns are found to within a few frames; the
+    placement of all four paws tells the phase of the same dog's strides more closely.
+    """
+    wanted = _placement(like_tips, like_frame, period)
+    radius = max(1, int(round(_NEAR_PLACEMENT * period)))
+    frames = range(max(frame - radius, 0), min(frame + radius, len(tips) - 1) + 1)
+    return min(frames, key=lambda f: (np.sum((_placement(tips, f, period) - wanted) ** 2),
+                                      abs(f - frame)))
+
+
+def _placement(tips, frame, period):
+    centre = tips[:, :, :2].mean(axis=1)
+    a, b = max(frame - period // 2, 0), min(frame + period // 2, len(tips) - 1)
+    angle = np.radians(_heading(centre[b] - centre[a]))
+    turn = np.array([[np.cos(angle), np.sin(angle)], [-np.sin(angle), np.cos(angle)]])
+    about = tips[frame] - np.append(centre[frame], 0.0)
+    return np.column_stack([about[:, :2] @ turn.T, about[:, 2]])
+
+
 def _features(strides, size):
     """(strides, 4) speed, turn, duration, duty factor of each stride, in steady tolerances."""
     return np.array([[np.log(s.speed / size) / _EVEN, s.turn / _TURN_DEG,

@@ -111,11 +111,11 @@ class _Input:
         return self.motion.crop(*self.used)
 
     def like(self):
-        """(strides, trunk length m) of the frames used, for sources to match; None without a
-        gait."""
+        """(strides, trunk length m, None) of the frames used, for sources to match (see
+        :func:`_matched`); None without a gait."""
         if self.gait is None:
             return None
-        return self.gait.strides_within(self.used), self.gait.size
+        return self.gait.strides_within(self.used), self.gait.size, None
 
     def used_note(self):
         """A sentence naming the frames used (the action's numbers) and why."""
@@ -131,13 +131,16 @@ class _Input:
 
 def _matched(source, target, notes, like):
     """(armature, the source's motion cut to the gait phases where the target's frames start
-    and end, (the source's strides used, its trunk length m) or None).
+    and end, what a source of the same dog is to be like, or None).
 
     Refuses a source whose gait is not the target's. Frames the user chose, or motions whose
     strides cannot be found, are taken as they are; otherwise the source is cut from the whole
-    strides of its steady stretches most like ``like`` ((strides, trunk length m), see
-    :func:`strides.matching_strides`), or from its longest steady stretch where none holds
-    enough strides; the target's frames are those of its steady stretch.
+    strides of its steady stretches most like ``like`` (see :func:`strides.matching_strides`),
+    or from its longest steady stretch where none holds enough strides; the target's frames
+    are those of its steady stretch. ``like`` is (strides, trunk length m, placement):
+    ``placement`` (paw tips (frames, 4, 3), first frame, last frame) of a motion of the same
+    dog cut before, whose first and last paw placements the cut's ends are moved to
+    (:func:`strides.nearest_placement`), or None.
     """
     notes.append(target.used_note())
     if source.gait is None or target.gait is None:
@@ -154,7 +157,7 @@ def _matched(source, target, notes, like):
     phase = target.gait.phase[slice(*target.used)]
     window = None
     if like is not None and like[0]:
-        window = strides.matching_strides(source.gait, *like, float(np.mod(phase[0], 1.0)),
+        window = strides.matching_strides(source.gait, *like[:2], float(np.mod(phase[0], 1.0)),
                                           float(phase[-1] - phase[0]))
     if window is not None:
         start, stop = window[0]
@@ -165,8 +168,31 @@ def _matched(source, target, notes, like):
         phase, {name: source.gait.phase}, target_name=target.obj.name,
         source_ranges={name: window[0] if window is not None else source.used})
     notes.extend(cut_notes)
-    return source.obj, strides.take(source.motion, segments[name]), \
-        (window[1], source.gait.size) if window is not None else None
+    pieces = segments[name]
+    if like is not None and like[2] is not None and len(pieces) == 1:
+        pieces = [_placed(source, pieces[0], like[2], notes)]
+    if window is None:
+        return source.obj, strides.take(source.motion, pieces), None
+    first, stop = pieces[0][0], pieces[-1][1]
+    placement = (source.gait.tips, first, stop - 1) if len(pieces) == 1 else None
+    return source.obj, strides.take(source.motion, pieces), \
+        (window[1], source.gait.size, placement)
+
+
+def _placed(source, piece, placement, notes):
+    """The (start, stop) frames ``piece`` of ``source`` with its ends moved to where its paws
+    are placed as ``placement``'s (see :func:`_matched`) are at its first and last frame."""
+    tips, first, last = placement
+    period = int(round(source.gait.pattern.stride_period * source.gait.footfalls.fps))
+    start = strides.nearest_placement(source.gait.tips, piece[0], tips, first, period)
+    end = strides.nearest_placement(source.gait.tips, piece[1] - 1, tips, last, period)
+    if end - start < 1:
+        return piece
+    if (start, end + 1) != tuple(piece):
+        notes.append(f"{source.obj.name}: frames {source.first + start}-{source.first + end}, "
+                     "where its paws are placed as they are at the ends of the motion of the "
+                     "same dog cut before.")
+    return start, end + 1
 
 
 def _normalized(pairs, target_size, as_standard):

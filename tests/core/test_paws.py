@@ -9,12 +9,13 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from gait_analogy import footfalls as ff
 from gait_analogy import paws as pw
 from gait_analogy import skeleton as sk
 from gait_analogy import strides as st
 from gait_analogy import synthetic as sy
 from gait_analogy.errors import GaitAnalogyError
-from tests.core.test_strides import canine_points
+from tests.core.test_strides import canine_points, tips
 
 LAB = sy.breed("labrador")
 FPS = 60.0
@@ -201,3 +202,45 @@ def test_no_source_stretch_holding_the_target_strides_is_said():
     assert st.matching_strides(source, like, source.size, 0.0, 5.5) is None
     assert st.describe_strides(like[:2]) == (
         f"2 strides at 0.90 m/s, {like[0].duration:.2f} s each, turning 0 degrees a stride")
+
+
+def test_soft_tissue_movement_noise_and_gaps_leave_the_steady_stretches_of_a_session():
+    """A marker capture of another lab of the uncut session: the paw and pelvis markers move
+    1.5 cm on the skin (peak to peak, at 2 Hz, each its own phase), with 3 mm noise and 5 %
+    of each paw's frames lost in gaps of 6: the same steady stretches, the same strides."""
+    motion, _ = session()
+    skeleton, heads, _ = bone_positions(motion)
+    clean = analysed(motion)
+    rng = np.random.default_rng(5)
+    t = np.arange(motion.frames)[:, None, None] / FPS
+
+    def marked(points):
+        wobble = 0.0075 * np.sin(2 * np.pi * 2.0 * t + rng.uniform(0, 6, (1,) + points.shape[1:]))
+        return points + wobble * [1.0, 1.0, 0.3] + rng.normal(scale=0.003, size=points.shape)
+
+    marked_tips = marked(clean.tips)
+    for p in range(4):
+        for start in rng.choice(motion.frames - 6, size=motion.frames // 120, replace=False):
+            marked_tips[start:start + 6, p] = np.nan
+    pelvis = marked(heads[:, [skeleton.index("pelvis")]])[:, 0]
+    stretches = st.steady_stretches(ff.find_footfalls(marked_tips, FPS), pelvis, clean.size)
+    assert [s.strides for s in stretches] == [s.strides for s in clean.stretches]
+    for found, truth in zip(stretches, clean.stretches, strict=True):
+        assert abs(found.start - truth.start) <= 2 and abs(found.stop - truth.stop) <= 2
+        assert found.speed == pytest.approx(truth.speed, rel=0.03)
+
+
+@pytest.mark.parametrize("off", [-6, -3, 4, 6])
+def test_a_cut_moves_to_where_the_same_dog_places_its_paws_alike(off):
+    """An affected walk of the same dog, walked another way and from another phase: a cut
+    placed a few frames off comes back to the frame of the healthy walk's paw placement."""
+    healthy = tips(LAB, strides=3, fps=FPS, phase=0.0)
+    affected_motion = sy.apply_condition(sy.walk(LAB, strides=3, fps=FPS, phase=0.3),
+                                         sy.condition("hip_dysplasia"), LAB)
+    a = np.radians(70)
+    turn = np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1]])
+    affected = ff.paw_tips(sk.canine(LAB.proportions), affected_motion) @ turn.T
+    period = int(round(FPS / LAB.stride_frequency))
+    at = int(round(0.7 * period * sy.condition("hip_dysplasia").duration_scale))
+    found = st.nearest_placement(affected, at + off, healthy, 0, period)
+    assert abs(found - at) <= 2
