@@ -369,25 +369,28 @@ def matching_strides(source: Gait, like: list, like_size: float, begin: float,
     healthy strides already chosen), of a dog whose trunk is ``like_size`` m long. Strides
     are compared one by one where there are as many, else on average: speed relative to the
     trunk, turn, duration and duty factor, each against the tolerance of a steady stretch
-    (30 %, 45 degrees, 30 %, 0.15). Returns ``((start, stop), strides)``: the frames (the
-    last touchdown included) and the :class:`Stride` list; None when no steady stretch
-    holds enough strides.
+    (30 %, 45 degrees, 30 %, 0.15). Where no stretch holds enough strides, the stretches
+    holding the most are compared (the cut then repeats whole strides, see
+    :func:`match_ranges`). Returns ``((start, stop), strides)``: the frames (the last
+    touchdown included) and the :class:`Stride` list; None when the source has no steady
+    stretch.
     """
     needed = max(1, int(np.ceil(begin + span - _PHASE_SLACK)))
     wanted = _features(like, like_size)
     best = None
     for stretch in source.stretches:
         inside = source.strides_within((stretch.start, stretch.stop))
-        for k in range(len(inside) - needed + 1):
-            window = inside[k:k + needed]
+        count = min(needed, len(inside))
+        for k in range(len(inside) - count + 1):
+            window = inside[k:k + count]
             have = _features(window, source.size)
             if len(window) != len(like):
                 have, want = have.mean(axis=0), wanted.mean(axis=0)
             else:
                 want = wanted
-            cost = float(np.mean(np.sum((have - want) ** 2, axis=-1)))
-            if best is None or cost < best[0]:
-                best = (cost, window)
+            rank = (-count, float(np.mean(np.sum((have - want) ** 2, axis=-1))))
+            if best is None or rank < best[0]:
+                best = (rank, window)
     if best is None:
         return None
     window = best[1]

@@ -1,12 +1,16 @@
 """The synthesis operator on armatures: new results, untouched inputs, clear refusals."""
 
+import re
+from dataclasses import replace
+
 import bpy
 import numpy as np
 import pytest
 from gait_analogy_extension.gait_analogy import skeleton, synthetic
+from gait_analogy_extension.gait_analogy.analogy import Weights
 from gait_analogy_extension.gait_analogy.timewarp import resample
 from gait_analogy_extension.operators.synthesize import GAIT_OT_synthesize
-from gait_analogy_extension.scene import animation, armature
+from gait_analogy_extension.scene import animation, armature, synthesis
 from gait_analogy_extension.scene.keys import RESULT_KEY
 
 
@@ -140,4 +144,52 @@ def test_captures_of_any_start_phase_and_length_are_matched_by_strides(scene, a_
     frames = armature.read_motion(b_prime).frames
     assert abs(frames - truth.frames) <= 2, (frames, truth.frames)
     error = joint_error_cm(b_prime, truth, gsd)
+    assert error < 2.0, f"B' is {error:.2f} cm RMS from the true affected dog"
+
+
+def uncut_session(pieces, condition=None):
+    """A session of walks with a second's standing before each: ``pieces`` of (breed,
+    strides), the condition applied to each walk."""
+    parts, template = [], None
+    for breed, strides in pieces:
+        walk = synthetic.walk(breed, strides=strides, phase=0.4)
+        if condition is not None:
+            walk = synthetic.apply_condition(walk, condition, breed)
+        template = walk
+        values = walk.values.copy()
+        if parts:
+            x = walk.index("pelvis.loc_x")
+            values[:, x] += parts[-1][-1, x]
+        parts += [np.repeat(values[:1], 60, axis=0), values]
+    return template.with_values(np.concatenate(parts))
+
+
+@pytest.mark.parametrize("like", [0, 1])
+def test_uncut_sessions_are_matched_by_their_strides(scene, like):
+    """A and A' are sessions of one dog walking slowly, standing, walking faster; B walks like
+    one of the two walks: A's strides are cut from that walk and A''s from the same strides,
+    so B' carries the condition (the same bound as cut captures)."""
+    lab = synthetic.breed("labrador")
+    walks = [lab, replace(lab, speed=1.5 * lab.speed, stride_frequency=1.3 * lab.stride_frequency)]
+    hip_dysplasia = synthetic.condition("hip_dysplasia")
+    target = synthetic.walk(walks[like], strides=2.6, phase=0.7)
+    for name, motion in (("A", uncut_session([(walks[0], 5.3), (walks[1], 5.6)])),
+                         ("A'", uncut_session([(walks[0], 5.3), (walks[1], 5.6)], hip_dysplasia)),
+                         ("B", target)):
+        armature.create_armature(scene.collection, name, skeleton.canine(lab.proportions),
+                                 motion)
+    notes = []
+    (b_prime,) = synthesis.synthesize(
+        scene.collection, {"healthy": "A", "affected": "A'", "target": "B"},
+        ranges=dict.fromkeys(synthesis.ROLES, (0, 0)),
+        standards={"healthy": False, "affected": False}, weights=Weights(), notes=notes)
+    second_walk = {"A": 60 + 5.3 * 60 + 60, "A'": 1.1 * (60 + 5.3 * 60) + 60}  # first frames
+    for name in ("A", "A'"):
+        (first,) = [int(re.match(rf"{name}: frames (\d+)-", n)[1]) for n in notes
+                    if n.startswith(f"{name}: frames") and "most like" in n]
+        assert (first > second_walk[name]) == (like == 1), (name, first, notes)
+    truth = synthetic.apply_condition(target, hip_dysplasia, lab)
+    frames = armature.read_motion(b_prime).frames
+    assert abs(frames - truth.frames) <= 2, (frames, truth.frames)
+    error = joint_error_cm(b_prime, truth, lab)
     assert error < 2.0, f"B' is {error:.2f} cm RMS from the true affected dog"

@@ -195,11 +195,12 @@ def test_a_source_is_cut_from_the_strides_most_like_the_target(walk, speed):
     assert chosen[0].start == start and chosen[-1].stop == stop - 1
 
 
-def test_no_source_stretch_holding_the_target_strides_is_said():
+def test_a_source_holding_fewer_strides_gives_its_most_alike_stretch_whole():
     motion, _ = session()
     source = analysed(motion)
     like = source.strides_within(source.used)
-    assert st.matching_strides(source, like, source.size, 0.0, 5.5) is None
+    (start, stop), chosen = st.matching_strides(source, like, source.size, 0.0, 5.5)
+    assert (start, stop - 1) == (source.used[0], source.used[1])  # all 5 of the 6 needed
     assert st.describe_strides(like[:2]) == (
         f"2 strides at 0.90 m/s, {like[0].duration:.2f} s each, turning 0 degrees a stride")
 
