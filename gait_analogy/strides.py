@@ -187,7 +187,7 @@ def analyse(names, parents, heads, tails, fps: float, *, override: dict | None =
     used, why = _used(footfalls, stretches, moving, pelvis)
     pattern = footfall_pattern(footfalls, [used])
     return Gait(paws, marks, names, tips, footfalls, stretches, used, why, pattern,
-                stride_phase(footfalls), moving, trunk)
+                stride_phase(footfalls), moving, length)
 
 
 def _used(footfalls, stretches, moving, body):
