@@ -16,7 +16,7 @@ plants, and :func:`low_sliding`, which needs no contact detector at all.
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.ndimage import maximum_filter1d
+from scipy.ndimage import maximum_filter1d, minimum_filter1d
 
 from .errors import GaitAnalogyError
 
@@ -38,6 +38,23 @@ class Plant:
     @property
     def frames(self) -> int:
         return self.stop - self.start
+
+
+def within_reach(plants: tuple, tip: np.ndarray, top: np.ndarray, reach: float) -> tuple:
+    """The plants with the frames at their ends cut where the plant's target is farther than
+    ``reach`` (m) from the limb's top joint ``top`` (frames, 3; the hip or shoulder): there the
+    leg cannot hold the paw, which is leaving (or not yet on) the ground. Targets are taken
+    again over what is left (:func:`plants_of`); a plant out of reach throughout goes."""
+    tip, top = _as_positions(tip), _as_positions(top)
+    for _ in range(2):  # a shorter plant has its target elsewhere: check it once more
+        kept = []
+        for plant in plants:
+            distance = np.linalg.norm(top[plant.start : plant.stop] - plant.target, axis=1)
+            near = np.flatnonzero(distance <= reach)
+            if near.size:
+                kept.append((plant.start + near[0], plant.start + near[-1] + 1))
+        plants = plants_of(kept, tip)
+    return plants
 
 
 def frame_ranges(plants: tuple, first: int = 0) -> str:
@@ -283,9 +300,18 @@ def root_drop(roots: np.ndarray, targets: np.ndarray, weights: np.ndarray, reach
     need = np.where((weights > 0) & (horizontal >= reach), np.maximum(above, 0.0), need)
     drop = np.clip(np.nan_to_num(need, nan=0.0).max(axis=0), 0.0, limit)
     if blend > 0 and drop.any():
+        # eased: a moving average of the running maximum (never below the need) against one
+        # of the running minimum of the limit (never above it), the limit capped at the most
+        # that is needed so that its own steps are no steeper than the lowering's
         width = 2 * blend + 1
-        held = np.pad(maximum_filter1d(drop, width, mode="nearest"), blend, mode="edge")
-        drop = np.minimum(np.convolve(held, np.full(width, 1.0 / width), mode="valid"), limit)
+
+        def eased(values):
+            padded = np.pad(values, blend, mode="edge")
+            return np.convolve(padded, np.full(width, 1.0 / width), mode="valid")
+
+        cap = np.minimum(np.broadcast_to(limit, drop.shape), drop.max())
+        drop = np.minimum(eased(maximum_filter1d(drop, width, mode="nearest")),
+                          eased(minimum_filter1d(cap, width, mode="nearest")))
     return drop
 
 

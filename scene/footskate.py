@@ -113,7 +113,9 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
     for label in PAW_LABELS:
         paw = bones[label]
         tip = tails[:, index[paw]]
-        plants = footplant.plants_of(found.stances(label), tip)
+        top = heads[:, index[chains[paw][0]]]
+        plants = footplant.within_reach(footplant.plants_of(found.stances(label), tip), tip,
+                                        top, reach[paw])
         result.plants[paw] = plants
         result.sliding_before[paw] = footplant.sliding_speed(tip, fps, plants)
         weights[paw] = hold_weights(obj, chains, tip, plants, fps, blend)

@@ -175,7 +175,11 @@ def test_the_root_is_lowered_where_a_plant_is_out_of_reach(scene):
     assert result.lowered > 0.01
     assert lowering.min() > -1e-6 and lowering.max() == pytest.approx(result.lowered, abs=1e-5)
     assert np.abs(np.diff(lowering)).max() <= result.lowered / BLEND + 1e-6  # eased in and out
-    for paw, paw_plants in plants.items():  # every held paw stands where it is held
+    for paw, paw_plants in result.plants.items():  # every held paw stands where it is held
+        stance = sum(p.frames for p in plants[paw])
+        print(f"  {paw}: held {sum(p.frames for p in paw_plants)} of its {stance} stance "
+              "frames (the others out of the leg's reach)")
+        assert sum(p.frames for p in paw_plants) >= 0.9 * stance
         for plant in paw_plants:
             gap = np.linalg.norm(tips[paw][plant.start : plant.stop, :2] - plant.target[:2],
                                  axis=1)

@@ -110,6 +110,55 @@ def test_influence_blends_in_and_out_without_overlap():
     assert np.abs(np.diff(w, axis=1)).max() <= 0.75
 
 
+def test_close_plants_pass_the_hold_across_the_gap():
+    plants = (fp.Plant(10, 30, np.zeros(3)), fp.Plant(34, 60, np.zeros(3)))
+    w = fp.influence(plants, 80, blend=[(4, 4), (4, 4)])
+    assert w[:, 30:34].sum(axis=0) == pytest.approx(1.0)  # held all through the 4-frame gap
+    assert 1 > w[0, 30] > w[0, 31] > w[0, 32] > w[0, 33] > 0
+    far = (fp.Plant(10, 30, np.zeros(3)), fp.Plant(50, 60, np.zeros(3)))
+    w = fp.influence(far, 80, blend=[(4, 12), (4, 4)])  # a long fall, then its own rise
+    assert (w[0, 30:42] > 0).all() and (w[0, 42:] == 0).all()
+    assert (w[1, 46:50] > 0).all() and (w[1, :46] == 0).all()
+
+
+def test_longer_release_where_the_paw_is_held_far_from_its_path():
+    tip = np.zeros((40, 3))
+    tip[20:, 0] = np.arange(20) * 0.02  # leaves its plant at 1.2 m/s
+    plants = (fp.Plant(0, 25, np.zeros(3)),)  # held 8 cm behind at its last frame
+    ramps = fp.release_frames(tip, plants, blend=6, frames_per_metre=100)
+    assert ramps.tolist() == [[6, 8]]  # 8 cm at 1 cm a frame
+
+
+def test_a_hold_eases_out_with_the_offset_it_had():
+    """A paw that leaves fast: the held path keeps its speed, shifted back by the offset at
+    the plant's last frame, and comes back onto it as the hold eases out."""
+    tip = np.zeros((60, 3))
+    tip[:, 0] = np.where(np.arange(60) < 30, 0.001 * np.arange(60), 0.03 + 0.03 * (
+        np.arange(60) - 30))
+    tip[:, 2] = 0.01
+    plants = (fp.Plant(5, 31, np.array([0.0, 0.0, 0.0])),)
+    w = fp.influence(plants, 60, 6)
+    held = fp.held_path(tip, plants, w)
+    assert np.isnan(held[45:]).all() and np.isfinite(held[:37]).all()
+    np.testing.assert_allclose(held[5:31, :2], 0.0)
+    np.testing.assert_allclose(held[:, 2][np.isfinite(held[:, 2])], 0.01)  # its own height
+    speed = np.abs(np.diff(held[30:37, 0]))
+    assert speed.max() <= 0.03 + 0.03 / 2  # its own 3 cm a frame, plus at most 1.5 cm
+    assert (np.diff(held[30:37, 0]) > 0).all()  # never held back
+
+
+def test_plants_are_cut_where_the_leg_cannot_reach():
+    tip = np.zeros((30, 3))
+    hip = np.zeros((30, 3))
+    hip[:, 2] = 0.5
+    hip[:, 0] = np.linspace(-0.2, 0.4, 30)  # walks on over its planted paw
+    plants = fp.plants_of([(0, 30)], tip)
+    (cut,) = fp.within_reach(plants, tip, hip, reach=0.55)
+    reach_end = np.flatnonzero(np.hypot(hip[:, 0], 0.5) <= 0.55)[-1]
+    assert cut.start == 0 and cut.stop == reach_end + 1
+    assert fp.within_reach(plants, tip, hip + [0.0, 0.0, 1.0], reach=0.55) == ()
+
+
 def test_sliding_speed_in_plants():
     tip = np.zeros((61, 3))
     tip[:, 0] = 0.1 * np.arange(61) / FPS  # slides 10 cm/s

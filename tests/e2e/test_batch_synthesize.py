@@ -4,7 +4,7 @@
 import bpy
 import numpy as np
 import pytest
-from gait_analogy_extension.gait_analogy import skeleton, synthetic
+from gait_analogy_extension.gait_analogy import footplant, skeleton, synthetic
 from gait_analogy_extension.gait_analogy.timewarp import resample
 from gait_analogy_extension.scene import armature, files, gaits
 
@@ -117,24 +117,33 @@ def test_demo_leaves_its_results_in_the_folder_it_names(run_batch, tmp_path):
     names = {p.name for p in (tmp_path / "demo").iterdir()}
     assert {f"german_shepherd_hip_dysplasia.{ext}"
             for ext in ("blend", "bvh", "json", "png", "pdf", "mp4")} <= names
-    held, stance = held_and_stance(tmp_path / "demo" / "german_shepherd_hip_dysplasia.bvh")
+    held, stance, low = held_and_stance(tmp_path / "demo" / "german_shepherd_hip_dysplasia.bvh")
     print(f"\ndemo B': stance {np.round(stance, 2)} of the frames (LH LF RH RF), the paw tip "
-          f"still through {np.round(held, 3)} of it")
+          f"still through {np.round(held, 3)} of it, {np.round(low, 2)} cm/s in the lowest "
+          "10 % of its height")
+    # without the cleanup the paws of this B' slide 27 to 64 cm/s in the lowest 10 % and are
+    # still on none of their stance steps
     assert (stance > 0.5).all()  # a walking dog's stance: about 60 % of the stride
-    assert (held > 0.95).all()  # every paw held still through its stance (but an arrival step)
+    assert (held == 1.0).all()  # every paw still through every stance
+    assert (low < 0.5).all()
 
 
 def held_and_stance(bvh_path):
-    """Per paw (LH, LF, RH, RF): the fraction of the steps between two stance frames (the
-    contact detector's) in which its tip moves slower than 2 cm/s, and the fraction of frames
-    in stance."""
+    """Per paw (LH, LF, RH, RF): the fraction of the steps inside its stances (the contact
+    detector's, but each stance's first and last step, in which a paw that lands or leaves
+    fast moves by up to the detector's tolerance) in which its tip moves slower than 2 cm/s;
+    the fraction of frames in stance; and its sliding in the lowest 10 % of its height
+    (cm/s, :func:`footplant.low_sliding`, which needs no contact detector)."""
     batch.empty_scene()
     gait = gaits.analyse(files.import_bvh(bvh_path))
-    speed = np.linalg.norm(np.diff(gait.tips[:, :, :2], axis=0), axis=2) * gait.footfalls.fps
+    fps = gait.footfalls.fps
+    speed = np.linalg.norm(np.diff(gait.tips[:, :, :2], axis=0), axis=2) * fps
     contact = gait.footfalls.contact
-    inside = contact[1:] & contact[:-1]
+    inside = np.zeros(speed.shape, dtype=bool)  # step i: frames i-1 to i+2 in stance
+    inside[1:-1] = contact[:-3] & contact[1:-2] & contact[2:-1] & contact[3:]
     held = [(speed[inside[:, p], p] < 0.02).mean() for p in range(4)]
-    return np.array(held), contact.mean(axis=0)
+    low = [footplant.low_sliding(gait.tips[:, p], fps) * 100 for p in range(4)]
+    return np.array(held), contact.mean(axis=0), np.array(low)
 
 
 def test_preview_video_and_pdf_report_of_the_compare_layout(run_batch, tmp_path):
