@@ -2,15 +2,18 @@
 
 For an armature's action: the paws are found by structure and motion
 (:func:`gait_analogy.paws.find_paws`), their plants are their stances as the one contact
-detector finds them (:func:`gait_analogy.footfalls.find_footfalls`), and each plant gets an
-empty at its target, the tip's mean position over the stance. Each limb chain (thigh to paw,
-upper arm to paw) gets one IK constraint on its paw bone, aimed at a target empty that follows
-the animated tip and is pulled onto the plant's empty around each plant; the IK's influence
-is keyed to blend in and out over a few frames around the plant. A pole empty per limb
+detector finds them (:func:`gait_analogy.footfalls.find_footfalls`, with the frames the paw
+touches down and rolls off on, and those it is swept along at its ground level), cut where
+the leg cannot reach them, each with its target, the tip's mean position over the plant.
+Each limb chain (thigh to paw, upper arm to paw) gets one IK constraint on its paw bone,
+aimed at a target empty keyed where the paw is held (:func:`gait_analogy.footplant.held_path`:
+on each plant, and around it the animated tip shifted by the offset it was held by, eased out);
+the IK's influence is keyed with the same eases (:func:`hold_weights`). A pole empty per limb
 follows the animated knee or elbow, offset along the way it bends, so the IK keeps the limb's
 own bending plane and the joint bends the right way. Where a target is out of the chain's
-reach the root bone is lowered, eased in and out. The chains are then baked into the action
-with visual keying and the helpers removed, unless they are kept (the IK disabled, so the
+reach the root bone is lowered, eased in and out. The chains' rotations as Blender evaluates
+them are then keyed into the action (:mod:`visual_bake`) and the helpers removed, unless they
+are kept (an empty per plant added in by Copy Location constraints, the IK disabled, so the
 baked action plays unchanged) to be edited.
 
 Nothing changes before every check has passed; then only the given armature, its action (a
