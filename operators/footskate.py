@@ -30,7 +30,8 @@ class GAIT_OT_clean_footskate(bpy.types.Operator):
     )
     blend: FloatProperty(
         name="Blend Time", default=0.1, min=0.0, max=1.0, unit="TIME_ABSOLUTE",
-        description="Seconds over which each hold eases in before and out after the plant",
+        description="Seconds over which each hold eases in before and out after the plant "
+        "(longer where the paw was held far from its animated path)",
     )
     keep_helpers: BoolProperty(
         name="Keep Helpers",

@@ -46,7 +46,9 @@ def test_no_cleanup_leaves_the_synthesized_footskate(run_batch, tmp_path):
     cleaned = run_batch(*args, "--export-bvh", tmp_path / "cleaned.bvh")
     raw = run_batch(*args, "--no-cleanup", "--export-bvh", tmp_path / "raw.bvh")
     assert cleaned.returncode == 0 and raw.returncode == 0, cleaned.stderr + raw.stderr
-    assert "footskate cleaned" in cleaned.stdout and "footskate" not in raw.stdout
+    summaries = [[line for line in done.stdout.splitlines() if line.startswith("B' ")]
+                 for done in (cleaned, raw)]  # not the paths, which may name anything
+    assert "footskate cleaned" in summaries[0][0] and "footskate" not in summaries[1][0]
     assert (tmp_path / "cleaned.bvh").read_text() != (tmp_path / "raw.bvh").read_text()
 
 
