@@ -259,6 +259,7 @@ def match_ranges(
     target_range: tuple | None = None,
     source_ranges: dict | None = None,
     repeat: bool = True,
+    numbers: dict | None = None,
 ) -> tuple:
     """Cut each source motion to the gait phases the target's range starts and ends at.
 
@@ -276,6 +277,9 @@ def match_ranges(
     repeat : bool
         A source that holds fewer strides than B from B's start phase has its whole strides
         repeated (True), or raises GaitAnalogyError (False).
+    numbers : dict, optional
+        ``{name: the number the notes give frame 0 of that motion}`` (the target's too), as
+        the user's application numbers them; 0 by default.
 
     Returns
     -------
@@ -294,15 +298,17 @@ def match_ranges(
         )
     first, span = target_phase[start], target_phase[stop - 1] - target_phase[start]
     begin = float(np.mod(first, 1.0))
+    numbers = numbers or {}
+    number = numbers.get(target_name, 0)
     notes = [
-        f"{target_name}: frames {start}-{stop - 1}, {span:.2f} strides from {begin:.0%} of a "
-        "stride (0% = left hind touchdown)."
+        f"{target_name}: frames {start + number}-{stop - 1 + number}, {span:.2f} strides from "
+        f"{begin:.0%} of a stride (0% = left hind touchdown)."
     ]
     segments = {}
     for name, phase in source_phases.items():
         first, last = (source_ranges or {}).get(name, (0, len(phase)))
         cuts = _cut(np.asarray(phase, dtype=np.float64)[first:last], name, begin, span,
-                    target_name, repeat, notes, first)
+                    target_name, repeat, notes, first + numbers.get(name, 0))
         segments[name] = [(a + first, b + first) for a, b in cuts]
     return (start, stop), segments, notes
 
@@ -310,19 +316,30 @@ def match_ranges(
 _PHASE_SLACK = 0.1  # strides
 
 
-def _cut(phase, name, begin, span, target_name, repeat, notes, offset=0):
-    """Ranges of ``phase`` (frames numbered from 0; ``offset`` is added in the notes)."""
-    frames = np.arange(phase.size, dtype=np.float64)
+def holds(phase: np.ndarray, begin: float, span: float) -> bool:
+    """Whether the stride phase ``phase`` (frames,) of a source holds ``span`` strides from
+    phase ``begin`` (0..1), as :func:`match_ranges` cuts them (without repeating strides)."""
+    return bool(_held(np.asarray(phase, dtype=np.float64), begin)[1] >= span)
+
+
+def _held(phase, begin):
+    """(the phase the cut starts at, the strides held from it, the slack, half a frame)."""
     # A capture that starts or ends a little past the phase it should: within 10 % of a stride
     # (or half a frame) the time alignment absorbs it, and no stride is lost.
     half_frame = 0.5 * float(np.median(np.diff(phase)))
     slack = max(half_frame, _PHASE_SLACK)
     start = np.ceil(phase[0] - slack - begin) + begin
+    return start, phase[-1] + slack - start, slack, half_frame
+
+
+def _cut(phase, name, begin, span, target_name, repeat, notes, offset=0):
+    """Ranges of ``phase`` (frames numbered from 0; ``offset`` is added in the notes)."""
+    frames = np.arange(phase.size, dtype=np.float64)
+    start, held, slack, half_frame = _held(phase, begin)
 
     def frame(value):
         return int(round(float(np.interp(value, phase, frames))))
 
-    held = phase[-1] + slack - start
     if held >= span:
         a, b = frame(start), min(frame(start + span) + 1, phase.size)
         if phase[-1] - (start + span) <= slack:
@@ -361,7 +378,7 @@ def _cut(phase, name, begin, span, target_name, repeat, notes, offset=0):
 
 
 def matching_strides(source: Gait, like: list, like_size: float, begin: float,
-                     span: float) -> tuple | None:
+                     span: float, *, fewer: bool = False) -> tuple | None:
     """The whole strides of one of ``source``'s steady stretches to cut ``span`` strides from
     stride phase ``begin`` (0..1) from, those most like the strides ``like``.
 
@@ -369,18 +386,18 @@ def matching_strides(source: Gait, like: list, like_size: float, begin: float,
     healthy strides already chosen), of a dog whose trunk is ``like_size`` m long. Strides
     are compared one by one where there are as many, else on average: speed relative to the
     trunk, turn, duration and duty factor, each against the tolerance of a steady stretch
-    (30 %, 45 degrees, 30 %, 0.15). Where no stretch holds enough strides, the stretches
-    holding the most are compared (the cut then repeats whole strides, see
+    (30 %, 45 degrees, 30 %, 0.15). With ``fewer``, where no stretch holds enough strides,
+    the stretches holding the most are compared (the cut then repeats whole strides, see
     :func:`match_ranges`). Returns ``((start, stop), strides)``: the frames (the last
-    touchdown included) and the :class:`Stride` list; None when the source has no steady
-    stretch.
+    touchdown included) and the :class:`Stride` list; None when no steady stretch holds
+    enough strides (with ``fewer``: when the source has none).
     """
     needed = max(1, int(np.ceil(begin + span - _PHASE_SLACK)))
     wanted = _features(like, like_size)
     best = None
     for stretch in source.stretches:
         inside = source.strides_within((stretch.start, stretch.stop))
-        count = min(needed, len(inside))
+        count = min(needed, len(inside)) if fewer else needed
         for k in range(len(inside) - count + 1):
             window = inside[k:k + count]
             have = _features(window, source.size)

@@ -156,9 +156,17 @@ def _matched(source, target, notes, like):
     name = source.obj.name
     phase = target.gait.phase[slice(*target.used)]
     window = None
+    begin, span = float(np.mod(phase[0], 1.0)), float(phase[-1] - phase[0])
     if like is not None and like[0]:
-        window = strides.matching_strides(source.gait, *like[:2], float(np.mod(phase[0], 1.0)),
-                                          float(phase[-1] - phase[0]))
+        # Whole strides of one stretch; else the frames used where they hold B's strides (a
+        # capture used whole, partial strides at its ends); else the most alike of the
+        # stretches holding the most strides, unless the frames used hold more.
+        window = strides.matching_strides(source.gait, *like[:2], begin, span)
+        used = source.gait.phase[slice(*source.used)]
+        if window is None and not strides.holds(used, begin, span):
+            window = strides.matching_strides(source.gait, *like[:2], begin, span, fewer=True)
+            if window is not None and len(window[1]) < used[-1] - used[0]:
+                window = None
     if window is not None:
         start, stop = window[0]
         notes.append(f"{name}: frames {source.first + start}-{source.first + stop - 1}, "
@@ -166,7 +174,8 @@ def _matched(source, target, notes, like):
                      f"most like {strides.describe_strides(like[0])}.")
     _, segments, cut_notes = strides.match_ranges(
         phase, {name: source.gait.phase}, target_name=target.obj.name,
-        source_ranges={name: window[0] if window is not None else source.used})
+        source_ranges={name: window[0] if window is not None else source.used},
+        numbers={name: source.first, target.obj.name: target.first + target.used[0]})
     notes.extend(cut_notes)
     pieces = segments[name]
     if like is not None and like[2] is not None and len(pieces) == 1:

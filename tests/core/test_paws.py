@@ -199,8 +199,12 @@ def test_a_source_holding_fewer_strides_gives_its_most_alike_stretch_whole():
     motion, _ = session()
     source = analysed(motion)
     like = source.strides_within(source.used)
-    (start, stop), chosen = st.matching_strides(source, like, source.size, 0.0, 5.5)
+    assert st.matching_strides(source, like, source.size, 0.0, 5.5) is None
+    (start, stop), chosen = st.matching_strides(source, like, source.size, 0.0, 5.5,
+                                                fewer=True)
     assert (start, stop - 1) == (source.used[0], source.used[1])  # all 5 of the 6 needed
+    assert st.holds(source.phase[slice(*source.used)], 0.0, 4.9)
+    assert not st.holds(source.phase[slice(*source.used)], 0.0, 5.5)
     assert st.describe_strides(like[:2]) == (
         f"2 strides at 0.90 m/s, {like[0].duration:.2f} s each, turning 0 degrees a stride")
 
