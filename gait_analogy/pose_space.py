@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from . import quaternions
 from . import skeleton as sk
 from .motion import Motion
 
@@ -66,7 +67,8 @@ def _world(motion: Motion, local: dict) -> dict:
     def of(joint):
         if joint not in world:
             parent = parents.get(joint)
-            world[joint] = local[joint] if parent not in local else of(parent) * local[joint]
+            world[joint] = (local[joint] if parent not in local
+                            else quaternions.compose(of(parent), local[joint]))
         return world[joint]
 
     for joint in local:
@@ -94,8 +96,9 @@ def to_pose_space(motion: Motion, ref: Reference) -> Motion:
     travel = _travel_columns(motion)
     values[:, travel] = _distance(values[:, travel], motion.fps)
     for joint in ref.joints:
-        deviation = ref.mean[joint].inv() * _rotations(motion, joint)
-        vector = _continuous(deviation.as_rotvec())
+        deviation = quaternions.product(ref.mean[joint].inv().as_quat(),
+                                        _rotations(motion, joint).as_quat())
+        vector = _continuous(quaternions.rotation_vectors(deviation))
         columns = [motion.index(f"{joint}.rot_{axis}") for axis in "xyz"]
         values[:, columns] = np.degrees(ref.body[joint].apply(vector))
     return motion.with_values(values)
@@ -110,8 +113,8 @@ def from_pose_space(motion: Motion, ref: Reference) -> Motion:
     for joint in ref.joints:
         columns = [motion.index(f"{joint}.rot_{axis}") for axis in "xyz"]
         vector = ref.body[joint].inv().apply(np.radians(values[:, columns]))
-        values[:, columns] = sk.euler_from_rotations(ref.mean[joint] *
-                                                     Rotation.from_rotvec(vector))
+        values[:, columns] = sk.euler_from_rotations(
+            quaternions.compose(ref.mean[joint], Rotation.from_rotvec(vector)))
     return motion.with_values(values)
 
 
@@ -136,6 +139,29 @@ def features(motion: Motion) -> np.ndarray:
     height = motion.index(f"{motion.root}.loc_z")
     values[:, height] = motion.values[:, height] * HEIGHT_WEIGHT / motion.size
     return values
+
+
+def matched_spreads(source: np.ndarray, target: np.ndarray) -> tuple:
+    """Features (frames, features) of two subjects, each column about its subject's mean and
+    brought to the two subjects' mean spread (RMS): the same shapes, amplitude set aside.
+
+    Two dogs, or one dog walking slower, swing a joint through ranges of different size; an
+    alignment on the features as they are lingers where the larger swing peaks and hurries
+    elsewhere, off the gait phase. Scaled like this, the frames of A and B that correspond
+    are those at the same point of each curve's own swing. Each column keeps the weight of
+    its mean spread, so the large limb motions still set the phase.
+    """
+    source_centred = source - source.mean(axis=0)
+    target_centred = target - target.mean(axis=0)
+    source_spread = np.sqrt(np.mean(source_centred ** 2, axis=0))
+    target_spread = np.sqrt(np.mean(target_centred ** 2, axis=0))
+    spread = 0.5 * (source_spread + target_spread)
+    floor = _SPREAD_FLOOR * max(float(spread.max(initial=0.0)), 1e-12)
+    return (source_centred * (spread / np.maximum(source_spread, floor)),
+            target_centred * (spread / np.maximum(target_spread, floor)))
+
+
+_SPREAD_FLOOR = 1e-6  # of the largest column's spread: a column that does not move
 
 
 def _distance(speed, fps):

@@ -21,19 +21,19 @@ from dataclasses import dataclass, field
 
 import bpy
 import numpy as np
-from bpy_extras import anim_utils
 from mathutils import Vector
 
 from ..gait_analogy import footfalls, footplant
 from ..gait_analogy import paws as pw
 from ..gait_analogy.errors import GaitAnalogyError
 from ..gait_analogy.paws import PAW_LABELS
-from . import animation, armature
+from . import animation, armature, visual_bake
 
 HELPER_KEY = "gait_footskate_of"  # on helper empties: the name of the armature they serve
 CONSTRAINT_NAME = "Footplant"  # the IK; "Footplant 1", ... pull its target onto plants
 _REACH = 0.97  # how far a chain may be stretched, as a fraction of its rest span
 _LOWEST = 0.05  # the root is lowered by at most this fraction of the mean limb span
+_RELEASE = 1.0  # a hold brings the paw back onto its path at most this many limb spans a second
 
 
 @dataclass
@@ -53,6 +53,7 @@ class Cleanup:
     pop_after: float = 0.0
     pop_added: float = 0.0  # largest frame-to-frame change of what the cleanup did to one
     lowered: float = 0.0  # largest lowering of the root
+    holds: dict = field(default_factory=dict)  # per paw bone, the hold's influence (frames,)
     helpers: tuple = ()  # names of the helper objects kept
 
     def ranges(self) -> dict:
@@ -96,7 +97,8 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
     if not blend >= 0:
         raise GaitAnalogyError(f"the blend time must be 0 s or more; got {blend}")
     blend = int(round(blend * fps))
-    names, heads, tails = armature.joint_positions(obj, start, end)
+    names, matrices = armature.bone_matrices(obj, start, end)
+    heads, tails = armature.heads_and_tails(obj, names, matrices)
     bones, chains = limbs(obj, names, heads, tails, paws)
     _refuse_other_constraints(obj, chains)
     index = {name: i for i, name in enumerate(names)}
@@ -114,8 +116,9 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
         plants = footplant.plants_of(found.stances(label), tip)
         result.plants[paw] = plants
         result.sliding_before[paw] = footplant.sliding_speed(tip, fps, plants)
-        weights[paw] = footplant.influence(plants, len(tip), blend)
-        targets[paw] = _pulled_targets(tip, plants, weights[paw])
+        weights[paw] = hold_weights(obj, chains, tip, plants, fps, blend)
+        result.holds[paw] = weights[paw].sum(axis=0)
+        targets[paw] = footplant.held_path(tip, plants, weights[paw])
     if not any(result.plants.values()):
         raise GaitAnalogyError(
             f"armature {obj.name!r}: no paw of {', '.join(chains)} is ever planted; check "
@@ -135,22 +138,32 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
     bends = {paw: footplant.bend_directions(heads[:, index[chains[paw][0]]],
                                             heads[:, index[chains[paw][1]]],
                                             tails[:, index[paw]]) for paw in held}
-    axes = _top_axes(obj, {paw: chains[paw] for paw in held}, start, len(heads))
+    axes = {paw: (matrices[:, index[chains[paw][0]], :3, 0],
+                  matrices[:, index[chains[paw][0]], :3, 2]) for paw in held}
     # Everything is checked: from here on the scene changes.
     remove_helpers(obj)
     action = _own_action(obj, action, result)
     if drop.any():
         _lower_root(obj, action, start, drop)
         result.lowered = float(drop.max())
-    helpers = []
+    helpers, held_targets, paths = [], {}, {}
     try:
         for paw in held:
             chain = chains[paw]
-            helpers += _hold(obj, action, paw, chain, result.plants[paw], weights[paw],
-                             heads[:, index[chain[0]]], heads[:, index[chain[1]]],
-                             tails[:, index[paw]] + lift, bends[paw], axes[paw], reach[paw],
-                             start)
-        _bake(obj, action, chains, start, end)
+            tip = tails[:, index[paw]] + lift
+            paths[paw] = np.where(np.isnan(targets[paw]), tip, targets[paw])
+            made, held_targets[paw] = _hold(
+                obj, action, paw, chain, weights[paw], heads[:, index[chain[0]]],
+                heads[:, index[chain[1]]], tip, paths[paw], bends[paw], axes[paw],
+                reach[paw], start)
+            helpers += made
+        holding = np.flatnonzero(np.any([weights[p].sum(axis=0) > 0 for p in held], axis=0))
+        visual_bake.bake_rotations(obj, action, [b for p in held for b in chains[p]],
+                                   start + holding, (start, end))
+        if keep_helpers:
+            for paw in held:
+                helpers += _editable_plants(obj, held_targets[paw], paw, result.plants[paw],
+                                            weights[paw], paths[paw], reach[paw], start)
     except BaseException:
         _remove(obj, action, helpers)
         raise
@@ -165,6 +178,16 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
     _, heads_after, tails_after = armature.joint_positions(obj, start, end)
     _figures(result, index, fps, weights, heads, tails, heads_after, tails_after)
     return result
+
+
+def hold_weights(obj, chains, tip, plants, fps, blend):
+    """Each plant's share of the hold of a paw tip (frames, 3) of armature ``obj`` with limb
+    ``chains`` (plants, frames; :func:`footplant.influence`): eased in and out over ``blend``
+    frames, or longer where the paw is held far from its animated path, so that it goes back
+    onto it at no more than ``_RELEASE`` mean limb spans a second."""
+    span = float(np.mean([_span(obj, chain) for chain in chains.values()]))
+    ramps = footplant.release_frames(tip, plants, blend, fps / (_RELEASE * span))
+    return footplant.influence(plants, len(tip), ramps)
 
 
 def _own_action(obj, action, result):
@@ -238,17 +261,6 @@ def _room_below(tails, index, plants, weights):
     return room
 
 
-def _pulled_targets(tip, plants, weights):
-    """(frames, 3): where the IK target is on each frame, the animated tip pulled across
-    towards each plant's target by that plant's influence (its height its own); NaN where the
-    paw is free."""
-    pulled = np.full(tip.shape, np.nan)
-    for plant, w in zip(plants, weights, strict=True):
-        on = w > 0
-        pulled[on] = tip[on] + w[on, None] * (plant.target - tip[on]) * [1.0, 1.0, 0.0]
-    return pulled
-
-
 def _lower_root(obj, action, start, drop):
     """Add a world-space lowering (frames,) m to the root bone's location curves."""
     root = armature.root_bone(obj)
@@ -268,16 +280,14 @@ def _lower_root(obj, action, start, drop):
                               group=root.name)
 
 
-def _hold(obj, action, paw, chain, plants, weights, top, middle, tip, bend, axes, reach,
+def _hold(obj, action, paw, chain, weights, top, middle, tip, path, bend, axes, reach,
           start):
-    """Plant targets, pole and the IK constraint for one paw; returns the helpers made.
+    """The pole, the target and the IK constraint for one paw: ``(helpers made, target)``.
 
-    Each plant has its own empty (move it to move the plant). The IK constraint aims at one
-    target empty per paw that follows the animated paw tip and is pulled onto the plant's
-    empty by a Copy Location constraint per plant, with the plant's influence ramp: the
-    target slides smoothly from the animated tip onto the plant and back, while the IK's own
-    influence blends the solved chain in and out. (Blender's IK does not leave a chain alone
-    at zero influence, so there is one IK constraint per paw, not one per plant.)
+    The IK aims at one target empty per paw, keyed on ``path`` (frames, 3), where the paw is
+    held (:func:`footplant.held_path`; the animated ``tip`` where free), while the IK's own
+    influence blends the solved chain in and out. (Blender's IK does not leave a
+    chain alone at zero influence, so there is one IK constraint per paw, not one per plant.)
     """
     collection = obj.users_collection[0] if obj.users_collection else bpy.context.collection
     frames = start + np.arange(len(tip), dtype=np.float64)
@@ -287,23 +297,7 @@ def _hold(obj, action, paw, chain, plants, weights, top, middle, tip, bend, axes
     for axis in range(3):
         animation.write_curve(pole_action, pole, "location", axis, frames, placed[:, axis])
     target = _helper(collection, obj, f"{obj.name} {paw} target", "PLAIN_AXES", reach * 0.1)
-    target_action = animation.new_action(target, target.name)
-    for axis in range(3):  # the paw as animated; each plant's Copy Location pulls it in
-        animation.write_curve(target_action, target, "location", axis, frames, tip[:, axis])
-    helpers = [pole, target]
-    for i, (plant, w) in enumerate(zip(plants, weights, strict=True)):
-        spot = _helper(collection, obj, f"{obj.name} {paw} plant {i + 1}", "SPHERE",
-                       reach * 0.05)
-        spot.location = Vector(plant.target)
-        helpers.append(spot)
-        copy = target.constraints.new("COPY_LOCATION")
-        copy.name = f"{CONSTRAINT_NAME} {i + 1}"
-        copy.target = spot
-        copy.use_z = False  # held where it stands; the paw's own height (rolling) is kept
-        keyed = np.flatnonzero(w > 0)
-        first, last = max(keyed[0] - 1, 0), min(keyed[-1] + 1, len(w) - 1)
-        animation.write_curve(target_action, target, f'constraints["{copy.name}"].influence',
-                              0, frames[first : last + 1], w[first : last + 1])
+    _key_location(target, path, frames)
     pole_angles = footplant.pole_angles(axes[0], axes[1], top, tip, placed)
     bone = obj.pose.bones[paw]
     constraint = bone.constraints.new("IK")
@@ -318,7 +312,43 @@ def _hold(obj, action, paw, chain, plants, weights, top, middle, tip, bend, axes
                           group=CONSTRAINT_NAME)
     animation.write_curve(action, obj, path + "pole_angle", 0, frames, pole_angles,
                           group=CONSTRAINT_NAME)
-    return helpers
+    return [pole, target], target
+
+
+def _key_location(empty, positions, frames):
+    """Key an empty's location (positions (frames, 3), world) on ``frames``, in its own action."""
+    empty_action = (empty.animation_data.action if empty.animation_data
+                    and empty.animation_data.action else animation.new_action(empty, empty.name))
+    for axis in range(3):
+        animation.write_curve(empty_action, empty, "location", axis, frames, positions[:, axis])
+
+
+def _editable_plants(obj, target, paw, plants, weights, path, reach, start):
+    """For a kept cleanup: an empty per plant (move it to move the plant), whose location a
+    Copy Location constraint of the paw's target adds, scaled by the plant's influence, to the
+    target's keyed path (``path``, where the paw is held, less that share of each plant's
+    empty): the same targets as baked, to edit. Returns the empties."""
+    collection = target.users_collection[0]
+    frames = start + np.arange(len(path), dtype=np.float64)
+    spots, keyed_path = [], path.copy()
+    for i, (plant, w) in enumerate(zip(plants, weights, strict=True)):
+        spot = _helper(collection, obj, f"{obj.name} {paw} plant {i + 1}", "SPHERE",
+                       reach * 0.05)
+        spot.location = Vector(plant.target)
+        spots.append(spot)
+        copy = target.constraints.new("COPY_LOCATION")
+        copy.name = f"{CONSTRAINT_NAME} {i + 1}"
+        copy.target = spot
+        copy.use_offset = True  # adds the empty's location, times the influence
+        copy.use_z = False  # held where it stands; the paw's own height (rolling) is kept
+        keyed_path[:, :2] -= w[:, None] * plant.target[:2]
+        keyed = np.flatnonzero(w > 0)
+        first, last = max(keyed[0] - 1, 0), min(keyed[-1] + 1, len(w) - 1)
+        animation.write_curve(target.animation_data.action, target,
+                              f'constraints["{copy.name}"].influence', 0,
+                              frames[first : last + 1], w[first : last + 1])
+    _key_location(target, keyed_path, frames)
+    return spots
 
 
 def _helper(collection, obj, name, display, size):
@@ -328,46 +358,6 @@ def _helper(collection, obj, name, display, size):
     empty[HELPER_KEY] = obj.name
     collection.objects.link(empty)
     return empty
-
-
-def _top_axes(obj, chains, start, frames):
-    """World X and Z axes of each chain's top bone per frame: paw -> two (frames, 3) arrays
-    (the bone matrix's columns, with its scale)."""
-    names, matrices = armature.bone_matrices(obj, start, start + frames - 1)
-    tops = {paw: names.index(chain[0]) for paw, chain in chains.items()}
-    return {paw: (matrices[:, b, :3, 0], matrices[:, b, :3, 2]) for paw, b in tops.items()}
-
-
-def _bake(obj, action, chains, start, end):
-    """Bake the chain bones' visual rotations on every frame into ``action``."""
-    bones = {b for chain in chains.values() for b in chain}
-    selected = {pb.name: _selected(pb) for pb in obj.pose.bones}
-    try:
-        for pb in obj.pose.bones:
-            _select(pb, pb.name in bones)
-        options = anim_utils.BakeOptions(
-            only_selected=True, do_pose=True, do_object=False, do_visual_keying=True,
-            do_constraint_clear=False, do_parents_clear=False, do_clean=False,
-            do_location=False, do_rotation=True, do_scale=False, do_bbone=False,
-            do_custom_props=False,
-        )
-        anim_utils.bake_action(obj, action=action, frames=range(start, end + 1),
-                               bake_options=options)
-    finally:
-        for pb in obj.pose.bones:
-            _select(pb, selected[pb.name])
-
-
-def _selected(pose_bone):
-    # Blender 5.0 keeps the selection on the pose bone; 4.2 on the bone.
-    return pose_bone.select if hasattr(pose_bone, "select") else pose_bone.bone.select
-
-
-def _select(pose_bone, state):
-    if hasattr(pose_bone, "select"):
-        pose_bone.select = state
-    else:
-        pose_bone.bone.select = state
 
 
 def remove_helpers(obj):
