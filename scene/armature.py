@@ -216,7 +216,8 @@ def bone_matrices(obj, frame_start, frame_end):
     posed = pose_arrays.pose_matrices(obj, frames)
     if posed is not None:
         names, matrices = posed
-        return names, np.array(obj.matrix_world) @ matrices
+        world = np.array(obj.matrix_world)
+        return names, matrices if np.array_equal(world, np.eye(4)) else world @ matrices
     return scene_bone_matrices(obj, frame_start, frame_end)
 
 

@@ -108,12 +108,11 @@ def pose_matrices(obj, frames):
     frames = np.asarray(frames, dtype=np.float64)
     pose_bones = list(obj.pose.bones)
     index = {pose_bone.name: b for b, pose_bone in enumerate(pose_bones)}
-    matrices = np.empty((len(frames), len(pose_bones), 4, 4))
-    done = [False] * len(pose_bones)
+    posed = [None] * len(pose_bones)  # (n, 4, 4) each, contiguous for the products
 
     def pose(b):
-        if done[b]:
-            return matrices[:, b]
+        if posed[b] is not None:
+            return posed[b]
         pose_bone = pose_bones[b]
         bone = pose_bone.bone
         rest = np.array(bone.matrix_local)
@@ -126,13 +125,11 @@ def pose_matrices(obj, frames):
             basis[:, :3, 3] = channel(curves, base + "location", 3, pose_bone.location, frames)
         basis[:, 3, 3] = 1.0
         if bone.parent is None:
-            matrices[:, b] = rest @ basis
+            posed[b] = rest @ basis
         else:
             offset = np.array(bone.parent.matrix_local.inverted()) @ rest
-            matrices[:, b] = pose(index[bone.parent.name]) @ (offset @ basis)
-        done[b] = True
-        return matrices[:, b]
+            posed[b] = pose(index[bone.parent.name]) @ (offset @ basis)
+        return posed[b]
 
-    for b in range(len(pose_bones)):
-        pose(b)
+    matrices = np.stack([pose(b) for b in range(len(pose_bones))], axis=1)
     return [pose_bone.name for pose_bone in pose_bones], matrices
