@@ -425,24 +425,29 @@ def nearest_placement(tips: np.ndarray, frame: int, like_tips: np.ndarray, like_
     placed most like those of ``like_tips`` at ``like_frame``.
 
     ``tips``, ``like_tips``: (frames, 4, 3) paw tips (m) of two motions of one dog; placement
-    is the four tips about their centre, turned so that the direction of travel (over a
-    stride, ``period`` frames) is +X. Touchdowns are found to within a few frames; the
-    placement of all four paws tells the phase of the same dog's strides more closely.
+    is each tip's position about the four tips' centre along the direction of travel and up,
+    relative to its own mean and spread over the stride around (``period`` frames): where
+    each paw is in its own cycle, whatever a condition does to its reach and height.
+    Touchdowns are found to within a few frames; the placement of all four paws tells the
+    phase of the same dog's strides more closely.
     """
-    wanted = _placement(like_tips, like_frame, period)
+    wanted = _placement(like_tips, like_frame, period)(like_frame)
     radius = max(1, int(round(_NEAR_PLACEMENT * period)))
+    placed = _placement(tips, frame, period)
     frames = range(max(frame - radius, 0), min(frame + radius, len(tips) - 1) + 1)
-    return min(frames, key=lambda f: (np.sum((_placement(tips, f, period) - wanted) ** 2),
-                                      abs(f - frame)))
+    return min(frames, key=lambda f: (np.sum((placed(f) - wanted) ** 2), abs(f - frame)))
 
 
 def _placement(tips, frame, period):
+    """A function of a frame near ``frame``: its (4, 2) placement (:func:`nearest_placement`)."""
+    a = int(np.clip(frame - period // 2, 0, max(len(tips) - 1 - period, 0)))
+    b = min(a + period, len(tips) - 1)  # a whole stride, inside the motion
     centre = tips[:, :, :2].mean(axis=1)
-    a, b = max(frame - period // 2, 0), min(frame + period // 2, len(tips) - 1)
     angle = np.radians(_heading(centre[b] - centre[a]))
-    turn = np.array([[np.cos(angle), np.sin(angle)], [-np.sin(angle), np.cos(angle)]])
-    about = tips[frame] - np.append(centre[frame], 0.0)
-    return np.column_stack([about[:, :2] @ turn.T, about[:, 2]])
+    along = np.array([np.cos(angle), np.sin(angle)])
+    about = np.stack([(tips[:, :, :2] - centre[:, None]) @ along, tips[:, :, 2]], axis=-1)
+    mean, spread = about[a:b + 1].mean(axis=0), about[a:b + 1].std(axis=0) + 1e-9
+    return lambda f: (about[f] - mean) / spread
 
 
 def _features(strides, size):
