@@ -10,7 +10,9 @@ positions and world rotations by forward kinematics, locked to each capture's ow
   measured sagittal angles of the limb (a hip's range of motion cut by a third) or windows of
   the limb's own phase (a stiffer swing, a higher paw path);
 - one limb's movements run ahead of the others (its footfall early);
-- the pelvis rolls and rises with one limb's stance (hiked towards it).
+- the pelvis rolls and rises with one limb's stance (hiked towards it);
+- through each stance every paw stays on the floor, as the healthy paw is (the limb bends or
+  straightens to reach it).
 
 Everything is relative to the capture's leg length and stride, so the same condition means the
 same on a Chihuahua in millimetres and a Great Dane in inches. Not shipped with the extension.
