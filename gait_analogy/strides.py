@@ -380,7 +380,8 @@ def _cut(phase, name, begin, span, target_name, repeat, notes, offset=0):
 
 
 def matching_strides(source: Gait, like: list, like_size: float, begin: float,
-                     span: float, *, fewer: bool = False) -> tuple | None:
+                     span: float, *, fewer: bool = False,
+                     like_usual: tuple | None = None) -> tuple | None:
     """The whole strides of one of ``source``'s steady stretches to cut ``span`` strides from
     stride phase ``begin`` (0..1) from, those most like the strides ``like``.
 
@@ -392,17 +393,24 @@ def matching_strides(source: Gait, like: list, like_size: float, begin: float,
     the stretches holding the most are compared (the cut then repeats whole strides, see
     :func:`match_ranges`). Returns ``((start, stop), strides)``: the frames (the last
     touchdown included) and the :class:`Stride` list; None when no steady stretch holds
-    enough strides (with ``fewer``: when the source has none).
+    enough strides (with ``fewer``: when the source has none). ``like_usual``: for strides of
+    the same dog, (median speed m/s, median duration s) of the moving strides of the motion
+    ``like`` comes from: speeds and durations are then compared relative to each motion's
+    usual ones, since a condition slows a whole session.
     """
     needed = max(1, int(np.ceil(begin + span - _PHASE_SLACK)))
-    wanted = _features(like, like_size)
+    usual = None
+    if like_usual is not None:
+        usual = (float(np.median([s.speed for s in source.strides])),
+                 float(np.median([s.duration for s in source.strides])))
+    wanted = _features(like, like_size, like_usual)
     best = None
     for stretch in source.stretches:
         inside = source.strides_within((stretch.start, stretch.stop))
         count = min(needed, len(inside)) if fewer else needed
         for k in range(len(inside) - count + 1):
             window = inside[k:k + count]
-            have = _features(window, source.size)
+            have = _features(window, source.size, usual)
             if len(window) != len(like):
                 have, want = have.mean(axis=0), wanted.mean(axis=0)
             else:
@@ -450,10 +458,14 @@ def _placement(tips, frame, period):
     return lambda f: (about[f] - mean) / spread
 
 
-def _features(strides, size):
-    """(strides, 4) speed, turn, duration, duty factor of each stride, in steady tolerances."""
-    return np.array([[np.log(s.speed / size) / _EVEN, s.turn / _TURN_DEG,
-                      np.log(s.duration) / _EVEN, s.duty / _DUTY_STEP] for s in strides])
+def _features(strides, size, usual=None):
+    """(strides, 4) speed, turn, duration, duty factor of each stride, in steady tolerances:
+    speed relative to ``size`` (m) and duration in seconds, or both relative to ``usual``
+    (speed m/s, duration s)."""
+    speed, duration = usual if usual is not None else (size, 1.0)
+    return np.array([[np.log(s.speed / speed) / _EVEN, s.turn / _TURN_DEG,
+                      np.log(s.duration / duration) / _EVEN, s.duty / _DUTY_STEP]
+                     for s in strides])
 
 
 def describe_strides(strides: list) -> str:

@@ -111,11 +111,11 @@ class _Input:
         return self.motion.crop(*self.used)
 
     def like(self):
-        """(strides, trunk length m, None) of the frames used, for sources to match (see
-        :func:`_matched`); None without a gait."""
+        """(strides, trunk length m, None, None) of the frames used, for sources to match
+        (see :func:`_matched`); None without a gait."""
         if self.gait is None:
             return None
-        return self.gait.strides_within(self.used), self.gait.size, None
+        return self.gait.strides_within(self.used), self.gait.size, None, None
 
     def used_note(self):
         """A sentence naming the frames used (the action's numbers) and why."""
@@ -137,10 +137,11 @@ def _matched(source, target, notes, like):
     strides cannot be found, are taken as they are; otherwise the source is cut from the whole
     strides of its steady stretches most like ``like`` (see :func:`strides.matching_strides`),
     or from its longest steady stretch where none holds enough strides; the target's frames
-    are those of its steady stretch. ``like`` is (strides, trunk length m, placement):
+    are those of its steady stretch. ``like`` is (strides, trunk length m, placement, usual):
     ``placement`` (paw tips (frames, 4, 3), first frame, last frame) of a motion of the same
     dog cut before, whose first and last paw placements the cut's ends are moved to
-    (:func:`strides.nearest_placement`), or None.
+    (:func:`strides.nearest_placement`), and ``usual`` its median stride speed (m/s) and
+    duration (s), against which the same dog's strides are compared; or None, None.
     """
     notes.append(target.used_note())
     if source.gait is None or target.gait is None:
@@ -161,10 +162,12 @@ def _matched(source, target, notes, like):
         # Whole strides of one stretch; else the frames used where they hold B's strides (a
         # capture used whole, partial strides at its ends); else the most alike of the
         # stretches holding the most strides, unless the frames used hold more.
-        window = strides.matching_strides(source.gait, *like[:2], begin, span)
+        window = strides.matching_strides(source.gait, *like[:2], begin, span,
+                                          like_usual=like[3])
         used = source.gait.phase[slice(*source.used)]
         if window is None and not strides.holds(used, begin, span):
-            window = strides.matching_strides(source.gait, *like[:2], begin, span, fewer=True)
+            window = strides.matching_strides(source.gait, *like[:2], begin, span, fewer=True,
+                                              like_usual=like[3])
             if window is not None and len(window[1]) < used[-1] - used[0]:
                 window = None
     if window is not None:
@@ -180,12 +183,15 @@ def _matched(source, target, notes, like):
     pieces = segments[name]
     if like is not None and like[2] is not None and len(pieces) == 1:
         pieces = [_placed(source, pieces[0], like[2], notes)]
-    if window is None:
-        return source.obj, strides.take(source.motion, pieces), None
     first, stop = pieces[0][0], pieces[-1][1]
+    chosen = window[1] if window is not None else [
+        s for s in source.gait.strides if s.stop > first and s.start < stop - 1]
     placement = (source.gait.tips, first, stop - 1) if len(pieces) == 1 else None
+    moving = source.gait.strides
+    usual = (float(np.median([s.speed for s in moving])),
+             float(np.median([s.duration for s in moving]))) if moving else None
     return source.obj, strides.take(source.motion, pieces), \
-        (window[1], source.gait.size, placement)
+        (chosen, source.gait.size, placement, usual)
 
 
 def _placed(source, piece, placement, notes):
