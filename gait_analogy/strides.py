@@ -425,12 +425,14 @@ def matching_strides(source: Gait, like: list, like_size: float, begin: float,
 
 
 _NEAR_PLACEMENT = 0.2  # strides: how far a cut may move to the paw placement of the other's
+_ALIKE = 1.25  # ... and only to a placement this many times closer than the cut's own
 
 
 def nearest_placement(tips: np.ndarray, frame: int, like_tips: np.ndarray, like_frame: int,
                       period: int) -> int:
     """The frame within a fifth of a stride of ``frame`` at which the paws of ``tips`` are
-    placed most like those of ``like_tips`` at ``like_frame``.
+    placed most like those of ``like_tips`` at ``like_frame``; ``frame`` itself unless that
+    one's placement is more than a quarter closer.
 
     ``tips``, ``like_tips``: (frames, 4, 3) paw tips (m) of two motions of one dog; placement
     is each tip's position about the four tips' centre along the direction of travel and up,
@@ -443,7 +445,11 @@ def nearest_placement(tips: np.ndarray, frame: int, like_tips: np.ndarray, like_
     radius = max(1, int(round(_NEAR_PLACEMENT * period)))
     placed = _placement(tips, frame, period)
     frames = range(max(frame - radius, 0), min(frame + radius, len(tips) - 1) + 1)
-    return min(frames, key=lambda f: (np.sum((placed(f) - wanted) ** 2), abs(f - frame)))
+    unlike = {f: float(np.sqrt(np.sum((placed(f) - wanted) ** 2))) for f in frames}
+    best = min(frames, key=lambda f: (unlike[f], abs(f - frame)))
+    # Only a clearly closer placement moves the cut: alike within a quarter, the touchdown
+    # stays (a frame either way is within what placements of a noisy capture can tell).
+    return frame if unlike[frame] <= _ALIKE * unlike[best] else best
 
 
 def _placement(tips, frame, period):
