@@ -4,7 +4,8 @@ For each BVH in ``../shared/dog-captures`` (centimetres, imported with Blender's
 0.01): the paws found, the gait named with its duty factors and lags, the frames used and why,
 then the footskate cleanup's paw sliding before and after by a measure that needs no contact
 detector (each paw tip's mean horizontal speed over the runs of frames within the lowest 10 %
-of its height range), and the cleanup's seconds.
+of its height range), the largest frame-to-frame change of a knee or elbow angle before and
+after, and the cleanup's wall-clock and processor seconds.
 
     .venv/bin/python benchmarks/real_dogs.py [FILE.bvh ...]
 """
@@ -32,13 +33,16 @@ def main(paths):
         print(f"  {gait.pattern.describe()}; {gait.pattern.strides} strides measured")
         print(f"  {gait.why}")
         before = low_sliding(obj, bones)
-        start = time.perf_counter()
+        start, processor = time.perf_counter(), time.process_time()
         result = footskate.clean_footskate(obj)
         seconds = time.perf_counter() - start
+        processor = time.process_time() - processor
         after = low_sliding(obj, bones)
         print(f"  cleanup: {result.summary()}")
         print(f"  sliding in the lowest 10 %: {100 * before:.1f} -> {100 * after:.1f} cm/s "
-              f"({1 - after / before:.0%} less), {seconds:.1f} s")
+              f"({1 - after / before:.0%} less); largest knee/elbow step {result.pop_before:.1f}"
+              f" -> {result.pop_after:.1f} deg/frame; {seconds:.1f} s ({processor:.1f} s "
+              "processor)")
 
 
 if __name__ == "__main__":
