@@ -10,7 +10,6 @@ evaluates the scene instead.
 """
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from ..gait_analogy import quaternions
 from . import animation
@@ -51,11 +50,6 @@ def basis_quaternions(pose_bone, curves, frames):
         quat = quaternions.from_euler(mode.lower(),
                                       euler[:, ["XYZ".index(axis) for axis in mode]])
     return quat / np.linalg.norm(quat, axis=1, keepdims=True)
-
-
-def rotation_matrices(quat):
-    """(n, 3, 3) matrices of unit quaternions (n, 4) in (x, y, z, w) order."""
-    return Rotation.from_quat(quat).as_matrix()
 
 
 def _plain_bone(pose_bone):
@@ -114,31 +108,28 @@ def pose_matrices(obj, frames):
     frames = np.asarray(frames, dtype=np.float64)
     pose_bones = list(obj.pose.bones)
     index = {pose_bone.name: b for b, pose_bone in enumerate(pose_bones)}
-    matrices = np.empty((len(frames), len(pose_bones), 4, 4))
-    done = [False] * len(pose_bones)
+    posed = [None] * len(pose_bones)  # (n, 4, 4) each, contiguous for the products
 
     def pose(b):
-        if done[b]:
-            return matrices[:, b]
+        if posed[b] is not None:
+            return posed[b]
         pose_bone = pose_bones[b]
         bone = pose_bone.bone
         rest = np.array(bone.matrix_local)
         base = pose_bone.path_from_id() + "."  # names escaped as the curves have them
         basis = np.zeros((len(frames), 4, 4))
         scale = channel(curves, base + "scale", 3, pose_bone.scale, frames)
-        rotation = rotation_matrices(basis_quaternions(pose_bone, curves, frames))
+        rotation = quaternions.matrices(basis_quaternions(pose_bone, curves, frames))
         basis[:, :3, :3] = rotation * scale[:, None]
         if not bone.use_connect:  # a connected bone's head stays on its parent's tail
             basis[:, :3, 3] = channel(curves, base + "location", 3, pose_bone.location, frames)
         basis[:, 3, 3] = 1.0
         if bone.parent is None:
-            matrices[:, b] = rest @ basis
+            posed[b] = rest @ basis
         else:
             offset = np.array(bone.parent.matrix_local.inverted()) @ rest
-            matrices[:, b] = pose(index[bone.parent.name]) @ (offset @ basis)
-        done[b] = True
-        return matrices[:, b]
+            posed[b] = pose(index[bone.parent.name]) @ (offset @ basis)
+        return posed[b]
 
-    for b in range(len(pose_bones)):
-        pose(b)
+    matrices = np.stack([pose(b) for b in range(len(pose_bones))], axis=1)
     return [pose_bone.name for pose_bone in pose_bones], matrices
