@@ -380,7 +380,8 @@ def _cut(phase, name, begin, span, target_name, repeat, notes, offset=0):
 
 
 def matching_strides(source: Gait, like: list, like_size: float, begin: float,
-                     span: float, *, fewer: bool = False) -> tuple | None:
+                     span: float, *, fewer: bool = False,
+                     like_usual: tuple | None = None) -> tuple | None:
     """The whole strides of one of ``source``'s steady stretches to cut ``span`` strides from
     stride phase ``begin`` (0..1) from, those most like the strides ``like``.
 
@@ -392,17 +393,24 @@ def matching_strides(source: Gait, like: list, like_size: float, begin: float,
     the stretches holding the most are compared (the cut then repeats whole strides, see
     :func:`match_ranges`). Returns ``((start, stop), strides)``: the frames (the last
     touchdown included) and the :class:`Stride` list; None when no steady stretch holds
-    enough strides (with ``fewer``: when the source has none).
+    enough strides (with ``fewer``: when the source has none). ``like_usual``: for strides of
+    the same dog, (median speed m/s, median duration s) of the moving strides of the motion
+    ``like`` comes from: speeds and durations are then compared relative to each motion's
+    usual ones, since a condition slows a whole session.
     """
     needed = max(1, int(np.ceil(begin + span - _PHASE_SLACK)))
-    wanted = _features(like, like_size)
+    usual = None
+    if like_usual is not None:
+        usual = (float(np.median([s.speed for s in source.strides])),
+                 float(np.median([s.duration for s in source.strides])))
+    wanted = _features(like, like_size, like_usual)
     best = None
     for stretch in source.stretches:
         inside = source.strides_within((stretch.start, stretch.stop))
         count = min(needed, len(inside)) if fewer else needed
         for k in range(len(inside) - count + 1):
             window = inside[k:k + count]
-            have = _features(window, source.size)
+            have = _features(window, source.size, usual)
             if len(window) != len(like):
                 have, want = have.mean(axis=0), wanted.mean(axis=0)
             else:
@@ -417,38 +425,53 @@ def matching_strides(source: Gait, like: list, like_size: float, begin: float,
 
 
 _NEAR_PLACEMENT = 0.2  # strides: how far a cut may move to the paw placement of the other's
+_ALIKE = 1.25  # ... and only to a placement this many times closer than the cut's own
 
 
 def nearest_placement(tips: np.ndarray, frame: int, like_tips: np.ndarray, like_frame: int,
                       period: int) -> int:
     """The frame within a fifth of a stride of ``frame`` at which the paws of ``tips`` are
-    placed most like those of ``like_tips`` at ``like_frame``.
+    placed most like those of ``like_tips`` at ``like_frame``; ``frame`` itself unless that
+    one's placement is more than a quarter closer.
 
     ``tips``, ``like_tips``: (frames, 4, 3) paw tips (m) of two motions of one dog; placement
-    is the four tips about their centre, turned so that the direction of travel (over a
-    stride, ``period`` frames) is +X. Touchdowns are found to within a few frames; the
-    placement of all four paws tells the phase of the same dog's strides more closely.
+    is each tip's position about the four tips' centre along the direction of travel and up,
+    relative to its own mean and spread over the stride around (``period`` frames): where
+    each paw is in its own cycle, whatever a condition does to its reach and height.
+    Touchdowns are found to within a few frames; the placement of all four paws tells the
+    phase of the same dog's strides more closely.
     """
-    wanted = _placement(like_tips, like_frame, period)
+    wanted = _placement(like_tips, like_frame, period)(like_frame)
     radius = max(1, int(round(_NEAR_PLACEMENT * period)))
+    placed = _placement(tips, frame, period)
     frames = range(max(frame - radius, 0), min(frame + radius, len(tips) - 1) + 1)
-    return min(frames, key=lambda f: (np.sum((_placement(tips, f, period) - wanted) ** 2),
-                                      abs(f - frame)))
+    unlike = {f: float(np.sqrt(np.sum((placed(f) - wanted) ** 2))) for f in frames}
+    best = min(frames, key=lambda f: (unlike[f], abs(f - frame)))
+    # Only a clearly closer placement moves the cut: alike within a quarter, the touchdown
+    # stays (a frame either way is within what placements of a noisy capture can tell).
+    return frame if unlike[frame] <= _ALIKE * unlike[best] else best
 
 
 def _placement(tips, frame, period):
+    """A function of a frame near ``frame``: its (4, 2) placement (:func:`nearest_placement`)."""
+    a = int(np.clip(frame - period // 2, 0, max(len(tips) - 1 - period, 0)))
+    b = min(a + period, len(tips) - 1)  # a whole stride, inside the motion
     centre = tips[:, :, :2].mean(axis=1)
-    a, b = max(frame - period // 2, 0), min(frame + period // 2, len(tips) - 1)
     angle = np.radians(_heading(centre[b] - centre[a]))
-    turn = np.array([[np.cos(angle), np.sin(angle)], [-np.sin(angle), np.cos(angle)]])
-    about = tips[frame] - np.append(centre[frame], 0.0)
-    return np.column_stack([about[:, :2] @ turn.T, about[:, 2]])
+    along = np.array([np.cos(angle), np.sin(angle)])
+    about = np.stack([(tips[:, :, :2] - centre[:, None]) @ along, tips[:, :, 2]], axis=-1)
+    mean, spread = about[a:b + 1].mean(axis=0), about[a:b + 1].std(axis=0) + 1e-9
+    return lambda f: (about[f] - mean) / spread
 
 
-def _features(strides, size):
-    """(strides, 4) speed, turn, duration, duty factor of each stride, in steady tolerances."""
-    return np.array([[np.log(s.speed / size) / _EVEN, s.turn / _TURN_DEG,
-                      np.log(s.duration) / _EVEN, s.duty / _DUTY_STEP] for s in strides])
+def _features(strides, size, usual=None):
+    """(strides, 4) speed, turn, duration, duty factor of each stride, in steady tolerances:
+    speed relative to ``size`` (m) and duration in seconds, or both relative to ``usual``
+    (speed m/s, duration s)."""
+    speed, duration = usual if usual is not None else (size, 1.0)
+    return np.array([[np.log(s.speed / speed) / _EVEN, s.turn / _TURN_DEG,
+                      np.log(s.duration / duration) / _EVEN, s.duty / _DUTY_STEP]
+                     for s in strides])
 
 
 def describe_strides(strides: list) -> str:
