@@ -43,7 +43,7 @@ from scipy.linalg import solveh_banded
 
 from . import pose_space, timewarp
 from .errors import GaitAnalogyError
-from .motion import Motion, analysed_together, from_analysis_space
+from .motion import Motion, analysed_together, from_analysis_space, moved
 
 REFERENCE_FPS = 60.0
 _PRIOR_A = 1e-6
@@ -169,7 +169,8 @@ class Synthesis:
 
 
 def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
-               weights: Weights = Weights(), max_slope: int = 2) -> Synthesis:
+               weights: Weights = Weights(), max_slope: int = 2,
+               stride_phases: tuple | None = None) -> Synthesis:
     """Make B' from A (healthy), A' (affected) and B (target), all with the same DOFs.
 
     The motions are taken as they are (crop them to corresponding strides first). A and A'
@@ -177,6 +178,11 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     B's frame rate and DOF order. Curves are fitted and aligned in pose space
     (:mod:`pose_space`): A and A' about A's mean pose, B about its own; A is aligned to B by
     the shapes of their curves (:func:`pose_space.matched_spreads`), A' to A as they are.
+
+    ``stride_phases``: optionally the stride phase of A's and of B's frames, (frames_A,) and
+    (frames_B,) (:func:`strides.mean_stride_phase`, from the footfalls). With them, the
+    timing carries A''s rhythm over to B at the same phase of the stride
+    (:func:`phase_timing`); without, at the frames the pose alignment of A onto B matched.
     """
     (b_motion, travel), (a_motion, _), (a2_motion, _) = analysed_together(target, healthy,
                                                                            affected)
@@ -196,15 +202,24 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     warped_affected = timewarp.resample(a2_motion.values, affected_time)
     spatial = fit(warped_healthy, warped_affected, weights=weights, fps=b_motion.fps)
     aligned_result = spatial.apply(b_motion.values)
-    # A's seconds in B's: a change of rhythm within A's strides carries over in proportion to
-    # B's strides, not as so many of A's seconds.
-    to_b = (b_motion.frames - 1) / b_motion.fps / ((a_motion.frames - 1) / a_motion.fps)
-    timing = retime(healthy_time / a_motion.fps * to_b, affected_time / a2_motion.fps * to_b,
-                    fps=b_motion.fps, weights=weights, max_slope=max_slope)
-    frames = timewarp.invert(timing)
-    if timing[-1] - (frames.size - 1) > 1 - _LAST_FRAME:  # the fit's smoothing, not the rhythm
-        frames = np.append(frames, timing.size - 1.0)
+    if stride_phases is None:
+        # A's seconds in B's: a change of rhythm within A's strides carries over in proportion
+        # to B's strides, not as so many of A's seconds.
+        to_b = (b_motion.frames - 1) / b_motion.fps / ((a_motion.frames - 1) / a_motion.fps)
+        on_b = healthy_time / a_motion.fps * to_b, affected_time / a2_motion.fps * to_b
+    else:
+        on_b = phase_timing(*stride_phases, affected_on_healthy, fps=(a_motion.fps,
+                                                                      b_motion.fps))
+    timing = retime(*on_b, fps=b_motion.fps, weights=weights, max_slope=max_slope)
+    # B' starts at time 0: where B's first frame falls in A''s rhythm at B's starting phase;
+    # the pose alignment's first frames are matched by force and say nothing of it.
+    if stride_phases is None:
+        timing = timing - timing[0]
+    frames = timewarp.invert(timing, origin=0.0)
+    if timing[-1] - timing[0] - (frames.size - 1) > 1 - _LAST_FRAME:  # the fit's smoothing
+        frames = np.append(frames, np.interp(frames.size, timing, np.arange(timing.size)))
     result = b_motion.with_values(timewarp.resample(aligned_result, frames))
+    travel = moved(travel, pose_space.distance_at(aligned_result, b_motion, frames[0]))
     result = pose_space.from_pose_space(result, b_reference)
     return Synthesis(
         motion=from_analysis_space(result, travel),
@@ -217,17 +232,46 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     )
 
 
+def phase_timing(healthy_phase: np.ndarray, target_phase: np.ndarray,
+                 affected_on_healthy: np.ndarray, /, *, fps: tuple) -> tuple:
+    """S_A->B and S_A'->B (seconds, (frames_B,) each) by stride phase, for :func:`retime`.
+
+    ``healthy_phase`` (frames_A,) and ``target_phase`` (frames_B,) are A's and B's stride
+    phases, ``affected_on_healthy`` (frames_A,) A''s frame at each of A's frames (the
+    alignment of A' onto A), ``fps`` A's and B's frame rates (A' is at A's rate). For each
+    of B's frames, A's frame at the same stride phase (the whole number of strides chosen so
+    that the two start together; held at A's first or last frame where B's phase lies beyond
+    A's) and how far A' is behind A there: S_A->B is B's own clock, S_A'->B that clock plus
+    the delay, in B's seconds (A's seconds times the ratio of the stride durations).
+
+    Two dogs, or one dog at two speeds, walk the same stride with other poses at each phase,
+    so an alignment by pose matches frames up to a tenth of a stride off the phase, and a
+    condition that hurries one part of the stride would be carried to another part of B's.
+    """
+    healthy_phase = np.asarray(healthy_phase, dtype=np.float64)
+    target_phase = np.asarray(target_phase, dtype=np.float64)
+    frames = np.arange(healthy_phase.size, dtype=np.float64)
+    whole = np.round(healthy_phase[0] - target_phase[0])
+    at_phase = np.interp(target_phase + whole, healthy_phase, frames)
+    delay = (np.interp(at_phase, frames, affected_on_healthy) - at_phase) / fps[0]
+    # B's stride duration over A's, both the mean over the motion
+    stride_ratio = ((target_phase.size - 1) / fps[1] / (target_phase[-1] - target_phase[0])
+                    / ((healthy_phase.size - 1) / fps[0] / (healthy_phase[-1] - healthy_phase[0])))
+    clock = np.arange(target_phase.size) / fps[1]
+    return clock, clock + delay * stride_ratio
+
+
 def retime(healthy_time: np.ndarray, affected_time: np.ndarray, /, *, fps: float,
            weights: Weights = Weights(), max_slope: int = 2) -> np.ndarray:
     """Timing as a DOF (thesis eq. 8, 9): B's frames expressed in B' frames, shape (frames,).
 
     ``healthy_time`` and ``affected_time`` are S_A->B and S_A'->B: for each of B's frames, the
     time in seconds of the corresponding frame of A and of A'. The fit of the second on the
-    first is applied to B's own clock; the curve starts at frame 0, is strictly increasing and
-    its slope stays within [1 / max_slope, max_slope].
+    first is applied to B's own clock; the curve starts where B's first frame falls in B' time
+    (B' frame 0 is at time 0), is strictly increasing and its slope stays within
+    [1 / max_slope, max_slope].
     """
     clock = np.arange(healthy_time.shape[0]) / fps
     timing_fit = fit(healthy_time[:, None], affected_time[:, None], weights=weights, fps=fps)
     b_prime_time = timing_fit.apply(clock[:, None])[:, 0] * fps
-    curve = timewarp.limit_slope(b_prime_time, max_slope)
-    return curve - curve[0]
+    return timewarp.limit_slope(b_prime_time, max_slope)

@@ -167,6 +167,12 @@ class Travel:
     heading: float
 
 
+def moved(travel: Travel, distance: np.ndarray) -> Travel:
+    """``travel`` starting ``distance`` (2,) further along and across its heading."""
+    return Travel(start=travel.start + _rotation(travel.heading) @ np.asarray(distance),
+                  heading=travel.heading)
+
+
 def _horizontal_columns(motion: Motion):
     return motion.index(f"{motion.root}.loc_x"), motion.index(f"{motion.root}.loc_y")
 

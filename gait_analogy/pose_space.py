@@ -115,6 +115,15 @@ def from_pose_space(motion: Motion, ref: Reference) -> Motion:
     return motion.with_values(values)
 
 
+def distance_at(values: np.ndarray, motion: Motion, time: float) -> np.ndarray:
+    """How far (2,: along and across the heading) the root of pose-space curves ``values``
+    (frames, dofs; DOFs as ``motion``'s) has travelled from their first frame at the
+    fractional frame ``time``."""
+    travel = values[:, _travel_columns(motion)]
+    return np.array([np.interp(time, np.arange(travel.shape[0]), column) - column[0]
+                     for column in travel.T])
+
+
 _STANDING = 0.05  # subject sizes per second: the least mean speed the speed is taken against
 SPEED_WEIGHT = 50.0  # degrees that the subject's mean speed weighs in pose distances
 HEIGHT_WEIGHT = 100.0  # degrees that one subject size of the root's height weighs

@@ -214,6 +214,34 @@ def stride_phase(footfalls: Footfalls, reference: str = "LH") -> np.ndarray:
     return phase
 
 
+def mean_stride_phase(footfalls: Footfalls) -> np.ndarray:
+    """The stride phase (:func:`stride_phase`, counted at the left hind touchdowns) with its
+    course inside each stride taken from every paw, shape (frames,): each paw's own stride
+    phase, less its mean lead on the left hind paw's, averaged over the paws that touch down.
+    A touchdown found a frame early or late moves it a quarter as much."""
+    reference = stride_phase(footfalls)
+    phases = [reference]
+    for paw in PAW_LABELS[1:]:
+        if footfalls.touchdowns(paw).size:
+            own = stride_phase(footfalls, paw)
+            phases.append(own - np.mean(own - reference))
+    return np.mean(phases, axis=0)
+
+
+def take_phase(phase: np.ndarray, segments: list) -> np.ndarray:
+    """The stride phase (frames,) of the frames of ``segments`` joined as :func:`take` joins
+    them: each piece continues from the previous piece's last frame, one frame's step on."""
+    pieces = []
+    for start, stop in segments:
+        piece = np.asarray(phase[start:stop], dtype=np.float64)
+        if pieces:
+            prev = pieces[-1]
+            step = prev[-1] - prev[-2] if len(prev) > 1 else 0.0
+            piece = piece + (prev[-1] + step - piece[0])
+        pieces.append(piece)
+    return np.concatenate(pieces)
+
+
 def match_ranges(
     target_phase: np.ndarray,
     source_phases: dict,

@@ -338,16 +338,19 @@ def limit_slope(curve: np.ndarray, max_slope: float) -> np.ndarray:
     return curve[0] + np.concatenate([[0.0], np.cumsum(steps)])
 
 
-def invert(curve: np.ndarray) -> np.ndarray:
-    """Invert a strictly increasing time curve (frames,) that starts at 0.
+def invert(curve: np.ndarray, origin: float | None = None) -> np.ndarray:
+    """Invert a strictly increasing time curve (frames,).
 
     ``curve[j]`` is the time, in frames of another motion, of frame j. Returns, for each
-    whole frame k = 0 .. floor(curve[-1]) of that other motion, the fractional frame j with
-    ``curve(j) = k`` (thesis eq. 10).
+    whole frame k = 0 .. floor(curve[-1] - curve[0]) of that other motion, at the time
+    ``origin + k`` (``origin`` is ``curve[0]`` unless given), the fractional frame j with
+    ``curve(j) = origin + k`` (thesis eq. 10); held at the first or last frame where that
+    time lies before or after the curve.
     """
     if np.any(np.diff(curve) <= 0):
         raise GaitAnalogyError("a time-alignment curve must be strictly increasing to invert")
-    frames = np.arange(int(np.floor(curve[-1] - curve[0] + 1e-9)) + 1) + curve[0]
+    origin = curve[0] if origin is None else origin
+    frames = np.arange(int(np.floor(curve[-1] - curve[0] + 1e-9)) + 1) + origin
     return np.interp(frames, curve, np.arange(curve.shape[0], dtype=np.float64))
 
 

@@ -44,8 +44,10 @@ def synthesize(collection, names, *, ranges, standards, weights, max_slope=2, pa
         jobs += [(target, a, a2) for a in chosen["healthy"] for a2 in chosen["affected"]]
     results = []
     for done, (target, a, a2) in enumerate(jobs):
+        phases = None if a[2] is None or target.used_phase() is None else \
+            (a[2], target.used_phase())
         synthesis = analogy.synthesize(a[1], a2[1], target.used_motion(), weights=weights,
-                                       max_slope=max_slope)
+                                       max_slope=max_slope, stride_phases=phases)
         results.append(_write_result(collection, target, a[0], a2[0], synthesis.motion))
         if progress is not None:
             progress(done + 1, len(jobs))
@@ -105,6 +107,15 @@ class _Input:
     def used_motion(self):
         return self.motion.crop(*self.used)
 
+    @property
+    def phase(self):
+        """The stride phase of ``motion``'s frames (:func:`strides.mean_stride_phase`), or None
+        where the strides were not found."""
+        return None if self.gait is None else strides.mean_stride_phase(self.gait.footfalls)
+
+    def used_phase(self):
+        return None if self.gait is None else self.phase[slice(*self.used)]
+
     def used_note(self):
         """A sentence naming the frames used (the action's numbers) and why."""
         start, stop = self.used
@@ -118,7 +129,8 @@ class _Input:
 
 
 def _matched(source, target, notes):
-    """The source's motion cut to the gait phases where the target's frames start and end.
+    """The source's motion cut to the gait phases where the target's frames start and end,
+    as ``(armature, motion, stride phase or None)``.
 
     Refuses a source whose gait is not the target's. Frames the user chose, or motions whose
     strides cannot be found, are taken as they are; otherwise the source is cut from its own
@@ -129,28 +141,29 @@ def _matched(source, target, notes):
         missing = source if source.gait is None else target
         notes.append(f"{missing.obj.name}: strides not found ({missing.gait_error}); its frames "
                      "are used as they are")
-        return source.obj, source.motion
+        return source.obj, source.motion, None
     check_compatible(source.gait.pattern, target.gait.pattern, source.obj.name,
                      target.obj.name)
     notes.append(source.used_note())
     if source.explicit:
-        return source.obj, source.motion
+        return source.obj, source.motion, source.phase
     name = source.obj.name
     _, segments, cut_notes = strides.match_ranges(
         target.gait.phase[slice(*target.used)], {name: source.gait.phase},
         target_name=target.obj.name, source_ranges={name: source.used})
     notes.extend(cut_notes)
-    return source.obj, strides.take(source.motion, segments[name])
+    return (source.obj, strides.take(source.motion, segments[name]),
+            strides.take_phase(source.phase, segments[name]))
 
 
-def _normalized(pairs, target_size, as_standard):
-    """(label, motion) pairs from (armature, motion) pairs, the motions carried onto the
-    target's proportions (thesis sec. 3.2)."""
-    scaled = [(obj.name, scale_locations(m, target_size / armature.rest_size(obj)))
-              for obj, m in pairs]
+def _normalized(matched, target_size, as_standard):
+    """(label, motion, stride phase) from (armature, motion, stride phase), the motions
+    carried onto the target's proportions (thesis sec. 3.2); a standard has no one phase."""
+    scaled = [(obj.name, scale_locations(m, target_size / armature.rest_size(obj)), phase)
+              for obj, m, phase in matched]
     if as_standard and len(scaled) > 1:
-        label = "standard(" + "+".join(name for name, _ in scaled) + ")"
-        return [(label, standard([m for _, m in scaled]))]
+        label = "standard(" + "+".join(name for name, _, _ in scaled) + ")"
+        return [(label, standard([m for _, m, _ in scaled]), None)]
     return scaled
 
 
