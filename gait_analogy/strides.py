@@ -218,7 +218,7 @@ def mean_stride_phase(footfalls: Footfalls) -> np.ndarray:
     """The stride phase (:func:`stride_phase`, counted at the left hind touchdowns) with its
     course inside each stride taken from every paw, shape (frames,): each paw's own stride
     phase, less its mean lead on the left hind paw's, averaged over the paws that touch down.
-    A touchdown found a frame early or late moves it a quarter as much."""
+    A touchdown found a frame early or late moves it less than half as much."""
     reference = stride_phase(footfalls)
     phases = [reference]
     for paw in PAW_LABELS[1:]:

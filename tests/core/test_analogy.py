@@ -176,3 +176,22 @@ def test_a_dog_swinging_further_is_aligned_by_the_phase_of_its_swing():
     frames = np.arange(181)
     assert np.abs(matched.source_time - frames).max() <= 1.0
     assert np.abs(as_they_are.source_time - frames).max() > 3.0
+
+
+def test_a_rhythm_locked_to_the_stride_is_carried_to_the_same_phase_of_another_dogs_stride():
+    """A' hurries through the first half of A's stride (4 frames at most); B takes 30 frames
+    a stride where A takes 50 and starts a quarter of a stride later: B' is 0.6 times
+    A''s delay at B's own phases (within 0.05 frames)."""
+    a_frames, b_frames = np.arange(201.0), np.arange(121.0)
+    a_phase, b_phase = a_frames / 50, 0.25 + b_frames / 30
+
+    def delay(phase):  # A' frames behind A at this stride phase
+        return -4 * np.sin(2 * np.pi * phase)
+
+    affected_on_healthy = a_frames + delay(a_phase)
+    clock, affected = analogy.phase_timing(a_phase, b_phase, affected_on_healthy,
+                                           fps=(100.0, 100.0))
+    np.testing.assert_allclose(clock, b_frames / 100)
+    inside = 0.25 + b_frames / 30 <= a_phase[-1]
+    np.testing.assert_allclose(((affected - clock) * 100)[inside],
+                               0.6 * delay(b_phase[inside]), atol=0.05)

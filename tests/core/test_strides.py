@@ -270,6 +270,31 @@ def test_stride_phase_counts_strides_from_the_left_hind_touchdown(phase):
     assert np.all(np.diff(stride_phase) > 0)
 
 
+def test_the_stride_phase_from_every_paw_is_steadier_than_from_one():
+    """A left hind touchdown found two frames late (a thirtieth of a stride) bends the left
+    hind paw's phase by that much, the phase from every paw by less than half of it."""
+    fps = 60.0
+    footfalls = ff.find_footfalls(tips(LAB, strides=3.0, fps=fps, phase=0.3), fps)
+    contact = footfalls.contact.copy()
+    late = footfalls.touchdowns("LH")[1]
+    contact[late: late + 2, 0] = False
+    moved = ff.Footfalls(contact, fps)
+    even = st.mean_stride_phase(footfalls)
+    assert np.all(np.diff(even) > 0)
+    np.testing.assert_allclose(even[footfalls.touchdowns("LH")], st.stride_phase(footfalls)[
+        footfalls.touchdowns("LH")], atol=0.03)
+    one = np.abs(st.stride_phase(moved) - st.stride_phase(footfalls)).max()
+    every = np.abs(st.mean_stride_phase(moved) - even).max()
+    assert one > 0.03 and every < 0.5 * one
+
+
+def test_the_stride_phase_of_repeated_strides_runs_on():
+    phase = np.arange(100) / 40.0
+    joined = st.take_phase(phase, [(10, 90), (10, 50)])
+    assert joined.size == 120 and np.all(np.diff(joined) > 0)
+    np.testing.assert_allclose(np.diff(joined), 1 / 40.0)
+
+
 def phase_of(dog, **walk):
     motion = sy.walk(dog, **walk)
     skeleton = sk.canine(dog.proportions)
