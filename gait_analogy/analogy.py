@@ -206,18 +206,21 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
         # A's seconds in B's: a change of rhythm within A's strides carries over in proportion
         # to B's strides, not as so many of A's seconds.
         to_b = (b_motion.frames - 1) / b_motion.fps / ((a_motion.frames - 1) / a_motion.fps)
-        on_b = healthy_time / a_motion.fps * to_b, affected_time / a2_motion.fps * to_b
-    else:
-        on_b = phase_timing(*stride_phases, affected_on_healthy, fps=(a_motion.fps,
-                                                                      b_motion.fps))
-    timing = retime(*on_b, fps=b_motion.fps, weights=weights, max_slope=max_slope)
-    # B' starts at time 0: where B's first frame falls in A''s rhythm at B's starting phase;
-    # the pose alignment's first frames are matched by force and say nothing of it.
-    if stride_phases is None:
+        timing = retime(healthy_time / a_motion.fps * to_b,
+                        affected_time / a2_motion.fps * to_b, fps=b_motion.fps,
+                        weights=weights, max_slope=max_slope)
+        # the pose alignment's first frames are matched by force and say nothing of a delay
         timing = timing - timing[0]
-    frames = timewarp.invert(timing, origin=0.0)
-    if timing[-1] - timing[0] - (frames.size - 1) > 1 - _LAST_FRAME:  # the fit's smoothing
-        frames = np.append(frames, np.interp(frames.size, timing, np.arange(timing.size)))
+        duration = timing[-1]
+    else:
+        *on_b, stretch = phase_timing(*stride_phases, affected_on_healthy,
+                                      fps=(a_motion.fps, b_motion.fps))
+        timing = retime(*on_b, fps=b_motion.fps, weights=weights, max_slope=max_slope)
+        duration = stretch * (b_motion.frames - 1)  # the rhythm moves frames, not the length
+    # B' frame k at B' time k, the frames B's timing reaches (and one it misses by less
+    # than the fit's smoothing)
+    count = int(np.floor(duration + _LAST_FRAME)) + 1
+    frames = np.interp(np.arange(count, dtype=np.float64), timing, np.arange(timing.size))
     result = b_motion.with_values(timewarp.resample(aligned_result, frames))
     travel = moved(travel, pose_space.distance_at(aligned_result, b_motion, frames[0]))
     result = pose_space.from_pose_space(result, b_reference)
@@ -232,17 +235,52 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     )
 
 
+_HARMONICS = 4  # of the stride phase in A''s rhythm: features down to an eighth of a stride
+_END_FRAMES = 0.05  # share of A's frames at each end left out of the rhythm's fit
+
+
+def stride_rhythm(healthy_phase: np.ndarray, affected_on_healthy: np.ndarray, /) -> tuple:
+    """A''s timing on A as a steady change of stride duration and a rhythm of the stride.
+
+    ``healthy_phase`` (frames_A,) is A's stride phase, ``affected_on_healthy`` (frames_A,)
+    A''s frame at each of A's frames. A''s delay on A (frames) is fitted by least squares as
+    ``(stretch - 1) * frame + rhythm(phase) + constant``, the rhythm a sum of the first four
+    harmonics of the stride phase: what repeats in every stride. The frames at A's ends,
+    where the alignment holds A' and A together by force, are left out. Returns ``stretch``
+    (A''s stride duration over A's) and the rhythm, a function of the stride phase (A'
+    frames, zero on average over a stride).
+    """
+    phase = np.asarray(healthy_phase, dtype=np.float64)
+    frames = np.arange(phase.size, dtype=np.float64)
+    harmonics = _HARMONICS if phase[-1] - phase[0] >= 2 else int(phase[-1] - phase[0] >= 1)
+
+    def waves(at):
+        angle = 2 * np.pi * np.outer(np.asarray(at, dtype=np.float64), np.arange(1, harmonics + 1))
+        return np.hstack([np.cos(angle), np.sin(angle)])
+
+    end = int(np.ceil(_END_FRAMES * phase.size))
+    kept = slice(end, phase.size - end) if phase.size - 2 * end >= 4 * harmonics + 4 else \
+        slice(None)
+    design = np.column_stack([frames, np.ones_like(frames), waves(phase)])[kept]
+    delay = (np.asarray(affected_on_healthy, dtype=np.float64) - frames)[kept]
+    coefficients = np.linalg.lstsq(design, delay, rcond=None)[0]
+    stretch, periodic = 1.0 + coefficients[0], coefficients[2:]
+    return stretch, lambda at: waves(at) @ periodic
+
+
 def phase_timing(healthy_phase: np.ndarray, target_phase: np.ndarray,
                  affected_on_healthy: np.ndarray, /, *, fps: tuple) -> tuple:
-    """S_A->B and S_A'->B (seconds, (frames_B,) each) by stride phase, for :func:`retime`.
+    """S_A->B and S_A'->B (seconds, (frames_B,) each) by stride phase, for :func:`retime`,
+    and A''s stretch of the stride duration.
 
     ``healthy_phase`` (frames_A,) and ``target_phase`` (frames_B,) are A's and B's stride
     phases, ``affected_on_healthy`` (frames_A,) A''s frame at each of A's frames (the
-    alignment of A' onto A), ``fps`` A's and B's frame rates (A' is at A's rate). For each
-    of B's frames, A's frame at the same stride phase (the whole number of strides chosen so
-    that the two start together; held at A's first or last frame where B's phase lies beyond
-    A's) and how far A' is behind A there: S_A->B is B's own clock, S_A'->B that clock plus
-    the delay, in B's seconds (A's seconds times the ratio of the stride durations).
+    alignment of A' onto A), ``fps`` A's and B's frame rates (A' is at A's rate). A''s timing
+    is taken as a steady stretch and a rhythm of the stride (:func:`stride_rhythm`). S_A->B
+    is B's own clock; S_A'->B that clock stretched, plus the rhythm at each of B's frames'
+    phase, in B's seconds (A's frames times the ratio of the two dogs' stride durations). The
+    rhythm is known at whatever phase B starts and ends, and B' starts where B's first frame
+    falls in it.
 
     Two dogs, or one dog at two speeds, walk the same stride with other poses at each phase,
     so an alignment by pose matches frames up to a tenth of a stride off the phase, and a
@@ -250,15 +288,13 @@ def phase_timing(healthy_phase: np.ndarray, target_phase: np.ndarray,
     """
     healthy_phase = np.asarray(healthy_phase, dtype=np.float64)
     target_phase = np.asarray(target_phase, dtype=np.float64)
-    frames = np.arange(healthy_phase.size, dtype=np.float64)
-    whole = np.round(healthy_phase[0] - target_phase[0])
-    at_phase = np.interp(target_phase + whole, healthy_phase, frames)
-    delay = (np.interp(at_phase, frames, affected_on_healthy) - at_phase) / fps[0]
-    # B's stride duration over A's, both the mean over the motion
-    stride_ratio = ((target_phase.size - 1) / fps[1] / (target_phase[-1] - target_phase[0])
-                    / ((healthy_phase.size - 1) / fps[0] / (healthy_phase[-1] - healthy_phase[0])))
-    clock = np.arange(target_phase.size) / fps[1]
-    return clock, clock + delay * stride_ratio
+    stretch, rhythm = stride_rhythm(healthy_phase, affected_on_healthy)
+    # B's stride over A's in frames, both the mean over the motion
+    b_frames_per_a = ((target_phase.size - 1) / (target_phase[-1] - target_phase[0])
+                      / ((healthy_phase.size - 1) / (healthy_phase[-1] - healthy_phase[0])))
+    clock = np.arange(target_phase.size, dtype=np.float64)
+    affected = stretch * clock + b_frames_per_a * rhythm(target_phase)
+    return clock / fps[1], affected / fps[1], stretch
 
 
 def retime(healthy_time: np.ndarray, affected_time: np.ndarray, /, *, fps: float,

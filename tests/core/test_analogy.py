@@ -179,19 +179,19 @@ def test_a_dog_swinging_further_is_aligned_by_the_phase_of_its_swing():
 
 
 def test_a_rhythm_locked_to_the_stride_is_carried_to_the_same_phase_of_another_dogs_stride():
-    """A' hurries through the first half of A's stride (4 frames at most); B takes 30 frames
-    a stride where A takes 50 and starts a quarter of a stride later: B' is 0.6 times
-    A''s delay at B's own phases (within 0.05 frames)."""
-    a_frames, b_frames = np.arange(201.0), np.arange(121.0)
+    """A' takes 10 % longer a stride and hurries through the first half of each (4 frames at
+    most); B takes 30 frames a stride where A takes 50, starts a quarter of a stride later and
+    ends beyond A's last phase: B' stretches B's clock by 10 % and adds 0.6 times A''s rhythm
+    at B's own phases, to its first and last frame (within 0.05 frames)."""
+    a_frames, b_frames = np.arange(201.0), np.arange(181.0)
     a_phase, b_phase = a_frames / 50, 0.25 + b_frames / 30
 
-    def delay(phase):  # A' frames behind A at this stride phase
+    def rhythm(phase):  # A' frames behind A's stretched clock at this stride phase
         return -4 * np.sin(2 * np.pi * phase)
 
-    affected_on_healthy = a_frames + delay(a_phase)
-    clock, affected = analogy.phase_timing(a_phase, b_phase, affected_on_healthy,
-                                           fps=(100.0, 100.0))
+    affected_on_healthy = 1.1 * a_frames + rhythm(a_phase)
+    clock, affected, stretch = analogy.phase_timing(a_phase, b_phase, affected_on_healthy,
+                                                    fps=(100.0, 100.0))
+    assert stretch == pytest.approx(1.1, abs=1e-6)
     np.testing.assert_allclose(clock, b_frames / 100)
-    inside = 0.25 + b_frames / 30 <= a_phase[-1]
-    np.testing.assert_allclose(((affected - clock) * 100)[inside],
-                               0.6 * delay(b_phase[inside]), atol=0.05)
+    np.testing.assert_allclose(affected * 100, 1.1 * b_frames + 0.6 * rhythm(b_phase), atol=0.05)
