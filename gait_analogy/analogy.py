@@ -41,7 +41,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg import solveh_banded
 
-from . import pose_space, timewarp
+from . import limb_rhythm, pose_space, timewarp
 from .errors import GaitAnalogyError
 from .motion import Motion, analysed_together, from_analysis_space, moved
 
@@ -170,7 +170,7 @@ class Synthesis:
 
 def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
                weights: Weights = Weights(), max_slope: int = 2,
-               stride_phases: tuple | None = None) -> Synthesis:
+               stride_phases: tuple | None = None, limbs=None) -> Synthesis:
     """Make B' from A (healthy), A' (affected) and B (target), all with the same DOFs.
 
     The motions are taken as they are (crop them to corresponding strides first). A and A'
@@ -183,6 +183,8 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     (frames_B,) (:func:`strides.mean_stride_phase`, from the footfalls). With them, the
     timing carries A''s rhythm over to B at the same phase of the stride
     (:func:`phase_timing`); without, at the frames the pose alignment of A onto B matched.
+    ``limbs``: optionally the joint names of the four limbs, each top to paw; with them, A''s
+    rhythm is the one its limbs share (:mod:`limb_rhythm`), else that of the whole pose.
     """
     (b_motion, travel), (a_motion, _), (a2_motion, _) = analysed_together(target, healthy,
                                                                            affected)
@@ -200,6 +202,13 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     affected_time = np.interp(healthy_time, np.arange(a_motion.frames), affected_on_healthy)
     warped_healthy = timewarp.resample(a_motion.values, healthy_time)
     warped_affected = timewarp.resample(a2_motion.values, affected_time)
+    if limbs:
+        affected_on_healthy = limb_rhythm.shared_rhythm(a2_features, a_features, a_motion,
+                                                        limbs, max_slope)
+        carried = limb_rhythm.carried_by_limbs(a_motion, limbs)
+        warped_affected[:, carried] = timewarp.resample(
+            a2_motion.values[:, carried],
+            np.interp(healthy_time, np.arange(a_motion.frames), affected_on_healthy))
     spatial = fit(warped_healthy, warped_affected, weights=weights, fps=b_motion.fps)
     aligned_result = spatial.apply(b_motion.values)
     if stride_phases is None:

@@ -228,20 +228,6 @@ def mean_stride_phase(footfalls: Footfalls) -> np.ndarray:
     return np.mean(phases, axis=0)
 
 
-def take_phase(phase: np.ndarray, segments: list) -> np.ndarray:
-    """The stride phase (frames,) of the frames of ``segments`` joined as :func:`take` joins
-    them: each piece continues from the previous piece's last frame, one frame's step on."""
-    pieces = []
-    for start, stop in segments:
-        piece = np.asarray(phase[start:stop], dtype=np.float64)
-        if pieces:
-            prev = pieces[-1]
-            step = prev[-1] - prev[-2] if len(prev) > 1 else 0.0
-            piece = piece + (prev[-1] + step - piece[0])
-        pieces.append(piece)
-    return np.concatenate(pieces)
-
-
 def match_ranges(
     target_phase: np.ndarray,
     source_phases: dict,

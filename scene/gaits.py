@@ -20,6 +20,15 @@ def analyse(obj, frame_start=None, frame_end=None, paws=None):
                            override=paws)
 
 
+def limb_bones(obj, gait):
+    """The bone names of the four limbs of a :func:`analyse` result, each top to paw."""
+    bones = [name for name in gait.names if name in obj.data.bones]
+    paws = {label: bones.index(gait.names[point].removesuffix(".tail"))
+            for label, point in gait.paws.items()}
+    chains = pw.limb_chains(bone_parents(obj, bones), paws)
+    return tuple(tuple(bones[j] for j in chains[label]) for label in pw.PAW_LABELS)
+
+
 def summary(obj):
     """One line on an armature's gait for the panel: pattern, strides, frames, or the problem."""
     try:

@@ -46,8 +46,9 @@ def synthesize(collection, names, *, ranges, standards, weights, max_slope=2, pa
     for done, (target, a, a2) in enumerate(jobs):
         phases = None if a[2] is None or target.used_phase() is None else \
             (a[2], target.used_phase())
+        limbs = None if target.gait is None else gaits.limb_bones(target.obj, target.gait)
         synthesis = analogy.synthesize(a[1], a2[1], target.used_motion(), weights=weights,
-                                       max_slope=max_slope, stride_phases=phases)
+                                       max_slope=max_slope, stride_phases=phases, limbs=limbs)
         results.append(_write_result(collection, target, a[0], a2[0], synthesis.motion))
         if progress is not None:
             progress(done + 1, len(jobs))
@@ -152,8 +153,11 @@ def _matched(source, target, notes):
         target.gait.phase[slice(*target.used)], {name: source.gait.phase},
         target_name=target.obj.name, source_ranges={name: source.used})
     notes.extend(cut_notes)
-    return (source.obj, strides.take(source.motion, segments[name]),
-            strides.take_phase(source.phase, segments[name]))
+    pieces = segments[name]
+    # strides repeated to cover B are joined at whole frames: the joins break the rhythm of
+    # the stride, and the timing goes by the pose alignment
+    phase = source.phase[slice(*pieces[0])] if len(pieces) == 1 else None
+    return source.obj, strides.take(source.motion, pieces), phase
 
 
 def _normalized(matched, target_size, as_standard):

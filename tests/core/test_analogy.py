@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from gait_analogy import analogy, pose_space, skeleton, synthetic, timewarp
+from gait_analogy import analogy, limb_rhythm, pose_space, skeleton, synthetic, timewarp
+from gait_analogy import paws as pw
 from gait_analogy.motion import Motion, scale_locations
 from gait_analogy.timewarp import resample
 
@@ -195,3 +196,26 @@ def test_a_rhythm_locked_to_the_stride_is_carried_to_the_same_phase_of_another_d
     assert stretch == pytest.approx(1.1, abs=1e-6)
     np.testing.assert_allclose(clock, b_frames / 100)
     np.testing.assert_allclose(affected * 100, 1.1 * b_frames + 0.6 * rhythm(b_phase), atol=0.05)
+
+
+def test_a_limb_swinging_early_leaves_the_rhythm_its_other_limbs_keep(labrador):
+    """A' is A with the left hind limb six frames ahead (a tenth of a stride): the whole pose
+    puts A' off A's frames, the limbs together keep them within a fifth of a frame."""
+    rig = skeleton.canine(synthetic.breed("labrador").proportions)
+    paws = {label: rig.index(paw) for label, paw in zip(pw.PAW_LABELS, skeleton.PAWS, strict=True)}
+    limbs = [[rig.joints[j] for j in chain] for chain in pw.limb_chains(rig.parents,
+                                                                          paws).values()]
+    lame = [labrador.index(f"{joint}.rot_{axis}") for joint in limbs[0] for axis in "xyz"]
+    frames = np.arange(labrador.frames, dtype=np.float64)
+    affected = labrador.values.copy()
+    affected[:, lame] = resample(labrador.values[:, lame], np.clip(frames + 6, 0, frames[-1]))
+    healthy = labrador.values * labrador.rotation_mask()
+    affected = affected * labrador.rotation_mask()
+    shared = limb_rhythm.shared_rhythm(affected, healthy, labrador, limbs)
+    whole = timewarp.refine(affected, healthy, timewarp.align(affected, healthy))
+    inner = slice(12, -12)
+    assert np.abs(shared - frames)[inner].max() < 0.2
+    assert np.abs(whole - frames)[inner].max() > 1.0
+    carried = limb_rhythm.carried_by_limbs(labrador, limbs)
+    assert carried[labrador.index("pelvis.loc_x")] and carried[lame].all()
+    assert not carried[labrador.index("head.rot_y")]

@@ -288,13 +288,6 @@ def test_the_stride_phase_from_every_paw_is_steadier_than_from_one():
     assert one > 0.03 and every < 0.5 * one
 
 
-def test_the_stride_phase_of_repeated_strides_runs_on():
-    phase = np.arange(100) / 40.0
-    joined = st.take_phase(phase, [(10, 90), (10, 50)])
-    assert joined.size == 120 and np.all(np.diff(joined) > 0)
-    np.testing.assert_allclose(np.diff(joined), 1 / 40.0)
-
-
 def phase_of(dog, **walk):
     motion = sy.walk(dog, **walk)
     skeleton = sk.canine(dog.proportions)

@@ -1,0 +1,46 @@
+"""A''s rhythm as its limbs share it: one limb that changes its own timing is a change of that
+limb's motion, not of the dog's rhythm.
+
+A lame dog's lame limb swings early; aligned on the whole pose, A' onto A follows that limb
+part of the way and the rhythm carried to B is off by a part of its lead. Aligned limb by limb
+(each limb's rotation DOFs alone), every limb gives A''s frame at each of A's frames; their
+median per frame is the rhythm three of four limbs keep. The limbs and the joints they hang
+from (the trunk, the root) are compared with A' at that rhythm; the parts that hang from the
+trunk alone (head, neck, tail) are not locked to the stride and keep the whole-pose alignment.
+"""
+
+import numpy as np
+
+from . import timewarp
+from .motion import Motion
+
+
+def shared_rhythm(affected: np.ndarray, healthy: np.ndarray, motion: Motion, limbs,
+                  max_slope: int = 2) -> np.ndarray:
+    """A''s frame at each of A's frames (frames_A,) as A's limbs share it.
+
+    ``affected`` and ``healthy`` are the pose features (frames, dofs) of A' and A in
+    ``motion``'s DOF order; ``limbs`` the joint names of each limb, top to paw.
+    """
+    times = []
+    for limb in limbs:
+        columns = [motion.index(f"{joint}.rot_{axis}") for joint in limb for axis in "xyz"
+                   if f"{joint}.rot_{axis}" in motion.dof_names]
+        if columns:
+            alignment = timewarp.align(affected[:, columns], healthy[:, columns],
+                                       max_slope=max_slope)
+            times.append(timewarp.refine(affected[:, columns], healthy[:, columns], alignment))
+    return np.maximum.accumulate(np.median(times, axis=0))
+
+
+def carried_by_limbs(motion: Motion, limbs) -> np.ndarray:
+    """Boolean (dofs,): the DOFs of the limbs and of every joint they hang from (trunk, root)."""
+    parents = dict(motion.joint_parents)
+    joints = {motion.root}
+    for limb in limbs:
+        joints.update(limb)
+        joint = parents.get(limb[0], "")
+        while joint:
+            joints.add(joint)
+            joint = parents.get(joint, "")
+    return np.array([name.rsplit(".", 1)[0] in joints for name in motion.dof_names])
