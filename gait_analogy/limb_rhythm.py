@@ -3,10 +3,11 @@ limb's motion, not of the dog's rhythm.
 
 A lame dog's lame limb swings early; aligned on the whole pose, A' onto A follows that limb
 part of the way and the rhythm carried to B is off by a part of its lead. Aligned limb by limb
-(each limb's rotation DOFs alone), every limb gives A''s frame at each of A's frames; their
-median per frame is the rhythm three of four limbs keep. The limbs and the joints they hang
-from (the trunk, the root) are compared with A' at that rhythm; the parts that hang from the
-trunk alone (head, neck, tail) are not locked to the stride and keep the whole-pose alignment.
+(each limb's rotation DOFs alone), every limb gives A''s frame at each of A's frames; the
+median per frame of the four and of the whole pose's is the rhythm the sound limbs keep. The
+limbs and the joints they hang from (the trunk, the root) are compared with A' at that rhythm;
+the parts that hang from the trunk alone (head, neck, tail) are not locked to the stride and
+keep the whole-pose alignment.
 """
 
 import numpy as np
@@ -16,13 +17,14 @@ from .motion import Motion
 
 
 def shared_rhythm(affected: np.ndarray, healthy: np.ndarray, motion: Motion, limbs,
-                  max_slope: int = 2) -> np.ndarray:
+                  whole: np.ndarray, max_slope: int = 2) -> np.ndarray:
     """A''s frame at each of A's frames (frames_A,) as A's limbs share it.
 
     ``affected`` and ``healthy`` are the pose features (frames, dofs) of A' and A in
-    ``motion``'s DOF order; ``limbs`` the joint names of each limb, top to paw.
+    ``motion``'s DOF order; ``limbs`` the joint names of each limb, top to paw; ``whole``
+    (frames_A,) the alignment on the whole pose, which takes part in the median as a fifth.
     """
-    times = []
+    times = [np.asarray(whole, dtype=np.float64)]
     for limb in limbs:
         columns = [motion.index(f"{joint}.rot_{axis}") for joint in limb for axis in "xyz"
                    if f"{joint}.rot_{axis}" in motion.dof_names]
