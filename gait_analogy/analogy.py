@@ -41,9 +41,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg import solveh_banded
 
-from . import pose_space, timewarp
+from . import limb_rhythm, pose_space, timewarp
 from .errors import GaitAnalogyError
-from .motion import Motion, analysed_together, from_analysis_space
+from .motion import Motion, analysed_together, from_analysis_space, moved
 
 REFERENCE_FPS = 60.0
 _PRIOR_A = 1e-6
@@ -169,7 +169,8 @@ class Synthesis:
 
 
 def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
-               weights: Weights = Weights(), max_slope: int = 2) -> Synthesis:
+               weights: Weights = Weights(), max_slope: int = 2,
+               stride_phases: tuple | None = None, limbs=None) -> Synthesis:
     """Make B' from A (healthy), A' (affected) and B (target), all with the same DOFs.
 
     The motions are taken as they are (crop them to corresponding strides first). A and A'
@@ -177,6 +178,13 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     B's frame rate and DOF order. Curves are fitted and aligned in pose space
     (:mod:`pose_space`): A and A' about A's mean pose, B about its own; A is aligned to B by
     the shapes of their curves (:func:`pose_space.matched_spreads`), A' to A as they are.
+
+    ``stride_phases``: optionally the stride phase of A's and of B's frames, (frames_A,) and
+    (frames_B,) (:func:`strides.mean_stride_phase`, from the footfalls). With them, the
+    timing carries A''s rhythm over to B at the same phase of the stride
+    (:func:`phase_timing`); without, at the frames the pose alignment of A onto B matched.
+    ``limbs``: optionally the joint names of the four limbs, each top to paw; with them, A''s
+    rhythm is the one its limbs share (:mod:`limb_rhythm`), else that of the whole pose.
     """
     (b_motion, travel), (a_motion, _), (a2_motion, _) = analysed_together(target, healthy,
                                                                            affected)
@@ -194,17 +202,36 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     affected_time = np.interp(healthy_time, np.arange(a_motion.frames), affected_on_healthy)
     warped_healthy = timewarp.resample(a_motion.values, healthy_time)
     warped_affected = timewarp.resample(a2_motion.values, affected_time)
+    if limbs:
+        affected_on_healthy = limb_rhythm.shared_rhythm(a2_features, a_features, a_motion,
+                                                        limbs, affected_on_healthy, max_slope)
+        carried = limb_rhythm.carried_by_limbs(a_motion, limbs)
+        warped_affected[:, carried] = timewarp.resample(
+            a2_motion.values[:, carried],
+            np.interp(healthy_time, np.arange(a_motion.frames), affected_on_healthy))
     spatial = fit(warped_healthy, warped_affected, weights=weights, fps=b_motion.fps)
     aligned_result = spatial.apply(b_motion.values)
-    # A's seconds in B's: a change of rhythm within A's strides carries over in proportion to
-    # B's strides, not as so many of A's seconds.
-    to_b = (b_motion.frames - 1) / b_motion.fps / ((a_motion.frames - 1) / a_motion.fps)
-    timing = retime(healthy_time / a_motion.fps * to_b, affected_time / a2_motion.fps * to_b,
-                    fps=b_motion.fps, weights=weights, max_slope=max_slope)
-    frames = timewarp.invert(timing)
-    if timing[-1] - (frames.size - 1) > 1 - _LAST_FRAME:  # the fit's smoothing, not the rhythm
-        frames = np.append(frames, timing.size - 1.0)
+    if stride_phases is None:
+        # A's seconds in B's: a change of rhythm within A's strides carries over in proportion
+        # to B's strides, not as so many of A's seconds.
+        to_b = (b_motion.frames - 1) / b_motion.fps / ((a_motion.frames - 1) / a_motion.fps)
+        timing = retime(healthy_time / a_motion.fps * to_b,
+                        affected_time / a2_motion.fps * to_b, fps=b_motion.fps,
+                        weights=weights, max_slope=max_slope)
+        # the pose alignment's first frames are matched by force and say nothing of a delay
+        timing = timing - timing[0]
+        duration = timing[-1]
+    else:
+        *on_b, stretch = phase_timing(*stride_phases, affected_on_healthy,
+                                      fps=(a_motion.fps, b_motion.fps))
+        timing = retime(*on_b, fps=b_motion.fps, weights=weights, max_slope=max_slope)
+        duration = stretch * (b_motion.frames - 1)  # the rhythm moves frames, not the length
+    # B' frame k at B' time k, the frames B's timing reaches (and one it misses by less
+    # than the fit's smoothing)
+    count = int(np.floor(duration + _LAST_FRAME)) + 1
+    frames = np.interp(np.arange(count, dtype=np.float64), timing, np.arange(timing.size))
     result = b_motion.with_values(timewarp.resample(aligned_result, frames))
+    travel = moved(travel, pose_space.distance_at(aligned_result, b_motion, frames[0]))
     result = pose_space.from_pose_space(result, b_reference)
     return Synthesis(
         motion=from_analysis_space(result, travel),
@@ -217,17 +244,79 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     )
 
 
+_HARMONICS = 4  # of the stride phase in A''s rhythm: features down to an eighth of a stride
+_END_FRAMES = 0.05  # share of A's frames at each end left out of the rhythm's fit
+
+
+def stride_rhythm(healthy_phase: np.ndarray, affected_on_healthy: np.ndarray, /) -> tuple:
+    """A''s timing on A as a steady change of stride duration and a rhythm of the stride.
+
+    ``healthy_phase`` (frames_A,) is A's stride phase, ``affected_on_healthy`` (frames_A,)
+    A''s frame at each of A's frames. A''s delay on A (frames) is fitted by least squares as
+    ``(stretch - 1) * frame + rhythm(phase) + constant``, the rhythm a sum of the first four
+    harmonics of the stride phase: what repeats in every stride. The frames at A's ends,
+    where the alignment holds A' and A together by force, are left out. Returns ``stretch``
+    (A''s stride duration over A's) and the rhythm, a function of the stride phase (A'
+    frames, zero on average over a stride).
+    """
+    phase = np.asarray(healthy_phase, dtype=np.float64)
+    frames = np.arange(phase.size, dtype=np.float64)
+    harmonics = _HARMONICS if phase[-1] - phase[0] >= 2 else int(phase[-1] - phase[0] >= 1)
+
+    def waves(at):
+        angle = 2 * np.pi * np.outer(np.asarray(at, dtype=np.float64), np.arange(1, harmonics + 1))
+        return np.hstack([np.cos(angle), np.sin(angle)])
+
+    end = int(np.ceil(_END_FRAMES * phase.size))
+    kept = slice(end, phase.size - end) if phase.size - 2 * end >= 4 * harmonics + 4 else \
+        slice(None)
+    design = np.column_stack([frames, np.ones_like(frames), waves(phase)])[kept]
+    delay = (np.asarray(affected_on_healthy, dtype=np.float64) - frames)[kept]
+    coefficients = np.linalg.lstsq(design, delay, rcond=None)[0]
+    stretch, periodic = 1.0 + coefficients[0], coefficients[2:]
+    return stretch, lambda at: waves(at) @ periodic
+
+
+def phase_timing(healthy_phase: np.ndarray, target_phase: np.ndarray,
+                 affected_on_healthy: np.ndarray, /, *, fps: tuple) -> tuple:
+    """S_A->B and S_A'->B (seconds, (frames_B,) each) by stride phase, for :func:`retime`,
+    and A''s stretch of the stride duration.
+
+    ``healthy_phase`` (frames_A,) and ``target_phase`` (frames_B,) are A's and B's stride
+    phases, ``affected_on_healthy`` (frames_A,) A''s frame at each of A's frames (the
+    alignment of A' onto A), ``fps`` A's and B's frame rates (A' is at A's rate). A''s timing
+    is taken as a steady stretch and a rhythm of the stride (:func:`stride_rhythm`). S_A->B
+    is B's own clock; S_A'->B that clock stretched, plus the rhythm at each of B's frames'
+    phase, in B's seconds (A's frames times the ratio of the two dogs' stride durations). The
+    rhythm is known at whatever phase B starts and ends, and B' starts where B's first frame
+    falls in it.
+
+    Two dogs, or one dog at two speeds, walk the same stride with other poses at each phase,
+    so an alignment by pose matches frames up to a tenth of a stride off the phase, and a
+    condition that hurries one part of the stride would be carried to another part of B's.
+    """
+    healthy_phase = np.asarray(healthy_phase, dtype=np.float64)
+    target_phase = np.asarray(target_phase, dtype=np.float64)
+    stretch, rhythm = stride_rhythm(healthy_phase, affected_on_healthy)
+    # B's stride over A's in frames, both the mean over the motion
+    b_frames_per_a = ((target_phase.size - 1) / (target_phase[-1] - target_phase[0])
+                      / ((healthy_phase.size - 1) / (healthy_phase[-1] - healthy_phase[0])))
+    clock = np.arange(target_phase.size, dtype=np.float64)
+    affected = stretch * clock + b_frames_per_a * rhythm(target_phase)
+    return clock / fps[1], affected / fps[1], stretch
+
+
 def retime(healthy_time: np.ndarray, affected_time: np.ndarray, /, *, fps: float,
            weights: Weights = Weights(), max_slope: int = 2) -> np.ndarray:
     """Timing as a DOF (thesis eq. 8, 9): B's frames expressed in B' frames, shape (frames,).
 
     ``healthy_time`` and ``affected_time`` are S_A->B and S_A'->B: for each of B's frames, the
     time in seconds of the corresponding frame of A and of A'. The fit of the second on the
-    first is applied to B's own clock; the curve starts at frame 0, is strictly increasing and
-    its slope stays within [1 / max_slope, max_slope].
+    first is applied to B's own clock; the curve starts where B's first frame falls in B' time
+    (B' frame 0 is at time 0), is strictly increasing and its slope stays within
+    [1 / max_slope, max_slope].
     """
     clock = np.arange(healthy_time.shape[0]) / fps
     timing_fit = fit(healthy_time[:, None], affected_time[:, None], weights=weights, fps=fps)
     b_prime_time = timing_fit.apply(clock[:, None])[:, 0] * fps
-    curve = timewarp.limit_slope(b_prime_time, max_slope)
-    return curve - curve[0]
+    return timewarp.limit_slope(b_prime_time, max_slope)

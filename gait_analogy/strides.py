@@ -253,6 +253,20 @@ def stride_phase(footfalls: Footfalls, reference: str = "LH") -> np.ndarray:
     return phase
 
 
+def mean_stride_phase(footfalls: Footfalls) -> np.ndarray:
+    """The stride phase (:func:`stride_phase`, counted at the left hind touchdowns) with its
+    course inside each stride taken from every paw, shape (frames,): each paw's own stride
+    phase, less its mean lead on the left hind paw's, averaged over the paws that touch down.
+    A touchdown found a frame early or late moves it less than half as much."""
+    reference = stride_phase(footfalls)
+    phases = [reference]
+    for paw in PAW_LABELS[1:]:
+        if footfalls.touchdowns(paw).size:
+            own = stride_phase(footfalls, paw)
+            phases.append(own - np.mean(own - reference))
+    return np.mean(phases, axis=0)
+
+
 def match_ranges(
     target_phase: np.ndarray,
     source_phases: dict,

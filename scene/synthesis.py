@@ -44,13 +44,16 @@ def synthesize(collection, names, *, ranges, standards, weights, max_slope=2, pa
         chosen = {}
         for role in ("healthy", "affected"):
             matched = [_matched(source, target, notes, like) for source in inputs[role]]
-            like = matched[0][2] or like
-            chosen[role] = _normalized([m[:2] for m in matched], size, standards[role])
+            like = matched[0][3] or like
+            chosen[role] = _normalized([m[:3] for m in matched], size, standards[role])
         jobs += [(target, a, a2) for a in chosen["healthy"] for a2 in chosen["affected"]]
     results = []
     for done, (target, a, a2) in enumerate(jobs):
+        phases = None if a[2] is None or target.used_phase() is None else \
+            (a[2], target.used_phase())
+        limbs = None if target.gait is None else gaits.limb_bones(target.obj, target.gait)
         synthesis = analogy.synthesize(a[1], a2[1], target.used_motion(), weights=weights,
-                                       max_slope=max_slope)
+                                       max_slope=max_slope, stride_phases=phases, limbs=limbs)
         results.append(_write_result(collection, target, a[0], a2[0], synthesis.motion))
         if progress is not None:
             progress(done + 1, len(jobs))
@@ -110,6 +113,15 @@ class _Input:
     def used_motion(self):
         return self.motion.crop(*self.used)
 
+    @property
+    def phase(self):
+        """The stride phase of ``motion``'s frames (:func:`strides.mean_stride_phase`), or None
+        where the strides were not found."""
+        return None if self.gait is None else strides.mean_stride_phase(self.gait.footfalls)
+
+    def used_phase(self):
+        return None if self.gait is None else self.phase[slice(*self.used)]
+
     def like(self):
         """(strides, trunk length m, None, None) of the frames used, for sources to match
         (see :func:`_matched`); None without a gait."""
@@ -131,7 +143,8 @@ class _Input:
 
 def _matched(source, target, notes, like):
     """(armature, the source's motion cut to the gait phases where the target's frames start
-    and end, what a source of the same dog is to be like, or None).
+    and end, the cut's stride phase or None, what a source of the same dog is to be like or
+    None).
 
     Refuses a source whose gait is not the target's. Frames the user chose, or motions whose
     strides cannot be found, are taken as they are; otherwise the source is cut from the whole
@@ -148,12 +161,12 @@ def _matched(source, target, notes, like):
         missing = source if source.gait is None else target
         notes.append(f"{missing.obj.name}: strides not found ({missing.gait_error}); its frames "
                      "are used as they are")
-        return source.obj, source.motion, None
+        return source.obj, source.motion, None, None
     check_compatible(source.gait.pattern, target.gait.pattern, source.obj.name,
                      target.obj.name)
     notes.append(source.used_note())
     if source.explicit:
-        return source.obj, source.motion, None
+        return source.obj, source.motion, source.phase, None
     name = source.obj.name
     phase = target.gait.phase[slice(*target.used)]
     window = None
@@ -190,7 +203,10 @@ def _matched(source, target, notes, like):
     moving = source.gait.strides
     usual = (float(np.median([s.speed for s in moving])),
              float(np.median([s.duration for s in moving]))) if moving else None
-    return source.obj, strides.take(source.motion, pieces), \
+    # strides repeated to cover B are joined at whole frames: the joins break the rhythm of
+    # the stride, and the timing goes by the pose alignment
+    cut_phase = source.phase[slice(*pieces[0])] if len(pieces) == 1 else None
+    return source.obj, strides.take(source.motion, pieces), cut_phase, \
         (chosen, source.gait.size, placement, usual)
 
 
@@ -210,14 +226,14 @@ def _placed(source, piece, placement, notes):
     return start, end + 1
 
 
-def _normalized(pairs, target_size, as_standard):
-    """(label, motion) pairs from (armature, motion) pairs, the motions carried onto the
-    target's proportions (thesis sec. 3.2)."""
-    scaled = [(obj.name, scale_locations(m, target_size / armature.rest_size(obj)))
-              for obj, m in pairs]
+def _normalized(matched, target_size, as_standard):
+    """(label, motion, stride phase) from (armature, motion, stride phase), the motions
+    carried onto the target's proportions (thesis sec. 3.2); a standard has no one phase."""
+    scaled = [(obj.name, scale_locations(m, target_size / armature.rest_size(obj)), phase)
+              for obj, m, phase in matched]
     if as_standard and len(scaled) > 1:
-        label = "standard(" + "+".join(name for name, _ in scaled) + ")"
-        return [(label, standard([m for _, m in scaled]))]
+        label = "standard(" + "+".join(name for name, _, _ in scaled) + ")"
+        return [(label, standard([m for _, m, _ in scaled]), None)]
     return scaled
 
 

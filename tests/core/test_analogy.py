@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from gait_analogy import analogy, pose_space, skeleton, synthetic, timewarp
+from gait_analogy import analogy, limb_rhythm, pose_space, skeleton, synthetic, timewarp
+from gait_analogy import paws as pw
 from gait_analogy.motion import Motion, scale_locations
 from gait_analogy.timewarp import resample
 
@@ -176,3 +177,45 @@ def test_a_dog_swinging_further_is_aligned_by_the_phase_of_its_swing():
     frames = np.arange(181)
     assert np.abs(matched.source_time - frames).max() <= 1.0
     assert np.abs(as_they_are.source_time - frames).max() > 3.0
+
+
+def test_a_rhythm_locked_to_the_stride_is_carried_to_the_same_phase_of_another_dogs_stride():
+    """A' takes 10 % longer a stride and hurries through the first half of each (4 frames at
+    most); B takes 30 frames a stride where A takes 50, starts a quarter of a stride later and
+    ends beyond A's last phase: B' stretches B's clock by 10 % and adds 0.6 times A''s rhythm
+    at B's own phases, to its first and last frame (within 0.05 frames)."""
+    a_frames, b_frames = np.arange(201.0), np.arange(181.0)
+    a_phase, b_phase = a_frames / 50, 0.25 + b_frames / 30
+
+    def rhythm(phase):  # A' frames behind A's stretched clock at this stride phase
+        return -4 * np.sin(2 * np.pi * phase)
+
+    affected_on_healthy = 1.1 * a_frames + rhythm(a_phase)
+    clock, affected, stretch = analogy.phase_timing(a_phase, b_phase, affected_on_healthy,
+                                                    fps=(100.0, 100.0))
+    assert stretch == pytest.approx(1.1, abs=1e-6)
+    np.testing.assert_allclose(clock, b_frames / 100)
+    np.testing.assert_allclose(affected * 100, 1.1 * b_frames + 0.6 * rhythm(b_phase), atol=0.05)
+
+
+def test_a_limb_swinging_early_leaves_the_rhythm_its_other_limbs_keep(labrador):
+    """A' is A with the left hind limb six frames ahead (a tenth of a stride): the whole pose
+    puts A' off A's frames, the limbs together keep them within a fifth of a frame."""
+    rig = skeleton.canine(synthetic.breed("labrador").proportions)
+    paws = {label: rig.index(paw) for label, paw in zip(pw.PAW_LABELS, skeleton.PAWS, strict=True)}
+    limbs = [[rig.joints[j] for j in chain] for chain in pw.limb_chains(rig.parents,
+                                                                          paws).values()]
+    lame = [labrador.index(f"{joint}.rot_{axis}") for joint in limbs[0] for axis in "xyz"]
+    frames = np.arange(labrador.frames, dtype=np.float64)
+    affected = labrador.values.copy()
+    affected[:, lame] = resample(labrador.values[:, lame], np.clip(frames + 6, 0, frames[-1]))
+    healthy = labrador.values * labrador.rotation_mask()
+    affected = affected * labrador.rotation_mask()
+    whole = timewarp.refine(affected, healthy, timewarp.align(affected, healthy))
+    shared = limb_rhythm.shared_rhythm(affected, healthy, labrador, limbs, whole)
+    inner = slice(12, -12)
+    assert np.abs(shared - frames)[inner].max() < 0.2
+    assert np.abs(whole - frames)[inner].max() > 1.0
+    carried = limb_rhythm.carried_by_limbs(labrador, limbs)
+    assert carried[labrador.index("pelvis.loc_x")] and carried[lame].all()
+    assert not carried[labrador.index("head.rot_y")]
