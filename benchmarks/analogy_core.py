@@ -8,7 +8,10 @@ skeleton's 72 DOFs to the thesis's 78 with six more moving curves, and prints th
 (the least of three runs) and the peak memory (numpy allocations, via tracemalloc, in a run of
 its own: tracing slows the code it measures) of the whole synthesis, of one alignment alone,
 and of the a(t), b(t) fit alone, then each size's synthesis time over the one before it, so
-the growth with frames is visible. Goals: 10,000 frames under 1 s, and at most 4 times the
+the growth with frames is visible. The synthesis is timed twice: by the pose alignment alone,
+and as the product runs it (``scene/synthesis.py``), with A's and B's stride phases and the
+four limbs found from the walks' own joint positions (:func:`strides.analyse`, as
+``scene/gaits.py`` does on an armature). Goals: 10,000 frames under 1 s, and at most 4 times the
 time at 3,000 frames.
 """
 
@@ -22,7 +25,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from gait_analogy import analogy, synthetic, timewarp  # noqa: E402
+from gait_analogy import analogy, strides, synthetic, timewarp  # noqa: E402
+from gait_analogy import paws as pw  # noqa: E402
+from gait_analogy import skeleton as sk  # noqa: E402
 from gait_analogy.motion import Motion, pose_features  # noqa: E402
 
 FPS = 60.0
@@ -38,6 +43,22 @@ def dog(name, frames, condition=None):
     t = np.arange(motion.frames)[:, None] / FPS
     extra = 0.01 * np.sin(2 * np.pi * breed.stride_frequency * t + np.arange(6))
     return Motion(np.hstack([motion.values, extra]), motion.dof_names + EXTRA, fps=FPS)
+
+
+def stride_phase_and_limbs(motion, name):
+    """The stride phase (frames,) and the four limbs' joint names (top to paw) of a walk of
+    the breed ``name``, found from its joint positions as the product finds them."""
+    skeleton = sk.canine(synthetic.breed(name).proportions)
+    heads, rotations = sk.forward_kinematics(skeleton, motion)
+    tails = heads.copy()
+    for joint, tip in sk.end_positions(skeleton, heads, rotations).items():
+        tails[:, skeleton.index(joint)] = tip
+    gait = strides.analyse(skeleton.joints, skeleton.parents, heads, tails, motion.fps)
+    paws = {label: skeleton.index(gait.names[point].removesuffix(".tail"))
+            for label, point in gait.paws.items()}
+    chains = pw.limb_chains(skeleton.parents, paws)
+    limbs = tuple(tuple(skeleton.joints[j] for j in chains[label]) for label in pw.PAW_LABELS)
+    return strides.mean_stride_phase(gait.footfalls), limbs
 
 
 def measure(function, repeat=3):
@@ -58,14 +79,21 @@ def measure(function, repeat=3):
 
 def main(sizes):
     print("seconds: wall (processor), the least of three runs; MiB: peak numpy allocations")
+    print("synthesis: by the pose alignment alone; product: with stride phases and limbs")
     print(f"{'frames':>7} {'DOFs':>5} | {'synthesis s':>15} {'MiB':>6} {'growth':>6} | "
+          f"{'product s':>15} {'MiB':>6} {'growth':>6} | "
           f"{'align s':>15} {'MiB':>6} | {'fit s':>15} {'MiB':>5} | {'B frames':>8}")
-    previous = None
+    previous = previous_product = None
     for frames in sizes:
         healthy = dog("labrador", frames)
         affected = dog("labrador", frames, "hip_dysplasia")
         target = dog("german_shepherd", frames)
         result, total, total_mb = measure(partial(analogy.synthesize, healthy, affected, target))
+        healthy_phase, _ = stride_phase_and_limbs(healthy, "labrador")
+        target_phase, limbs = stride_phase_and_limbs(target, "german_shepherd")
+        _, product, product_mb = measure(partial(
+            analogy.synthesize, healthy, affected, target,
+            stride_phases=(healthy_phase, target_phase), limbs=limbs))
         _, align_s, align_mb = measure(
             partial(timewarp.align, pose_features(healthy), pose_features(target))
         )
@@ -73,9 +101,12 @@ def main(sizes):
             partial(analogy.fit, result.warped_healthy, result.warped_affected, fps=FPS)
         )
         growth = f"{total[0] / previous:>5.2f}x" if previous else f"{'':>6}"
-        previous = total[0]
+        product_growth = (f"{product[0] / previous_product:>5.2f}x" if previous_product
+                          else f"{'':>6}")
+        previous, previous_product = total[0], product[0]
         print(f"{target.frames:>7} {target.values.shape[1]:>5} | {timed(total)} {total_mb:>6.1f} "
-              f"{growth} | {timed(align_s)} {align_mb:>6.1f} | {timed(fit_s)} {fit_mb:>5.1f} | "
+              f"{growth} | {timed(product)} {product_mb:>6.1f} {product_growth} | "
+              f"{timed(align_s)} {align_mb:>6.1f} | {timed(fit_s)} {fit_mb:>5.1f} | "
               f"{result.motion.frames:>8}")
 
 
