@@ -26,7 +26,7 @@ Conventions that make the result meaningful whatever the units:
   keeps the system well-posed. Never NaN.
 
 The normal equations form a symmetric positive definite system with bandwidth 2 when a and b
-are interleaved, solved by banded Cholesky in O(frames) per DOF, all DOFs in one call.
+are interleaved, solved by banded Cholesky in O(frames) per DOF.
 
 Timing (thesis eq. 8 to 10)
 ---------------------------
@@ -127,29 +127,26 @@ def _smooth(y, w):
 
 
 def _solve(x, y, wa, wb):
-    """Banded solve of the normal equations for all DOFs; x, y (frames, dofs) -> a, b.
-
-    The DOFs' systems are one block-diagonal system, solved by one banded Cholesky: the
-    couplings between one DOF's last unknowns and the next DOF's first are zero, so each
-    block factors exactly as it would alone."""
+    """Banded solve of the normal equations for all DOFs; x, y (frames, dofs) -> a, b."""
     n, dofs = x.shape
-    # Unknowns interleaved as (a0, b0, a1, b1, ...) per DOF, the DOFs one after another;
-    # upper band storage, bandwidth 2.
+    # Unknowns interleaved as (a0, b0, a1, b1, ...); upper band storage, bandwidth 2.
     second = np.ones(n)
     second[1:-1] = 2.0  # diagonal of D^T D
-    xt, yt = x.T, y.T
-    band = np.zeros((3, dofs, 2 * n))
-    band[2, :, 0::2] = xt**2 + wa * second + _PRIOR_A
-    band[2, :, 1::2] = 1.0 + wb * second
-    band[1, :, 1::2] = xt  # a_i -- b_i
-    band[0, :, 2::2] = -wa  # a_i -- a_{i+1}
-    band[0, :, 3::2] = -wb  # b_i -- b_{i+1}
-    rhs = np.empty((dofs, 2 * n))
-    rhs[:, 0::2] = xt * yt + _PRIOR_A
-    rhs[:, 1::2] = yt
-    solution = solveh_banded(band.reshape(3, -1), rhs.reshape(-1), check_finite=False)
-    solution = solution.reshape(dofs, 2 * n)
-    return solution[:, 0::2].T.copy(), solution[:, 1::2].T.copy()
+    a_out, b_out = np.empty((n, dofs)), np.empty((n, dofs))
+    for d in range(dofs):
+        xd, yd = x[:, d], y[:, d]
+        band = np.zeros((3, 2 * n))
+        band[2, 0::2] = xd**2 + wa * second + _PRIOR_A
+        band[2, 1::2] = 1.0 + wb * second
+        band[1, 1::2] = xd  # a_i -- b_i
+        band[0, 2::2] = -wa  # a_i -- a_{i+1}
+        band[0, 3::2] = -wb  # b_i -- b_{i+1}
+        rhs = np.empty(2 * n)
+        rhs[0::2] = xd * yd + _PRIOR_A
+        rhs[1::2] = yd
+        solution = solveh_banded(band, rhs, check_finite=False)
+        a_out[:, d], b_out[:, d] = solution[0::2], solution[1::2]
+    return a_out, b_out
 
 
 @dataclass(frozen=True)

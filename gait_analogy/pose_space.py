@@ -51,52 +51,38 @@ def joints_of(motion: Motion) -> tuple:
                                if n.endswith(".rot_x")))
 
 
-def _rotation_columns(motion: Motion, joints) -> np.ndarray:
-    """The columns (joints, 3) of the joints' rot_x, rot_y, rot_z DOFs."""
-    return np.array([[motion.index(f"{joint}.rot_{axis}") for axis in "xyz"]
-                     for joint in joints], dtype=np.int64).reshape(-1, 3)
+def _rotations(motion: Motion, joint: str) -> Rotation:
+    angles = np.stack([motion.curve(f"{joint}.rot_{axis}") for axis in "xyz"], axis=1)
+    return sk.rotations_from_euler(angles)
 
 
-def _quaternions(motion: Motion, joints) -> np.ndarray:
-    """The joints' local rotations as unit quaternions (frames, joints, 4)."""
-    return sk.quaternions_from_euler(motion.values[:, _rotation_columns(motion, joints)])
+def _world(motion: Motion, local: dict) -> dict:
+    """World (body-frame) rotations per joint by forward kinematics over ``joint_parents``.
 
-
-def _world(motion: Motion, joints, local: np.ndarray) -> np.ndarray:
-    """World (body-frame) rotations (frames, joints, 4) of local ones by forward kinematics
-    over ``joint_parents``. A joint without a known parent is taken as hanging from the world.
+    A joint without a known parent is taken as hanging from the world.
     """
     parents = dict(motion.joint_parents)
-    position = {joint: j for j, joint in enumerate(joints)}
-    world = np.empty_like(local)
-    done = np.zeros(len(joints), dtype=bool)
+    world = {}
 
-    def of(j):
-        if not done[j]:
-            parent = position.get(parents.get(joints[j]))
-            world[:, j] = (local[:, j] if parent is None
-                           else quaternions.product(of(parent), local[:, j]))
-            done[j] = True
-        return world[:, j]
+    def of(joint):
+        if joint not in world:
+            parent = parents.get(joint)
+            world[joint] = (local[joint] if parent not in local
+                            else quaternions.compose(of(parent), local[joint]))
+        return world[joint]
 
-    for j in range(len(joints)):
-        of(j)
+    for joint in local:
+        of(joint)
     return world
 
 
 def reference(motion: Motion) -> Reference:
     """The mean pose of ``motion`` (in analysis space)."""
     joints = joints_of(motion)
-    local = _quaternions(motion, joints)
-    mean = Rotation.from_quat(local).mean(axis=0)
-    body = Rotation.from_quat(_world(motion, joints, local)).mean(axis=0)
-    return Reference(joints=joints, mean={j: mean[k] for k, j in enumerate(joints)},
-                     body={j: body[k] for k, j in enumerate(joints)})
-
-
-def _stacked(rotations: dict, joints) -> Rotation:
-    """One rotation per joint, (joints,), of a dict of single rotations."""
-    return Rotation.from_quat(np.stack([rotations[j].as_quat() for j in joints]))
+    local = {joint: _rotations(motion, joint) for joint in joints}
+    world = _world(motion, local)
+    return Reference(joints=joints, mean={j: local[j].mean() for j in joints},
+                     body={j: world[j].mean() for j in joints})
 
 
 def _travel_columns(motion: Motion) -> list:
@@ -109,14 +95,12 @@ def to_pose_space(motion: Motion, ref: Reference) -> Motion:
     values = motion.values.copy()
     travel = _travel_columns(motion)
     values[:, travel] = _distance(values[:, travel], motion.fps)
-    columns = _rotation_columns(motion, ref.joints)
-    deviation = quaternions.product(_stacked(ref.mean, ref.joints).inv().as_quat(),
-                                    _quaternions(motion, ref.joints))
-    vectors = quaternions.rotation_vectors(deviation)
-    for k in range(len(ref.joints)):
-        vectors[:, k] = _continuous(vectors[:, k])
-    body = _stacked(ref.body, ref.joints).as_matrix()
-    values[:, columns] = np.degrees(np.einsum("jab,fjb->fja", body, vectors))
+    for joint in ref.joints:
+        deviation = quaternions.product(ref.mean[joint].inv().as_quat(),
+                                        _rotations(motion, joint).as_quat())
+        vector = _continuous(quaternions.rotation_vectors(deviation))
+        columns = [motion.index(f"{joint}.rot_{axis}") for axis in "xyz"]
+        values[:, columns] = np.degrees(ref.body[joint].apply(vector))
     return motion.with_values(values)
 
 
@@ -126,12 +110,11 @@ def from_pose_space(motion: Motion, ref: Reference) -> Motion:
     travel = _travel_columns(motion)
     distance = values[:, travel] - values[:1, travel]  # from the start, like the timing
     values[:, travel] = _speed(distance, motion.fps)
-    columns = _rotation_columns(motion, ref.joints)
-    body = _stacked(ref.body, ref.joints).as_matrix()
-    vectors = np.einsum("jba,fjb->fja", body, np.radians(values[:, columns]))
-    rotations = quaternions.product(_stacked(ref.mean, ref.joints).as_quat(),
-                                    quaternions.from_rotation_vectors(vectors))
-    values[:, columns] = sk.euler_from_quaternions(rotations)
+    for joint in ref.joints:
+        columns = [motion.index(f"{joint}.rot_{axis}") for axis in "xyz"]
+        vector = ref.body[joint].inv().apply(np.radians(values[:, columns]))
+        values[:, columns] = sk.euler_from_rotations(
+            quaternions.compose(ref.mean[joint], Rotation.from_rotvec(vector)))
     return motion.with_values(values)
 
 

@@ -2,8 +2,8 @@
 
 scipy's ``Rotation`` takes milliseconds per call for some operations on 10,000 rotations
 (products, ``from_euler``, ``as_rotvec``), which a long capture pays per joint; these are the
-same operations elementwise in numpy. Shapes: (..., 4) quaternions (one per frame, or per
-frame and joint), broadcast as numpy does; angles in radians.
+same operations elementwise in numpy. Shapes: (n, 4) or (4,) quaternions, broadcast as numpy
+does; angles in radians.
 """
 
 import numpy as np
@@ -33,48 +33,34 @@ def change_of_frame(frame, quat):
 
 
 def about_axis(axis, angles):
-    """Turns by ``angles`` (...) radians about the fixed axis ``axis`` ("x", "y" or "z")."""
+    """Turns by ``angles`` (n,) radians about the fixed axis ``axis`` ("x", "y" or "z")."""
     angles = np.asarray(angles, dtype=np.float64)
-    quat = np.zeros(angles.shape + (4,))
-    quat[..., _AXES.index(axis)] = np.sin(angles / 2)
-    quat[..., 3] = np.cos(angles / 2)
+    quat = np.zeros((len(angles), 4))
+    quat[:, _AXES.index(axis)] = np.sin(angles / 2)
+    quat[:, 3] = np.cos(angles / 2)
     return quat
 
 
 def from_euler(order, angles):
-    """Rotations from Euler angles (..., 3) in radians about fixed axes (extrinsic, as scipy's
+    """Rotations from Euler angles (n, 3) in radians about fixed axes (extrinsic, as scipy's
     lower-case ``order`` such as "zxy"): column k turns about ``order[k]``, the first first."""
     angles = np.asarray(angles, dtype=np.float64)
-    quat = about_axis(order[0], angles[..., 0])
+    quat = about_axis(order[0], angles[:, 0])
     for k in (1, 2):
-        quat = product(about_axis(order[k], angles[..., k]), quat)
+        quat = product(about_axis(order[k], angles[:, k]), quat)
     return quat
 
 
 def rotation_vectors(quat):
-    """Rotation vectors (..., 3) in radians, angles within [0, pi], of unit quaternions
-    (..., 4)."""
+    """Rotation vectors (n, 3) in radians, angles within [0, pi], of unit quaternions (n, 4)."""
     quat = np.asarray(quat, dtype=np.float64)
-    quat = np.where(quat[..., 3:] < 0, -quat, quat)  # the same rotation, by at most half a turn
-    sine = np.linalg.norm(quat[..., :3], axis=-1)
-    angle = 2 * np.arctan2(sine, quat[..., 3])
+    quat = np.where(quat[:, 3:] < 0, -quat, quat)  # the same rotation, by at most half a turn
+    sine = np.linalg.norm(quat[:, :3], axis=1)
+    angle = 2 * np.arctan2(sine, quat[:, 3])
     scale = np.full_like(angle, 2.0)  # angle / sine tends to 2 towards no rotation
     turned = sine > 1e-12
     scale[turned] = angle[turned] / sine[turned]
-    return quat[..., :3] * scale[..., None]
-
-
-def from_rotation_vectors(vectors):
-    """Unit quaternions (..., 4) of rotation vectors (..., 3) in radians (as scipy's
-    ``from_rotvec``, with its series for angles under 1e-3)."""
-    vectors = np.asarray(vectors, dtype=np.float64)
-    angle = np.linalg.norm(vectors, axis=-1)
-    small = angle <= 1e-3
-    squared = angle[small] ** 2
-    scale = np.empty_like(angle)
-    scale[small] = 0.5 - squared / 48 + squared**2 / 3840
-    scale[~small] = np.sin(angle[~small] / 2) / angle[~small]
-    return np.concatenate([vectors * scale[..., None], np.cos(angle / 2)[..., None]], axis=-1)
+    return quat[:, :3] * scale[:, None]
 
 
 def matrices(quat):

@@ -34,27 +34,13 @@ PAWS = ("rear_paw_L", "front_paw_L", "rear_paw_R", "front_paw_R")
 
 def rotations_from_euler(angles: np.ndarray) -> Rotation:
     """Rotations from Euler angles (frames, 3) in degrees, columns rot_x, rot_y, rot_z."""
-    return Rotation.from_quat(quaternions_from_euler(angles))
-
-
-def quaternions_from_euler(angles: np.ndarray) -> np.ndarray:
-    """Unit quaternions (..., 4) of Euler angles (..., 3) in degrees, columns rot_x, rot_y,
-    rot_z (one per frame, or per frame and joint)."""
-    radians = np.radians(np.asarray(angles, dtype=np.float64)[..., _XYZ_TO_ORDER])
-    return quaternions.from_euler(EULER_ORDER, radians)
+    radians = np.radians(np.asarray(angles, dtype=np.float64)[:, _XYZ_TO_ORDER])
+    return Rotation.from_quat(quaternions.from_euler(EULER_ORDER, radians))
 
 
 def euler_from_rotations(rotations: Rotation) -> np.ndarray:
     """Continuous Euler angles (frames, 3) in degrees, columns rot_x, rot_y, rot_z."""
-    return euler_from_quaternions(rotations.as_quat())
-
-
-def euler_from_quaternions(quat: np.ndarray) -> np.ndarray:
-    """Euler angles (frames, ..., 3) in degrees, columns rot_x, rot_y, rot_z, of quaternions
-    (frames, ..., 4), continuous over frames."""
-    quat = np.asarray(quat, dtype=np.float64)
-    angles = Rotation.from_quat(quat.reshape(-1, 4)).as_euler(EULER_ORDER, degrees=True)
-    angles = angles[:, _ORDER_TO_XYZ].reshape(quat.shape[:-1] + (3,))
+    angles = rotations.as_euler(EULER_ORDER, degrees=True)[:, _ORDER_TO_XYZ]
     return np.unwrap(angles, period=360.0, axis=0)
 
 
