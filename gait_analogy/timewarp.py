@@ -227,26 +227,25 @@ def _search(source, target, lo, width, max_slope):
 def _band_distances(source, target, lo, width):
     """Squared pose distances of each source frame i to target frames lo[i] + (0 .. width - 1)."""
     n = source.shape[0]
-    offsets = np.arange(width)
     distance = np.empty((n, width))
     target_sq = np.einsum("ij,ij->i", target, target)
+    source_sq = np.einsum("ij,ij->i", source, source)
     # a block's products span its rows' bands: about rows + width target frames
     rows = int(np.clip(width // 2, 16, _BLOCK_ROWS))
     for block_start in range(0, n, rows):
-        block = source[block_start: block_start + rows]
-        block_lo = lo[block_start: block_start + rows]
+        block = slice(block_start, min(block_start + rows, n))
+        block_lo = lo[block]
         first, last = int(block_lo[0]), int(block_lo[-1])
-        products = block @ target[first: last + width].T
+        # |t|^2 - 2 s.t over the target frames of the block's bands, then each row's band
+        spanned = np.multiply(source[block] @ target[first: last + width].T, -2.0)
+        spanned += target_sq[first: last + width]
+        out = distance[block]
         if first == last:  # a block of the full grid, or of a band standing still
-            block_target_sq = target_sq[first: first + width]
+            out[:] = spanned
         else:
-            columns = (block_lo - first)[:, None] + offsets
-            products = np.take_along_axis(products, columns, axis=1)
-            block_target_sq = target_sq[block_lo[:, None] + offsets]
-        out = distance[block_start: block_start + block.shape[0]]
-        np.multiply(products, -2.0, out=out)
-        out += block_target_sq
-        out += np.einsum("ij,ij->i", block, block)[:, None]
+            windows = np.lib.stride_tricks.sliding_window_view(spanned, width, axis=1)
+            out[:] = windows[np.arange(out.shape[0]), block_lo - first]
+        out += source_sq[block, None]
         np.maximum(out, 0.0, out=out)
     return distance
 
