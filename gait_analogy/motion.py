@@ -126,7 +126,7 @@ def unwrap_rotations(motion: Motion) -> Motion:
     """Remove 360-degree jumps from every rotation channel, keeping the first frame's value."""
     values = motion.values.copy()
     mask = motion.rotation_mask()
-    values[:, mask] = np.unwrap(values[:, mask], period=360.0, axis=0)
+    values[:, mask] = sk.unwrap_degrees(values[:, mask])
     return motion.with_values(values)
 
 

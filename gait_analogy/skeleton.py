@@ -40,8 +40,18 @@ def rotations_from_euler(angles: np.ndarray) -> Rotation:
 
 def euler_from_rotations(rotations: Rotation) -> np.ndarray:
     """Continuous Euler angles (frames, 3) in degrees, columns rot_x, rot_y, rot_z."""
-    angles = rotations.as_euler(EULER_ORDER, degrees=True)[:, _ORDER_TO_XYZ]
-    return np.unwrap(angles, period=360.0, axis=0)
+    return unwrap_degrees(rotations.as_euler(EULER_ORDER, degrees=True)[:, _ORDER_TO_XYZ])
+
+
+def unwrap_degrees(angles: np.ndarray) -> np.ndarray:
+    """Angles (frames, k) in degrees without their 360-degree jumps from frame to frame, as
+    ``np.unwrap``; only the columns that jump by half a turn or more are unwrapped (the
+    others it would return as they are)."""
+    angles = np.array(angles, dtype=np.float64)
+    jumps = np.any(np.abs(np.diff(angles, axis=0)) >= 180.0, axis=0)
+    if jumps.any():
+        angles[:, jumps] = np.unwrap(angles[:, jumps], period=360.0, axis=0)
+    return angles
 
 
 @dataclass(frozen=True)

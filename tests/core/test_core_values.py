@@ -152,3 +152,15 @@ def test_a_banded_alignment_is_as_it_was():
                                                                      LONG_PATH_SUM)
     np.testing.assert_allclose(timewarp.refine(healthy, target, alignment)[[100, 500, 900, 1303]],
                                LONG_TIMES, rtol=0, atol=1e-9)
+
+
+def test_euler_angles_unwrap_as_numpy_does():
+    """Columns that pass +-180 degrees, wrap at 0 / 360, or never jump: as np.unwrap gives."""
+    rng = np.random.default_rng(0)
+    angles = np.cumsum(rng.normal(0.0, 60.0, (2000, 4)), axis=0)
+    angles[:, 0] = np.mod(angles[:, 0], 360.0) - 180.0
+    angles[:, 1] = np.mod(angles[:, 1], 360.0)
+    angles[:, 2] = rng.normal(0.0, 5.0, 2000)
+    expected = np.unwrap(angles, period=360.0, axis=0)
+    assert np.abs(expected - angles).max() > 300  # two columns jump
+    np.testing.assert_array_equal(skeleton.unwrap_degrees(angles), expected)
