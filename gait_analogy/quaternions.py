@@ -45,10 +45,23 @@ def from_euler(order, angles):
     """Rotations from Euler angles (n, 3) in radians about fixed axes (extrinsic, as scipy's
     lower-case ``order`` such as "zxy"): column k turns about ``order[k]``, the first first."""
     angles = np.asarray(angles, dtype=np.float64)
-    quat = about_axis(order[0], angles[:, 0])
+    quat = list(np.moveaxis(about_axis(order[0], angles[:, 0]), -1, 0))
     for k in (1, 2):
-        quat = product(about_axis(order[k], angles[:, k]), quat)
-    return quat
+        quat = _turned(_AXES.index(order[k]), angles[:, k], quat)
+    return np.stack(quat, axis=-1)
+
+
+def _turned(k, angles, quat):
+    """The components (x, y, z, w) of ``about_axis(axis k, angles) quat`` (the product's terms
+    that are not zero, in :func:`product`'s order) from those of ``quat``."""
+    s, c = np.sin(angles / 2), np.cos(angles / 2)
+    i, j = (k + 1) % 3, (k + 2) % 3
+    out = [None] * 4
+    out[k] = c * quat[k] + s * quat[3]
+    out[i] = c * quat[i] - s * quat[j]
+    out[j] = c * quat[j] + s * quat[i]
+    out[3] = c * quat[3] - s * quat[k]
+    return out
 
 
 def rotation_vectors(quat):

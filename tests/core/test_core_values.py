@@ -5,7 +5,7 @@ banded alignment. The expected values were printed by the slower code this repla
 import numpy as np
 import pytest
 
-from gait_analogy import analogy, pose_space, skeleton, synthetic, timewarp
+from gait_analogy import analogy, pose_space, quaternions, skeleton, synthetic, timewarp
 from gait_analogy import paws as pw
 from gait_analogy.motion import pose_features
 
@@ -164,3 +164,12 @@ def test_euler_angles_unwrap_as_numpy_does():
     expected = np.unwrap(angles, period=360.0, axis=0)
     assert np.abs(expected - angles).max() > 300  # two columns jump
     np.testing.assert_array_equal(skeleton.unwrap_degrees(angles), expected)
+
+
+@pytest.mark.parametrize("order", ["zxy", "xyz", "yzx", "zyx"])
+def test_euler_quaternions_are_the_products_of_their_axis_turns(order):
+    angles = np.random.default_rng(1).uniform(-7.0, 7.0, (500, 3))
+    expected = quaternions.about_axis(order[0], angles[:, 0])
+    for k in (1, 2):
+        expected = quaternions.product(quaternions.about_axis(order[k], angles[:, k]), expected)
+    np.testing.assert_array_equal(quaternions.from_euler(order, angles), expected)
