@@ -424,6 +424,94 @@ def matching_strides(source: Gait, like: list, like_size: float, begin: float,
     return (window[0].start, min(window[-1].stop + 1, source.footfalls.frames)), window
 
 
+_GAP = 1.0  # the cost of a stride of one session left without a match in the other
+_ALIGNED = 0.6  # two sessions are one when this share of the shorter one's strides match
+
+
+def session_strides(source: Gait, like: Gait, chosen: list, offset: int = 0) -> list | None:
+    """The strides of ``source`` that are the strides ``chosen`` of ``like``: two sessions of
+    one dog, the second (``source``) the first with a condition (slower, other footfalls).
+
+    Each session's whole sequence of left hind strides (touchdown to touchdown, standing and
+    turning included) is told by its stride durations relative to the session's median one,
+    and, where both dogs move, speeds relative to the median and turns; the two sequences are
+    aligned stride for stride in order, a stride of either left unmatched where the detector
+    found one more or one fewer (Needleman-Wunsch, a gap costing one steady tolerance).
+    ``chosen``: :class:`Stride` list of ``like``, frames ``offset`` frames later than
+    ``like``'s (a cut of it). Returns the :class:`Stride` list of ``source`` matched to
+    them, consecutive; None when the sessions do not align (fewer than 60 % of the shorter
+    one's strides matched within the tolerances: another session), for no strides, or where a
+    chosen stride has no moving stride matched to it.
+    """
+    if not chosen:
+        return None
+    mine, theirs = _stride_sequence(source), _stride_sequence(like)
+    cost = np.sum((theirs[:, None] - mine[None]) ** 2, axis=-1)  # (like, source)
+    cost = np.where(np.isnan(cost), _nan_free(theirs, mine), cost)
+    pairs = _aligned(cost)
+    close = [(i, j) for i, j in pairs if cost[i, j] < 2.0]
+    if len(close) < _ALIGNED * min(cost.shape):
+        return None
+    matched = dict(pairs)
+    starts = {a: k for k, (a, _) in enumerate(reference_strides(like.footfalls))}
+    mine_pairs = reference_strides(source.footfalls)
+    moving = {s.start: s for s in source.strides}
+    found = []
+    for stride in chosen:
+        k = starts.get(stride.start + offset)
+        j = matched.get(k)
+        if j is None or mine_pairs[j][0] not in moving:
+            return None
+        found.append(moving[mine_pairs[j][0]])
+    if any(b.start != a.stop for a, b in zip(found[:-1], found[1:], strict=True)):
+        return None
+    return found
+
+
+def _stride_sequence(gait):
+    """(strides, 3): log duration, speed (relative to the session's medians) and turn of each
+    left hind stride of ``gait``, in steady tolerances; speed and turn NaN where the dog does
+    not move."""
+    pairs = reference_strides(gait.footfalls)
+    durations = np.array([b - a for a, b in pairs], dtype=np.float64)
+    moving = {s.start: s for s in gait.strides}
+    speed = np.median([s.speed for s in gait.strides]) if gait.strides else 1.0
+    rows = []
+    for (a, _), duration in zip(pairs, durations, strict=True):
+        s = moving.get(a)
+        rows.append([np.log(duration / np.median(durations)) / _EVEN,
+                     np.log(s.speed / speed) / _EVEN if s else np.nan,
+                     s.turn / _TURN_DEG if s else np.nan])
+    return np.array(rows).reshape(-1, 3)
+
+
+def _nan_free(theirs, mine):
+    """The cost of strides compared by duration alone (where either dog stands)."""
+    return (theirs[:, None, 0] - mine[None, :, 0]) ** 2
+
+
+def _aligned(cost):
+    """The (row, column) pairs of the cheapest in-order alignment of a cost matrix, a row or a
+    column left unmatched costing ``_GAP``."""
+    n, m = cost.shape
+    total = np.zeros((n + 1, m + 1))
+    total[:, 0], total[0, :] = np.arange(n + 1) * _GAP, np.arange(m + 1) * _GAP
+    for i in range(1, n + 1):
+        for j in range(1, m + 1):
+            total[i, j] = min(total[i - 1, j - 1] + cost[i - 1, j - 1],
+                              total[i - 1, j] + _GAP, total[i, j - 1] + _GAP)
+    pairs, i, j = [], n, m
+    while i > 0 and j > 0:
+        if np.isclose(total[i, j], total[i - 1, j - 1] + cost[i - 1, j - 1]):
+            pairs.append((i - 1, j - 1))
+            i, j = i - 1, j - 1
+        elif np.isclose(total[i, j], total[i - 1, j] + _GAP):
+            i -= 1
+        else:
+            j -= 1
+    return pairs[::-1]
+
+
 _NEAR_PLACEMENT = 0.2  # strides: how far a cut may move to the paw placement of the other's
 _ALIKE = 1.25  # ... and only to a placement this many times closer than the cut's own
 

@@ -94,10 +94,22 @@ class _Input:
         start, end = frame_range if self.explicit else (None, None)
         self.first = armature.frame_span(obj, start, end)[0]
         self.motion = armature.read_motion(obj, start, end)
+        self.paws = paws
         try:
             self.gait = gaits.analyse(obj, start, end, paws)
         except GaitAnalogyError as error:
             self.gait, self.gait_error = None, str(error)
+
+    def session(self):
+        """(the gait of the whole action, the frame of it where ``motion`` starts), or None
+        where its strides cannot be found: the strides of a chosen range in its session."""
+        if not self.explicit:
+            return (self.gait, 0) if self.gait is not None else None
+        try:
+            whole = gaits.analyse(self.obj, None, None, self.paws)
+        except GaitAnalogyError:
+            return None
+        return whole, self.first - armature.frame_span(self.obj)[0]
 
     @property
     def used(self):
@@ -111,11 +123,11 @@ class _Input:
         return self.motion.crop(*self.used)
 
     def like(self):
-        """(strides, trunk length m, None, None) of the frames used, for sources to match
-        (see :func:`_matched`); None without a gait."""
+        """(strides, trunk length m, None, None, None) of the frames used, for sources to
+        match (see :func:`_matched`); None without a gait."""
         if self.gait is None:
             return None
-        return self.gait.strides_within(self.used), self.gait.size, None, None
+        return self.gait.strides_within(self.used), self.gait.size, None, None, None
 
     def used_note(self):
         """A sentence naming the frames used (the action's numbers) and why."""
@@ -134,14 +146,18 @@ def _matched(source, target, notes, like):
     and end, what a source of the same dog is to be like, or None).
 
     Refuses a source whose gait is not the target's. Frames the user chose, or motions whose
-    strides cannot be found, are taken as they are; otherwise the source is cut from the whole
-    strides of its steady stretches most like ``like`` (see :func:`strides.matching_strides`),
-    or from its longest steady stretch where none holds enough strides; the target's frames
-    are those of its steady stretch. ``like`` is (strides, trunk length m, placement, usual):
+    strides cannot be found, are taken as they are; otherwise the source is cut from the
+    strides of its session that are those of the same dog's motion cut before (see
+    :func:`strides.session_strides`), else from the whole strides of its steady stretches
+    most like ``like`` (see :func:`strides.matching_strides`), or from its longest steady
+    stretch where none holds enough strides; the target's frames are those of its steady
+    stretch. ``like`` is (strides, trunk length m, placement, same dog, phase):
     ``placement`` (paw tips (frames, 4, 3), first frame, last frame) of a motion of the same
     dog cut before, whose first and last paw placements the cut's ends are moved to
-    (:func:`strides.nearest_placement`), and ``usual`` its median stride speed (m/s) and
-    duration (s), against which the same dog's strides are compared; or None, None.
+    (:func:`strides.nearest_placement`); ``same dog`` (the gait of that motion's whole
+    session, its strides cut) or None; ``phase``: the stride phase (frames,) that the cut
+    is to cover, that motion's own where the user chose its frames, else None (the
+    target's).
     """
     notes.append(target.used_note())
     if source.gait is None or target.gait is None:
@@ -153,28 +169,40 @@ def _matched(source, target, notes, like):
                      target.obj.name)
     notes.append(source.used_note())
     if source.explicit:
-        return source.obj, source.motion, None
+        return source.obj, source.motion, _like(source, source.gait.strides,
+                                                (0, source.motion.frames), source.gait.phase)
     name = source.obj.name
     phase = target.gait.phase[slice(*target.used)]
+    if like is not None and like[4] is not None:
+        phase = like[4]
     window = None
     begin, span = float(np.mod(phase[0], 1.0)), float(phase[-1] - phase[0])
-    if like is not None and like[0]:
+    if like is not None and like[3] is not None:
+        same = strides.session_strides(source.gait, *like[3])
+        if same is not None:
+            window = (same[0].start, min(same[-1].stop + 1, source.gait.footfalls.frames)), same
+            notes.append(f"{name}: frames {source.first + window[0][0]}-"
+                         f"{source.first + window[0][1] - 1}, "
+                         f"{strides.describe_strides(same)}: the strides of its session that are "
+                         "those of the same dog's motion cut before.")
+    if window is None and like is not None and like[0]:
         # Whole strides of one stretch; else the frames used where they hold B's strides (a
         # capture used whole, partial strides at its ends); else the most alike of the
         # stretches holding the most strides, unless the frames used hold more.
+        usual = _usual(like[3][0].strides) if like[3] is not None else None
         window = strides.matching_strides(source.gait, *like[:2], begin, span,
-                                          like_usual=like[3])
+                                          like_usual=usual)
         used = source.gait.phase[slice(*source.used)]
         if window is None and not strides.holds(used, begin, span):
             window = strides.matching_strides(source.gait, *like[:2], begin, span, fewer=True,
-                                              like_usual=like[3])
+                                              like_usual=usual)
             if window is not None and len(window[1]) < used[-1] - used[0]:
                 window = None
-    if window is not None:
-        start, stop = window[0]
-        notes.append(f"{name}: frames {source.first + start}-{source.first + stop - 1}, "
-                     f"{strides.describe_strides(window[1])}: of its steady strides those "
-                     f"most like {strides.describe_strides(like[0])}.")
+        if window is not None:
+            start, stop = window[0]
+            notes.append(f"{name}: frames {source.first + start}-{source.first + stop - 1}, "
+                         f"{strides.describe_strides(window[1])}: of its steady strides those "
+                         f"most like {strides.describe_strides(like[0])}.")
     _, segments, cut_notes = strides.match_ranges(
         phase, {name: source.gait.phase}, target_name=target.obj.name,
         source_ranges={name: window[0] if window is not None else source.used},
@@ -184,14 +212,34 @@ def _matched(source, target, notes, like):
     if like is not None and like[2] is not None and len(pieces) == 1:
         pieces = [_placed(source, pieces[0], like[2], notes)]
     first, stop = pieces[0][0], pieces[-1][1]
-    chosen = window[1] if window is not None else [
-        s for s in source.gait.strides if s.stop > first and s.start < stop - 1]
-    placement = (source.gait.tips, first, stop - 1) if len(pieces) == 1 else None
-    moving = source.gait.strides
-    usual = (float(np.median([s.speed for s in moving])),
-             float(np.median([s.duration for s in moving]))) if moving else None
     return source.obj, strides.take(source.motion, pieces), \
-        (chosen, source.gait.size, placement, usual)
+        _like(source, window[1] if window is not None else source.gait.strides,
+              (first, stop) if len(pieces) == 1 else None, None)
+
+
+def _like(source, chosen, frames, phase):
+    """What the next source of the same dog is to be like (see :func:`_matched`): the strides
+    of ``chosen`` (:class:`strides.Stride` list of ``source.gait``) that the frames cut
+    ``frames`` (start, stop; None where strides were repeated) overlap, and ``phase``."""
+    first, stop = frames if frames is not None else (0, source.gait.footfalls.frames)
+    overlapped = [s for s in chosen if s.stop > first and s.start < stop - 1]
+    placement = (source.gait.tips, first, stop - 1) if frames is not None else None
+    session = source.session()
+    same = None
+    if session is not None:
+        whole, offset = session
+        same = whole, [s for s in whole.strides
+                       if s.stop > first + offset and s.start < stop - 1 + offset]
+    return overlapped, source.gait.size, placement, same, phase
+
+
+def _usual(moving):
+    """(median speed m/s, median duration s) of :class:`strides.Stride` list ``moving``, or
+    None for none."""
+    if not moving:
+        return None
+    return (float(np.median([s.speed for s in moving])),
+            float(np.median([s.duration for s in moving])))
 
 
 def _placed(source, piece, placement, notes):

@@ -186,7 +186,8 @@ def test_uncut_sessions_are_matched_by_their_strides(scene, like):
     second_walk = {"A": 60 + 5.3 * 60 + 60, "A'": 1.1 * (60 + 5.3 * 60) + 60}  # first frames
     for name in ("A", "A'"):
         (first,) = [int(re.match(rf"{name}: frames (\d+)-", n)[1]) for n in notes
-                    if n.startswith(f"{name}: frames") and "most like" in n]
+                    if n.startswith(f"{name}: frames")
+                    and ("most like" in n or "of its session" in n)]
         assert (first > second_walk[name]) == (like == 1), (name, first, notes)
     truth = synthetic.apply_condition(target, hip_dysplasia, lab)
     frames = armature.read_motion(b_prime).frames
