@@ -428,44 +428,52 @@ _GAP = 1.0  # the cost of a stride of one session left without a match in the ot
 _ALIGNED = 0.6  # two sessions are one when this share of the shorter one's strides match
 
 
-def session_strides(source: Gait, like: Gait, chosen: list, offset: int = 0) -> list | None:
-    """The strides of ``source`` that are the strides ``chosen`` of ``like``: two sessions of
-    one dog, the second (``source``) the first with a condition (slower, other footfalls).
+def session_frames(source: Gait, like: Gait, frames: tuple) -> tuple | None:
+    """The (start, stop) frames of ``source`` that show the frames ``frames`` (start, stop)
+    of ``like``: two sessions of one dog, the second (``source``) the first with a condition
+    (slower, other footfalls).
 
     Each session's whole sequence of left hind strides (touchdown to touchdown, standing and
     turning included) is told by its stride durations relative to the session's median one,
     and, where both dogs move, speeds relative to the median and turns; the two sequences are
     aligned stride for stride in order, a stride of either left unmatched where the detector
-    found one more or one fewer (Needleman-Wunsch, a gap costing one steady tolerance).
-    ``chosen``: :class:`Stride` list of ``like``, frames ``offset`` frames later than
-    ``like``'s (a cut of it). Returns the :class:`Stride` list of ``source`` matched to
-    them, consecutive; None when the sessions do not align (fewer than 60 % of the shorter
-    one's strides matched within the tolerances: another session), for no strides, or where a
-    chosen stride has no moving stride matched to it.
+    found one more or one fewer (Needleman-Wunsch, a gap costing one steady tolerance). Each
+    end of ``frames`` goes to the same phase of the stride of ``source`` matched to its own
+    stride (or to the nearest matched one's neighbour). None when the sessions do not align
+    (fewer than 60 % of the shorter one's strides matched within the tolerances: another
+    session) or an end's stride is more than one stride from a matched one.
     """
-    if not chosen:
-        return None
     mine, theirs = _stride_sequence(source), _stride_sequence(like)
+    if not len(mine) or not len(theirs):
+        return None
     cost = np.sum((theirs[:, None] - mine[None]) ** 2, axis=-1)  # (like, source)
     cost = np.where(np.isnan(cost), _nan_free(theirs, mine), cost)
     pairs = _aligned(cost)
-    close = [(i, j) for i, j in pairs if cost[i, j] < 2.0]
-    if len(close) < _ALIGNED * min(cost.shape):
+    if sum(cost[i, j] < 2.0 for i, j in pairs) < _ALIGNED * min(cost.shape):
         return None
-    matched = dict(pairs)
-    starts = {a: k for k, (a, _) in enumerate(reference_strides(like.footfalls))}
-    mine_pairs = reference_strides(source.footfalls)
-    moving = {s.start: s for s in source.strides}
-    found = []
-    for stride in chosen:
-        k = starts.get(stride.start + offset)
-        j = matched.get(k)
-        if j is None or mine_pairs[j][0] not in moving:
+    matched = np.array(pairs)
+    frame_numbers = np.arange(source.phase.size, dtype=np.float64)
+
+    def shown(frame):
+        phase = like.phase[frame]
+        k = int(np.floor(phase))
+        i, j = matched[np.argmin(np.abs(matched[:, 0] - k))]
+        if abs(i - k) > 1:
             return None
-        found.append(moving[mine_pairs[j][0]])
-    if any(b.start != a.stop for a, b in zip(found[:-1], found[1:], strict=True)):
+        return float(np.interp(j + phase - i, source.phase, frame_numbers))
+
+    start, end = shown(frames[0]), shown(frames[1] - 1)
+    if start is None or end is None or end - start < 1:
         return None
-    return found
+    # A cut to the first or last frame of ``like`` goes to the capture's own within a tenth of
+    # a stride: the stride phase is extrapolated there, and no frames are lost.
+    if frames[0] == 0 and np.interp(start, frame_numbers, source.phase) - source.phase[0] \
+            <= _PHASE_SLACK:
+        start = 0
+    if frames[1] == like.phase.size and \
+            source.phase[-1] - np.interp(end, frame_numbers, source.phase) <= _PHASE_SLACK:
+        end = source.phase.size - 1
+    return int(round(start)), int(round(end)) + 1
 
 
 def _stride_sequence(gait):
@@ -510,46 +518,6 @@ def _aligned(cost):
         else:
             j -= 1
     return pairs[::-1]
-
-
-_NEAR_PLACEMENT = 0.2  # strides: how far a cut may move to the paw placement of the other's
-_ALIKE = 1.25  # ... and only to a placement this many times closer than the cut's own
-
-
-def nearest_placement(tips: np.ndarray, frame: int, like_tips: np.ndarray, like_frame: int,
-                      period: int) -> int:
-    """The frame within a fifth of a stride of ``frame`` at which the paws of ``tips`` are
-    placed most like those of ``like_tips`` at ``like_frame``; ``frame`` itself unless that
-    one's placement is more than a quarter closer.
-
-    ``tips``, ``like_tips``: (frames, 4, 3) paw tips (m) of two motions of one dog; placement
-    is each tip's position about the four tips' centre along the direction of travel and up,
-    relative to its own mean and spread over the stride around (``period`` frames): where
-    each paw is in its own cycle, whatever a condition does to its reach and height.
-    Touchdowns are found to within a few frames; the placement of all four paws tells the
-    phase of the same dog's strides more closely.
-    """
-    wanted = _placement(like_tips, like_frame, period)(like_frame)
-    radius = max(1, int(round(_NEAR_PLACEMENT * period)))
-    placed = _placement(tips, frame, period)
-    frames = range(max(frame - radius, 0), min(frame + radius, len(tips) - 1) + 1)
-    unlike = {f: float(np.sqrt(np.sum((placed(f) - wanted) ** 2))) for f in frames}
-    best = min(frames, key=lambda f: (unlike[f], abs(f - frame)))
-    # Only a clearly closer placement moves the cut: alike within a quarter, the touchdown
-    # stays (a frame either way is within what placements of a noisy capture can tell).
-    return frame if unlike[frame] <= _ALIKE * unlike[best] else best
-
-
-def _placement(tips, frame, period):
-    """A function of a frame near ``frame``: its (4, 2) placement (:func:`nearest_placement`)."""
-    a = int(np.clip(frame - period // 2, 0, max(len(tips) - 1 - period, 0)))
-    b = min(a + period, len(tips) - 1)  # a whole stride, inside the motion
-    centre = tips[:, :, :2].mean(axis=1)
-    angle = np.radians(_heading(centre[b] - centre[a]))
-    along = np.array([np.cos(angle), np.sin(angle)])
-    about = np.stack([(tips[:, :, :2] - centre[:, None]) @ along, tips[:, :, 2]], axis=-1)
-    mean, spread = about[a:b + 1].mean(axis=0), about[a:b + 1].std(axis=0) + 1e-9
-    return lambda f: (about[f] - mean) / spread
 
 
 def _features(strides, size, usual=None):

@@ -6,7 +6,7 @@ Each B' is a new armature with B's bones and its own action; the inputs are only
 import bpy
 import numpy as np
 
-from ..gait_analogy import analogy, strides
+from ..gait_analogy import analogy, cut_ends, strides
 from ..gait_analogy.errors import GaitAnalogyError
 from ..gait_analogy.footfall_patterns import check_compatible
 from ..gait_analogy.motion import same_dofs, scale_locations
@@ -147,17 +147,17 @@ def _matched(source, target, notes, like):
 
     Refuses a source whose gait is not the target's. Frames the user chose, or motions whose
     strides cannot be found, are taken as they are; otherwise the source is cut from the
-    strides of its session that are those of the same dog's motion cut before (see
-    :func:`strides.session_strides`), else from the whole strides of its steady stretches
-    most like ``like`` (see :func:`strides.matching_strides`), or from its longest steady
-    stretch where none holds enough strides; the target's frames are those of its steady
-    stretch. ``like`` is (strides, trunk length m, placement, same dog, phase):
-    ``placement`` (paw tips (frames, 4, 3), first frame, last frame) of a motion of the same
-    dog cut before, whose first and last paw placements the cut's ends are moved to
-    (:func:`strides.nearest_placement`); ``same dog`` (the gait of that motion's whole
-    session, its strides cut) or None; ``phase``: the stride phase (frames,) that the cut
-    is to cover, that motion's own where the user chose its frames, else None (the
-    target's).
+    frames of its session that show the same dog's motion cut before (the same strides at
+    the same phases, see :func:`strides.session_frames`), else from the whole strides of
+    its steady stretches most like ``like`` (see :func:`strides.matching_strides`), or from
+    its longest steady stretch where none holds enough strides; the target's frames are
+    those of its steady stretch. ``like`` is (strides, trunk length m, placement, same dog, phase):
+    ``placement`` (motion, first frame, last frame) of a motion of the same dog cut before,
+    whose first and last poses the cut's ends are moved to, to a part of a frame
+    (:func:`cut_ends.matching_frame`); ``same dog`` (the gait of that motion's whole
+    session, the (start, stop) frames of it cut) or None; ``phase``: the stride phase
+    (frames,) that the cut is to cover, that motion's own where the user chose its frames,
+    else None (the target's).
     """
     notes.append(target.used_note())
     if source.gait is None or target.gait is None:
@@ -177,15 +177,15 @@ def _matched(source, target, notes, like):
         phase = like[4]
     window = None
     begin, span = float(np.mod(phase[0], 1.0)), float(phase[-1] - phase[0])
+    same = None
     if like is not None and like[3] is not None:
-        same = strides.session_strides(source.gait, *like[3])
-        if same is not None:
-            window = (same[0].start, min(same[-1].stop + 1, source.gait.footfalls.frames)), same
-            notes.append(f"{name}: frames {source.first + window[0][0]}-"
-                         f"{source.first + window[0][1] - 1}, "
-                         f"{strides.describe_strides(same)}: the strides of its session that are "
-                         "those of the same dog's motion cut before.")
-    if window is None and like is not None and like[0]:
+        same = strides.session_frames(source.gait, *like[3])
+    if same is not None:
+        notes.append(f"{name}: frames {source.first + same[0]}-{source.first + same[1] - 1}, "
+                     "the same strides of its session as the same dog's motion cut before, "
+                     "at the same phases.")
+        pieces = [same]
+    elif like is not None and like[0]:
         # Whole strides of one stretch; else the frames used where they hold B's strides (a
         # capture used whole, partial strides at its ends); else the most alike of the
         # stretches holding the most strides, unless the frames used hold more.
@@ -203,18 +203,22 @@ def _matched(source, target, notes, like):
             notes.append(f"{name}: frames {source.first + start}-{source.first + stop - 1}, "
                          f"{strides.describe_strides(window[1])}: of its steady strides those "
                          f"most like {strides.describe_strides(like[0])}.")
-    _, segments, cut_notes = strides.match_ranges(
-        phase, {name: source.gait.phase}, target_name=target.obj.name,
-        source_ranges={name: window[0] if window is not None else source.used},
-        numbers={name: source.first, target.obj.name: target.first + target.used[0]})
-    notes.extend(cut_notes)
-    pieces = segments[name]
+    if same is None:
+        _, segments, cut_notes = strides.match_ranges(
+            phase, {name: source.gait.phase}, target_name=target.obj.name,
+            source_ranges={name: window[0] if window is not None else source.used},
+            numbers={name: source.first, target.obj.name: target.first + target.used[0]})
+        notes.extend(cut_notes)
+        pieces = segments[name]
+    chosen = window[1] if window is not None else source.gait.strides
     if like is not None and like[2] is not None and len(pieces) == 1:
-        pieces = [_placed(source, pieces[0], like[2], notes)]
+        start, end = _posed(source, pieces[0], like[2], notes)
+        first, stop = int(round(start)), int(round(end)) + 1
+        return source.obj, cut_ends.cut_between(source.motion, start, end), \
+            _like(source, chosen, (first, stop), None)
     first, stop = pieces[0][0], pieces[-1][1]
     return source.obj, strides.take(source.motion, pieces), \
-        _like(source, window[1] if window is not None else source.gait.strides,
-              (first, stop) if len(pieces) == 1 else None, None)
+        _like(source, chosen, (first, stop) if len(pieces) == 1 else None, None)
 
 
 def _like(source, chosen, frames, phase):
@@ -223,13 +227,12 @@ def _like(source, chosen, frames, phase):
     ``frames`` (start, stop; None where strides were repeated) overlap, and ``phase``."""
     first, stop = frames if frames is not None else (0, source.gait.footfalls.frames)
     overlapped = [s for s in chosen if s.stop > first and s.start < stop - 1]
-    placement = (source.gait.tips, first, stop - 1) if frames is not None else None
+    placement = (source.motion, first, stop - 1) if frames is not None else None
     session = source.session()
     same = None
-    if session is not None:
+    if session is not None and frames is not None:
         whole, offset = session
-        same = whole, [s for s in whole.strides
-                       if s.stop > first + offset and s.start < stop - 1 + offset]
+        same = whole, (first + offset, stop + offset)
     return overlapped, source.gait.size, placement, same, phase
 
 
@@ -242,20 +245,20 @@ def _usual(moving):
             float(np.median([s.duration for s in moving])))
 
 
-def _placed(source, piece, placement, notes):
-    """The (start, stop) frames ``piece`` of ``source`` with its ends moved to where its paws
-    are placed as ``placement``'s (see :func:`_matched`) are at its first and last frame."""
-    tips, first, last = placement
+def _posed(source, piece, placement, notes):
+    """(start, end) fractional frames, both included, of ``source`` near the (start, stop)
+    frames ``piece``, where its poses are those of ``placement`` (see :func:`_matched`) at
+    its first and last frame (see :func:`cut_ends.matching_frame`)."""
+    motion, first, last = placement
     period = int(round(source.gait.pattern.stride_period * source.gait.footfalls.fps))
-    start = strides.nearest_placement(source.gait.tips, piece[0], tips, first, period)
-    end = strides.nearest_placement(source.gait.tips, piece[1] - 1, tips, last, period)
+    start = cut_ends.matching_frame(source.motion, piece[0], motion, first, period)
+    end = cut_ends.matching_frame(source.motion, piece[1] - 1, motion, last, period)
     if end - start < 1:
-        return piece
-    if (start, end + 1) != tuple(piece):
-        notes.append(f"{source.obj.name}: frames {source.first + start}-{source.first + end}, "
-                     "where its paws are placed as they are at the ends of the motion of the "
-                     "same dog cut before.")
-    return start, end + 1
+        return float(piece[0]), float(piece[1] - 1)
+    notes.append(f"{source.obj.name}: frames {source.first + start:.1f}-"
+                 f"{source.first + end:.1f}, where its poses are those at the ends of the "
+                 "motion of the same dog cut before.")
+    return start, end
 
 
 def _normalized(pairs, target_size, as_standard):

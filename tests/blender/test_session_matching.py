@@ -5,6 +5,7 @@ whose time map says which frames of A' show A's cut."""
 
 import re
 
+import numpy as np
 import pytest
 from gait_analogy_extension.gait_analogy.analogy import Weights
 from gait_analogy_extension.scene import synthesis
@@ -28,14 +29,14 @@ def session(tmp_path_factory):
 
 
 def cut(notes, name):
-    """The (first, last) frames of the last cut of ``name`` the notes give."""
-    found = [re.match(rf"{re.escape(name)}: frames (\d+)-(\d+)", n) for n in notes]
+    """The (first, last) frames (fractional) of the last cut of ``name`` the notes give."""
+    found = [re.match(rf"{re.escape(name)}: frames ([\d.]+)-([\d.]+)", n) for n in notes]
     first, last = [m for m in found if m][-1].groups()
-    return int(first), int(last)
+    return float(first), float(last)
 
 
 @pytest.mark.parametrize("chosen", [
-    {"target": (141, 273)},  # B's frames chosen: before, A' was cut 360 frames from A's
+    {"target": (141, 273)},  # B's frames chosen: A' was cut 360 frames from A's
     {},
     {"healthy": (756, 900)},
     {"healthy": (756, 900), "target": (141, 273)},
@@ -50,9 +51,8 @@ def test_the_affected_session_is_cut_at_the_strides_of_the_healthy_cut(scene, se
         ranges={role: chosen.get(role, (0, 0)) for role in synthesis.ROLES},
         standards={"healthy": False, "affected": False}, weights=Weights(), paws=PAWS,
         notes=notes)
-    first, last = chosen.get("healthy") or cut(notes, "A")
-    start, stop = co.corresponding(times, first - 1, last)  # frames from 0, a slice
-    found = cut(notes, "A2")
-    assert abs(found[0] - 1 - start) <= 3 and abs(found[1] - stop) <= 3, (
-        f"A' frames {found}, where A's frames {first}-{last} are A' frames "
-        f"{start + 1}-{stop}", notes)
+    ends = np.array(chosen.get("healthy") or cut(notes, "A"))
+    shown = np.interp(ends - 1, times, np.arange(len(times))) + 1  # A' frames showing them
+    found = np.array(cut(notes, "A2"))
+    assert np.all(np.abs(found - shown) <= 1.5), (
+        f"A' frames {found}, where A's frames {ends} are A' frames {shown}", notes)

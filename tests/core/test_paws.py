@@ -16,7 +16,7 @@ from gait_analogy import strides as st
 from gait_analogy import synthetic as sy
 from gait_analogy.errors import GaitAnalogyError
 from gait_analogy.landmarks import find_trunk
-from tests.core.test_strides import canine_points, tips
+from tests.core.test_strides import canine_points
 
 LAB = sy.breed("labrador")
 FPS = 60.0
@@ -235,19 +235,3 @@ def test_soft_tissue_movement_noise_and_gaps_leave_the_steady_stretches_of_a_ses
     for found, truth in zip(stretches, clean.stretches, strict=True):
         assert abs(found.start - truth.start) <= 2 and abs(found.stop - truth.stop) <= 2
         assert found.speed == pytest.approx(truth.speed, rel=0.03)
-
-
-@pytest.mark.parametrize("off", [-6, -3, 4, 6])
-def test_a_cut_moves_to_where_the_same_dog_places_its_paws_alike(off):
-    """An affected walk of the same dog, walked another way and from another phase: a cut
-    placed a few frames off comes back to the frame of the healthy walk's paw placement."""
-    healthy = tips(LAB, strides=3, fps=FPS, phase=0.0)
-    affected_motion = sy.apply_condition(sy.walk(LAB, strides=3, fps=FPS, phase=0.3),
-                                         sy.condition("hip_dysplasia"), LAB)
-    a = np.radians(70)
-    turn = np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1]])
-    affected = ff.paw_tips(sk.canine(LAB.proportions), affected_motion) @ turn.T
-    period = int(round(FPS / LAB.stride_frequency))
-    at = int(round(0.7 * period * sy.condition("hip_dysplasia").duration_scale))
-    found = st.nearest_placement(affected, at + off, healthy, 0, period)
-    assert abs(found - at) <= 2
