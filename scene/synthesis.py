@@ -3,6 +3,8 @@
 Each B' is a new armature with B's bones and its own action; the inputs are only read.
 """
 
+import functools
+
 import bpy
 import numpy as np
 
@@ -100,6 +102,7 @@ class _Input:
         except GaitAnalogyError as error:
             self.gait, self.gait_error = None, str(error)
 
+    @functools.cached_property
     def session(self):
         """(the gait of the whole action, the frame of it where ``motion`` starts), or None
         where its strides cannot be found: the strides of a chosen range in its session."""
@@ -154,10 +157,10 @@ def _matched(source, target, notes, like):
     those of its steady stretch. ``like`` is (strides, trunk length m, placement, same dog, phase):
     ``placement`` (motion, first frame, last frame) of a motion of the same dog cut before,
     whose first and last poses the cut's ends are moved to, to a part of a frame
-    (:func:`cut_ends.matching_frame`); ``same dog`` (the gait of that motion's whole
-    session, the (start, stop) frames of it cut) or None; ``phase``: the stride phase
-    (frames,) that the cut is to cover, that motion's own where the user chose its frames,
-    else None (the target's).
+    (:func:`cut_ends.matching_frame`); ``same dog`` (that motion's :class:`_Input`, the
+    (start, stop) frames of it cut or None where strides were repeated) or None;
+    ``phase``: the stride phase (frames,) that the cut is to cover, that motion's own where
+    the user chose its frames, else None (the target's).
     """
     notes.append(target.used_note())
     if source.gait is None or target.gait is None:
@@ -177,9 +180,12 @@ def _matched(source, target, notes, like):
         phase = like[4]
     window = None
     begin, span = float(np.mod(phase[0], 1.0)), float(phase[-1] - phase[0])
-    same = None
-    if like is not None and like[3] is not None:
-        same = strides.session_frames(source.gait, *like[3])
+    same = session = None
+    if like is not None and like[3] is not None and like[3][0].session is not None:
+        (session, offset), cut = like[3][0].session, like[3][1]
+        if cut is not None:
+            same = strides.session_frames(source.gait, session,
+                                          (cut[0] + offset, cut[1] + offset))
     if same is not None:
         notes.append(f"{name}: frames {source.first + same[0]}-{source.first + same[1] - 1}, "
                      "the same strides of its session as the same dog's motion cut before, "
@@ -189,7 +195,7 @@ def _matched(source, target, notes, like):
         # Whole strides of one stretch; else the frames used where they hold B's strides (a
         # capture used whole, partial strides at its ends); else the most alike of the
         # stretches holding the most strides, unless the frames used hold more.
-        usual = _usual(like[3][0].strides) if like[3] is not None else None
+        usual = _usual(session.strides) if session is not None else None
         window = strides.matching_strides(source.gait, *like[:2], begin, span,
                                           like_usual=usual)
         used = source.gait.phase[slice(*source.used)]
@@ -228,12 +234,7 @@ def _like(source, chosen, frames, phase):
     first, stop = frames if frames is not None else (0, source.gait.footfalls.frames)
     overlapped = [s for s in chosen if s.stop > first and s.start < stop - 1]
     placement = (source.motion, first, stop - 1) if frames is not None else None
-    session = source.session()
-    same = None
-    if session is not None and frames is not None:
-        whole, offset = session
-        same = whole, (first + offset, stop + offset)
-    return overlapped, source.gait.size, placement, same, phase
+    return overlapped, source.gait.size, placement, (source, frames), phase
 
 
 def _usual(moving):
