@@ -438,44 +438,100 @@ def matching_strides(source: Gait, like: list, like_size: float, begin: float,
     return (window[0].start, min(window[-1].stop + 1, source.footfalls.frames)), window
 
 
-_NEAR_PLACEMENT = 0.2  # strides: how far a cut may move to the paw placement of the other's
-_ALIKE = 1.25  # ... and only to a placement this many times closer than the cut's own
+_GAP = 1.0  # the cost of a stride of one session left without a match in the other
+_ALIGNED = 0.6  # two sessions are one when this share of the shorter one's strides match
 
 
-def nearest_placement(tips: np.ndarray, frame: int, like_tips: np.ndarray, like_frame: int,
-                      period: int) -> int:
-    """The frame within a fifth of a stride of ``frame`` at which the paws of ``tips`` are
-    placed most like those of ``like_tips`` at ``like_frame``; ``frame`` itself unless that
-    one's placement is more than a quarter closer.
+def session_frames(source: Gait, like: Gait, frames: tuple) -> tuple | None:
+    """The (start, stop) frames of ``source`` that show the frames ``frames`` (start, stop)
+    of ``like``: two sessions of one dog, the second (``source``) the first with a condition
+    (slower, other footfalls).
 
-    ``tips``, ``like_tips``: (frames, 4, 3) paw tips (m) of two motions of one dog; placement
-    is each tip's position about the four tips' centre along the direction of travel and up,
-    relative to its own mean and spread over the stride around (``period`` frames): where
-    each paw is in its own cycle, whatever a condition does to its reach and height.
-    Touchdowns are found to within a few frames; the placement of all four paws tells the
-    phase of the same dog's strides more closely.
+    Each session's whole sequence of left hind strides (touchdown to touchdown, standing and
+    turning included) is told by its stride durations relative to the session's median one,
+    and, where both dogs move, speeds relative to the median and turns; the two sequences are
+    aligned stride for stride in order, a stride of either left unmatched where the detector
+    found one more or one fewer (Needleman-Wunsch, a gap costing one steady tolerance). Each
+    end of ``frames`` goes to the same phase of the stride of ``source`` matched to its own
+    stride (or to the nearest matched one's neighbour). None when the sessions do not align
+    (fewer than 60 % of the shorter one's strides matched within the tolerances: another
+    session) or an end's stride is more than one stride from a matched one.
     """
-    wanted = _placement(like_tips, like_frame, period)(like_frame)
-    radius = max(1, int(round(_NEAR_PLACEMENT * period)))
-    placed = _placement(tips, frame, period)
-    frames = range(max(frame - radius, 0), min(frame + radius, len(tips) - 1) + 1)
-    unlike = {f: float(np.sqrt(np.sum((placed(f) - wanted) ** 2))) for f in frames}
-    best = min(frames, key=lambda f: (unlike[f], abs(f - frame)))
-    # Only a clearly closer placement moves the cut: alike within a quarter, the touchdown
-    # stays (a frame either way is within what placements of a noisy capture can tell).
-    return frame if unlike[frame] <= _ALIKE * unlike[best] else best
+    mine, theirs = _stride_sequence(source), _stride_sequence(like)
+    if not len(mine) or not len(theirs):
+        return None
+    cost = np.sum((theirs[:, None] - mine[None]) ** 2, axis=-1)  # (like, source)
+    cost = np.where(np.isnan(cost), _nan_free(theirs, mine), cost)
+    pairs = _aligned(cost)
+    if sum(cost[i, j] < 2.0 for i, j in pairs) < _ALIGNED * min(cost.shape):
+        return None
+    matched = np.array(pairs)
+    frame_numbers = np.arange(source.phase.size, dtype=np.float64)
+
+    def shown(frame):
+        phase = like.phase[frame]
+        k = int(np.floor(phase))
+        i, j = matched[np.argmin(np.abs(matched[:, 0] - k))]
+        if abs(i - k) > 1:
+            return None
+        return float(np.interp(j + phase - i, source.phase, frame_numbers))
+
+    start, end = shown(frames[0]), shown(frames[1] - 1)
+    if start is None or end is None or end - start < 1:
+        return None
+    # A cut to the first or last frame of ``like`` goes to the capture's own within a tenth of
+    # a stride: the stride phase is extrapolated there, and no frames are lost.
+    if frames[0] == 0 and np.interp(start, frame_numbers, source.phase) - source.phase[0] \
+            <= _PHASE_SLACK:
+        start = 0
+    if frames[1] == like.phase.size and \
+            source.phase[-1] - np.interp(end, frame_numbers, source.phase) <= _PHASE_SLACK:
+        end = source.phase.size - 1
+    return int(round(start)), int(round(end)) + 1
 
 
-def _placement(tips, frame, period):
-    """A function of a frame near ``frame``: its (4, 2) placement (:func:`nearest_placement`)."""
-    a = int(np.clip(frame - period // 2, 0, max(len(tips) - 1 - period, 0)))
-    b = min(a + period, len(tips) - 1)  # a whole stride, inside the motion
-    centre = tips[:, :, :2].mean(axis=1)
-    angle = np.radians(_heading(centre[b] - centre[a]))
-    along = np.array([np.cos(angle), np.sin(angle)])
-    about = np.stack([(tips[:, :, :2] - centre[:, None]) @ along, tips[:, :, 2]], axis=-1)
-    mean, spread = about[a:b + 1].mean(axis=0), about[a:b + 1].std(axis=0) + 1e-9
-    return lambda f: (about[f] - mean) / spread
+def _stride_sequence(gait):
+    """(strides, 3): log duration, speed (relative to the session's medians) and turn of each
+    left hind stride of ``gait``, in steady tolerances; speed and turn NaN where the dog does
+    not move."""
+    pairs = reference_strides(gait.footfalls)
+    durations = np.array([b - a for a, b in pairs], dtype=np.float64)
+    moving = {s.start: s for s in gait.strides}
+    speed = np.median([s.speed for s in gait.strides]) if gait.strides else 1.0
+    rows = []
+    for (a, _), duration in zip(pairs, durations, strict=True):
+        s = moving.get(a)
+        rows.append([np.log(duration / np.median(durations)) / _EVEN,
+                     np.log(s.speed / speed) / _EVEN if s else np.nan,
+                     s.turn / _TURN_DEG if s else np.nan])
+    return np.array(rows).reshape(-1, 3)
+
+
+def _nan_free(theirs, mine):
+    """The cost of strides compared by duration alone (where either dog stands)."""
+    return (theirs[:, None, 0] - mine[None, :, 0]) ** 2
+
+
+def _aligned(cost):
+    """The (row, column) pairs of the cheapest in-order alignment of a cost matrix, a row or a
+    column left unmatched costing ``_GAP``."""
+    n, m = cost.shape
+    total = np.zeros((n + 1, m + 1))
+    total[:, 0], total[0, :] = np.arange(n + 1) * _GAP, np.arange(m + 1) * _GAP
+    for i in range(1, n + 1):
+        for j in range(1, m + 1):
+            total[i, j] = min(total[i - 1, j - 1] + cost[i - 1, j - 1],
+                              total[i - 1, j] + _GAP, total[i, j - 1] + _GAP)
+    pairs, i, j = [], n, m
+    while i > 0 and j > 0:
+        if np.isclose(total[i, j], total[i - 1, j - 1] + cost[i - 1, j - 1]):
+            pairs.append((i - 1, j - 1))
+            i, j = i - 1, j - 1
+        elif np.isclose(total[i, j], total[i - 1, j] + _GAP):
+            i -= 1
+        else:
+            j -= 1
+    return pairs[::-1]
 
 
 def _features(strides, size, usual=None):

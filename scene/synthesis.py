@@ -3,10 +3,12 @@
 Each B' is a new armature with B's bones and its own action; the inputs are only read.
 """
 
+import functools
+
 import bpy
 import numpy as np
 
-from ..gait_analogy import analogy, strides
+from ..gait_analogy import analogy, cut_ends, strides
 from ..gait_analogy.errors import GaitAnalogyError
 from ..gait_analogy.footfall_patterns import check_compatible
 from ..gait_analogy.motion import same_dofs, scale_locations
@@ -97,10 +99,23 @@ class _Input:
         start, end = frame_range if self.explicit else (None, None)
         self.first = armature.frame_span(obj, start, end)[0]
         self.motion = armature.read_motion(obj, start, end)
+        self.paws = paws
         try:
             self.gait = gaits.analyse(obj, start, end, paws)
         except GaitAnalogyError as error:
             self.gait, self.gait_error = None, str(error)
+
+    @functools.cached_property
+    def session(self):
+        """(the gait of the whole action, the frame of it where ``motion`` starts), or None
+        where its strides cannot be found: the strides of a chosen range in its session."""
+        if not self.explicit:
+            return (self.gait, 0) if self.gait is not None else None
+        try:
+            whole = gaits.analyse(self.obj, None, None, self.paws)
+        except GaitAnalogyError:
+            return None
+        return whole, self.first - armature.frame_span(self.obj)[0]
 
     @property
     def used(self):
@@ -123,11 +138,11 @@ class _Input:
         return None if self.gait is None else self.phase[slice(*self.used)]
 
     def like(self):
-        """(strides, trunk length m, None, None) of the frames used, for sources to match
-        (see :func:`_matched`); None without a gait."""
+        """(strides, trunk length m, None, None, None) of the frames used, for sources to
+        match (see :func:`_matched`); None without a gait."""
         if self.gait is None:
             return None
-        return self.gait.strides_within(self.used), self.gait.size, None, None
+        return self.gait.strides_within(self.used), self.gait.size, None, None, None
 
     def used_note(self):
         """A sentence naming the frames used (the action's numbers) and why."""
@@ -143,18 +158,22 @@ class _Input:
 
 def _matched(source, target, notes, like):
     """(armature, the source's motion cut to the gait phases where the target's frames start
-    and end, the cut's stride phase or None, what a source of the same dog is to be like or
-    None).
+    and end, the cut's stride phase (:attr:`_Input.phase`) or None, what a source of the same
+    dog is to be like or None).
 
     Refuses a source whose gait is not the target's. Frames the user chose, or motions whose
-    strides cannot be found, are taken as they are; otherwise the source is cut from the whole
-    strides of its steady stretches most like ``like`` (see :func:`strides.matching_strides`),
-    or from its longest steady stretch where none holds enough strides; the target's frames
-    are those of its steady stretch. ``like`` is (strides, trunk length m, placement, usual):
-    ``placement`` (paw tips (frames, 4, 3), first frame, last frame) of a motion of the same
-    dog cut before, whose first and last paw placements the cut's ends are moved to
-    (:func:`strides.nearest_placement`), and ``usual`` its median stride speed (m/s) and
-    duration (s), against which the same dog's strides are compared; or None, None.
+    strides cannot be found, are taken as they are; otherwise the source is cut from the
+    frames of its session that show the same dog's motion cut before (the same strides at
+    the same phases, see :func:`strides.session_frames`), else from the whole strides of
+    its steady stretches most like ``like`` (see :func:`strides.matching_strides`), or from
+    its longest steady stretch where none holds enough strides; the target's frames are
+    those of its steady stretch. ``like`` is (strides, trunk length m, placement, same dog, phase):
+    ``placement`` (motion, first frame, last frame) of a motion of the same dog cut before,
+    whose first and last poses the cut's ends are moved to, to a part of a frame
+    (:func:`cut_ends.matching_frame`); ``same dog`` (that motion's :class:`_Input`, the
+    (start, stop) frames of it cut or None where strides were repeated) or None;
+    ``phase``: the stride phase (frames,) that the cut is to cover, that motion's own where
+    the user chose its frames, else None (the target's).
     """
     notes.append(target.used_note())
     if source.gait is None or target.gait is None:
@@ -166,64 +185,99 @@ def _matched(source, target, notes, like):
                      target.obj.name)
     notes.append(source.used_note())
     if source.explicit:
-        return source.obj, source.motion, source.phase, None
+        return source.obj, source.motion, source.phase, _like(source, source.gait.strides,
+                                                (0, source.motion.frames), source.gait.phase)
     name = source.obj.name
     phase = target.gait.phase[slice(*target.used)]
+    if like is not None and like[4] is not None:
+        phase = like[4]
     window = None
     begin, span = float(np.mod(phase[0], 1.0)), float(phase[-1] - phase[0])
-    if like is not None and like[0]:
+    same = session = None
+    if like is not None and like[3] is not None and like[3][0].session is not None:
+        (session, offset), cut = like[3][0].session, like[3][1]
+        if cut is not None:
+            same = strides.session_frames(source.gait, session,
+                                          (cut[0] + offset, cut[1] + offset))
+    if same is not None:
+        notes.append(f"{name}: frames {source.first + same[0]}-{source.first + same[1] - 1}, "
+                     "the same strides of its session as the same dog's motion cut before, "
+                     "at the same phases.")
+        pieces = [same]
+    elif like is not None and like[0]:
         # Whole strides of one stretch; else the frames used where they hold B's strides (a
         # capture used whole, partial strides at its ends); else the most alike of the
         # stretches holding the most strides, unless the frames used hold more.
+        usual = _usual(session.strides) if session is not None else None
         window = strides.matching_strides(source.gait, *like[:2], begin, span,
-                                          like_usual=like[3])
+                                          like_usual=usual)
         used = source.gait.phase[slice(*source.used)]
         if window is None and not strides.holds(used, begin, span):
             window = strides.matching_strides(source.gait, *like[:2], begin, span, fewer=True,
-                                              like_usual=like[3])
+                                              like_usual=usual)
             if window is not None and len(window[1]) < used[-1] - used[0]:
                 window = None
-    if window is not None:
-        start, stop = window[0]
-        notes.append(f"{name}: frames {source.first + start}-{source.first + stop - 1}, "
-                     f"{strides.describe_strides(window[1])}: of its steady strides those "
-                     f"most like {strides.describe_strides(like[0])}.")
-    _, segments, cut_notes = strides.match_ranges(
-        phase, {name: source.gait.phase}, target_name=target.obj.name,
-        source_ranges={name: window[0] if window is not None else source.used},
-        numbers={name: source.first, target.obj.name: target.first + target.used[0]})
-    notes.extend(cut_notes)
-    pieces = segments[name]
+        if window is not None:
+            start, stop = window[0]
+            notes.append(f"{name}: frames {source.first + start}-{source.first + stop - 1}, "
+                         f"{strides.describe_strides(window[1])}: of its steady strides those "
+                         f"most like {strides.describe_strides(like[0])}.")
+    if same is None:
+        _, segments, cut_notes = strides.match_ranges(
+            phase, {name: source.gait.phase}, target_name=target.obj.name,
+            source_ranges={name: window[0] if window is not None else source.used},
+            numbers={name: source.first, target.obj.name: target.first + target.used[0]})
+        notes.extend(cut_notes)
+        pieces = segments[name]
+    chosen = window[1] if window is not None else source.gait.strides
     if like is not None and like[2] is not None and len(pieces) == 1:
-        pieces = [_placed(source, pieces[0], like[2], notes)]
+        start, end = _posed(source, pieces[0], like[2], notes)
+        first, stop = int(round(start)), int(round(end)) + 1
+        cut = cut_ends.cut_between(source.motion, start, end)
+        cut_phase = np.interp(np.linspace(start, end, cut.frames), np.arange(source.motion.frames),
+                              source.phase)
+        return source.obj, cut, cut_phase, _like(source, chosen, (first, stop), None)
     first, stop = pieces[0][0], pieces[-1][1]
-    chosen = window[1] if window is not None else [
-        s for s in source.gait.strides if s.stop > first and s.start < stop - 1]
-    placement = (source.gait.tips, first, stop - 1) if len(pieces) == 1 else None
-    moving = source.gait.strides
-    usual = (float(np.median([s.speed for s in moving])),
-             float(np.median([s.duration for s in moving]))) if moving else None
     # strides repeated to cover B are joined at whole frames: the joins break the rhythm of
     # the stride, and the timing goes by the pose alignment
     cut_phase = source.phase[slice(*pieces[0])] if len(pieces) == 1 else None
     return source.obj, strides.take(source.motion, pieces), cut_phase, \
-        (chosen, source.gait.size, placement, usual)
+        _like(source, chosen, (first, stop) if len(pieces) == 1 else None, None)
 
 
-def _placed(source, piece, placement, notes):
-    """The (start, stop) frames ``piece`` of ``source`` with its ends moved to where its paws
-    are placed as ``placement``'s (see :func:`_matched`) are at its first and last frame."""
-    tips, first, last = placement
+def _like(source, chosen, frames, phase):
+    """What the next source of the same dog is to be like (see :func:`_matched`): the strides
+    of ``chosen`` (:class:`strides.Stride` list of ``source.gait``) that the frames cut
+    ``frames`` (start, stop; None where strides were repeated) overlap, and ``phase``."""
+    first, stop = frames if frames is not None else (0, source.gait.footfalls.frames)
+    overlapped = [s for s in chosen if s.stop > first and s.start < stop - 1]
+    placement = (source.motion, first, stop - 1) if frames is not None else None
+    return overlapped, source.gait.size, placement, (source, frames), phase
+
+
+def _usual(moving):
+    """(median speed m/s, median duration s) of :class:`strides.Stride` list ``moving``, or
+    None for none."""
+    if not moving:
+        return None
+    return (float(np.median([s.speed for s in moving])),
+            float(np.median([s.duration for s in moving])))
+
+
+def _posed(source, piece, placement, notes):
+    """(start, end) fractional frames, both included, of ``source`` near the (start, stop)
+    frames ``piece``, where its poses are those of ``placement`` (see :func:`_matched`) at
+    its first and last frame (see :func:`cut_ends.matching_frame`)."""
+    motion, first, last = placement
     period = int(round(source.gait.pattern.stride_period * source.gait.footfalls.fps))
-    start = strides.nearest_placement(source.gait.tips, piece[0], tips, first, period)
-    end = strides.nearest_placement(source.gait.tips, piece[1] - 1, tips, last, period)
+    start = cut_ends.matching_frame(source.motion, piece[0], motion, first, period)
+    end = cut_ends.matching_frame(source.motion, piece[1] - 1, motion, last, period)
     if end - start < 1:
-        return piece
-    if (start, end + 1) != tuple(piece):
-        notes.append(f"{source.obj.name}: frames {source.first + start}-{source.first + end}, "
-                     "where its paws are placed as they are at the ends of the motion of the "
-                     "same dog cut before.")
-    return start, end + 1
+        return float(piece[0]), float(piece[1] - 1)
+    notes.append(f"{source.obj.name}: frames {source.first + start:.1f}-"
+                 f"{source.first + end:.1f}, where its poses are those at the ends of the "
+                 "motion of the same dog cut before.")
+    return start, end
 
 
 def _normalized(matched, target_size, as_standard):
