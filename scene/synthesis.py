@@ -128,10 +128,10 @@ class _Input:
     def used_motion(self):
         return self.motion.crop(*self.used)
 
-    @property
+    @functools.cached_property
     def phase(self):
         """The stride phase of ``motion``'s frames (:func:`strides.mean_stride_phase`), or None
-        where the strides were not found."""
+        where the strides were not found; found once."""
         return None if self.gait is None else strides.mean_stride_phase(self.gait.footfalls)
 
     def used_phase(self):
