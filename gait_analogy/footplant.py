@@ -57,6 +57,30 @@ def within_reach(plants: tuple, tip: np.ndarray, top: np.ndarray, reach: float) 
     return plants
 
 
+def split_where_fast(plants: tuple, tip: np.ndarray, top: np.ndarray, fps: float,
+                     speed: float) -> tuple:
+    """The plants without the frames where the paw tip (frames, 3) moves horizontally faster
+    than the limb's ``top`` joint (frames, 3; the hip or shoulder) by more than ``speed``
+    (m/s), each split into its runs of slower frames, each run a plant with its own target.
+
+    A paw swept along the floor that fast is leaving, landing or taking a low step: holding
+    it would drag the leg far from its animated place and fling it after (a knee or elbow
+    turning tens of degrees a frame); the hold passes from one run to the next instead.
+    """
+    tip, top = _as_positions(tip), _as_positions(top)
+    slow = _horizontal_speed(tip, fps) <= _horizontal_speed(top, fps) + speed
+    runs = []
+    for plant in plants:
+        inside = np.r_[False, slow[plant.start : plant.stop], False].astype(np.int8)
+        edges = np.flatnonzero(np.diff(inside))
+        runs += [(plant.start + a, plant.start + b) for a, b in edges.reshape(-1, 2)]
+    return plants_of(runs, tip)
+
+
+def _horizontal_speed(points, fps):
+    return np.linalg.norm(np.gradient(points[:, :2], axis=0), axis=1) * fps
+
+
 def frame_ranges(plants: tuple, first: int = 0) -> str:
     """The plants as inclusive frame ranges, numbered from ``first``: "1-38, 62-98"."""
     return ", ".join(f"{first + p.start}-{first + p.stop - 1}" for p in plants) or "none"
@@ -141,6 +165,39 @@ def held_path(tip: np.ndarray, plants: tuple, weights: np.ndarray) -> np.ndarray
     return held
 
 
+def soft_reach(top: np.ndarray, path: np.ndarray, tip: np.ndarray, reach: float,
+               soft: float) -> np.ndarray:
+    """The held ``path`` (frames, 3) brought nearer the limb's ``top`` joint (frames, 3; the
+    hip or shoulder) where it would stretch the leg past ``reach - soft`` metres: its distance
+    d from the top becomes ``reach - soft + soft * (1 - exp(-(d - reach + soft) / soft))``,
+    which comes up to ``reach`` smoothly and never reaches it, so that the knee or elbow
+    straightens gently instead of snapping (near its full stretch a leg turns its joints by
+    tens of degrees for a centimetre). Never nearer the top than the animated ``tip``
+    (frames, 3) is: a leg the animation itself stretches is left so. The paw is raised to
+    that distance, keeping where it is held on the ground (it rolls up a little); only where
+    raising cannot bring it near enough is it drawn along the line to the top.
+    """
+    top, path, tip = (_as_positions(a) for a in (top, path, tip))
+    soft = max(float(soft), 1e-9)
+    start = reach - soft
+    along = path - top
+    distance = np.linalg.norm(along, axis=1)
+    softened = start + soft * (1.0 - np.exp(-np.maximum(distance - start, 0.0) / soft))
+    animated = np.linalg.norm(tip - top, axis=1)
+    wanted = np.where(distance > start, np.maximum(softened, np.minimum(distance, animated)),
+                      distance)
+    # raised, where it can be, rather than drawn across: the paw stays where it is held and
+    # only rolls up (a paw below its top joint: nearer it is higher)
+    across = np.linalg.norm(along[:, :2], axis=1)
+    below = np.sqrt(np.maximum(wanted**2 - across**2, 0.0))
+    raised = path.copy()
+    raised[:, 2] = top[:, 2] - below
+    scale = np.where(distance > 0, wanted / np.maximum(distance, 1e-12), 1.0)
+    drawn = top + along * scale[:, None]
+    can = (wanted >= across) & (along[:, 2] < 0)
+    return np.where(can[:, None], raised, drawn)
+
+
 def _smoothstep(x):
     x = np.clip(x, 0.0, 1.0)
     return x * x * (3.0 - 2.0 * x)
@@ -214,6 +271,20 @@ def limb_chains(names, parents, paws, *, bones: int = CHAIN_BONES) -> dict:
     if len(used) != len(set(used)):
         raise GaitAnalogyError(f"the limb chains share bones: {chains}; name other paw bones")
     return chains
+
+
+def knee_or_elbow(chains: dict) -> dict:
+    """Per paw label, the position in its limb chain (bone names, top to paw, as
+    :func:`limb_chains` gives them keyed by ``"LH"``, ``"LF"``, ...) of the bone whose head is
+    the stifle (hind) or the elbow (fore): the second bone, or the third of a fore chain longer
+    than the hind chain of its side, which starts with a scapula (as
+    :func:`joint_angles.major_joints` tells them)."""
+    middle = {}
+    for label, chain in chains.items():
+        hind = chains.get(label[0] + "H", chain)
+        scapula = label.endswith("F") and len(chain) > len(hind)
+        middle[label] = min(1 + scapula, len(chain) - 1)
+    return middle
 
 
 def bend_directions(root: np.ndarray, middle: np.ndarray, end: np.ndarray) -> np.ndarray:

@@ -36,6 +36,8 @@ HELPER_KEY = "gait_footskate_of"  # on helper empties: the name of the armature 
 CONSTRAINT_NAME = "Footplant"  # the IK; "Footplant 1", ... pull its target onto plants
 _REACH = 0.97  # how far a chain may be stretched, as a fraction of its rest span
 _LOWEST = 0.05  # the root is lowered by at most this fraction of the mean limb span
+_SWEEP = 3.0  # a paw faster than its hip or shoulder by this many spans a second is not held
+_SOFT = 0.3  # a held leg stretched within this fraction of its span of its reach: eased
 _RELEASE = 1.0  # a hold brings the paw back onto its path at most this many limb spans a second
 
 
@@ -55,6 +57,8 @@ class Cleanup:
     pop_before: float = 0.0  # largest frame-to-frame change of a knee or elbow angle
     pop_after: float = 0.0
     pop_added: float = 0.0  # largest frame-to-frame change of what the cleanup did to one
+    steps_before: dict = field(default_factory=dict)  # per paw bone, its knee's or elbow's
+    steps_after: dict = field(default_factory=dict)  # largest step, deg/frame
     lowered: float = 0.0  # largest lowering of the root
     holds: dict = field(default_factory=dict)  # per paw bone, the hold's influence (frames,)
     helpers: tuple = ()  # names of the helper objects kept
@@ -103,6 +107,8 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
     names, matrices = armature.bone_matrices(obj, start, end)
     heads, tails = armature.heads_and_tails(obj, names, matrices)
     bones, chains = limbs(obj, names, heads, tails, paws)
+    middle = {bones[label]: at for label, at in footplant.knee_or_elbow(
+        {label: chains[bones[label]] for label in PAW_LABELS}).items()}
     _refuse_other_constraints(obj, chains)
     index = {name: i for i, name in enumerate(names)}
     reach = {paw: _span(obj, chain) for paw, chain in chains.items()}
@@ -117,8 +123,9 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
         paw = bones[label]
         tip = tails[:, index[paw]]
         top = heads[:, index[chains[paw][0]]]
-        plants = footplant.within_reach(footplant.plants_of(found.stances(label), tip), tip,
-                                        top, reach[paw])
+        stances = footplant.split_where_fast(footplant.plants_of(found.stances(label), tip),
+                                             tip, top, fps, _SWEEP * reach[paw])
+        plants = footplant.within_reach(stances, tip, top, reach[paw])
         result.plants[paw] = plants
         result.sliding_before[paw] = footplant.sliding_speed(tip, fps, plants)
         weights[paw] = hold_weights(obj, chains, tip, plants, fps, blend)
@@ -141,7 +148,7 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
     lift = np.outer(drop, [0.0, 0.0, 1.0])  # a held paw keeps its height: the legs bend more
     tails[..., 2] -= drop[:, None]
     bends = {paw: footplant.bend_directions(heads[:, index[chains[paw][0]]],
-                                            heads[:, index[chains[paw][1]]],
+                                            heads[:, index[chains[paw][middle[paw]]]],
                                             tails[:, index[paw]]) for paw in held}
     axes = {paw: (matrices[:, index[chains[paw][0]], :3, 0],
                   matrices[:, index[chains[paw][0]], :3, 2]) for paw in held}
@@ -156,10 +163,12 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
         for paw in held:
             chain = chains[paw]
             tip = tails[:, index[paw]] + lift
-            paths[paw] = np.where(np.isnan(targets[paw]), tip, targets[paw])
+            paths[paw] = footplant.soft_reach(
+                heads[:, index[chain[0]]], np.where(np.isnan(targets[paw]), tip, targets[paw]),
+                tip, reach[paw] * _REACH, reach[paw] * _SOFT)
             made, held_targets[paw] = _hold(
                 obj, action, paw, chain, weights[paw], heads[:, index[chain[0]]],
-                heads[:, index[chain[1]]], tip, paths[paw], bends[paw], axes[paw],
+                heads[:, index[chain[middle[paw]]]], tip, paths[paw], bends[paw], axes[paw],
                 reach[paw], start)
             helpers += made
         holding = np.flatnonzero(np.any([weights[p].sum(axis=0) > 0 for p in held], axis=0))
@@ -181,7 +190,7 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
     else:
         _remove(obj, action, helpers)
     _, heads_after, tails_after = armature.joint_positions(obj, start, end)
-    _figures(result, index, fps, weights, heads, tails, heads_after, tails_after)
+    _figures(result, index, middle, fps, weights, heads, tails, heads_after, tails_after)
     return result
 
 
@@ -390,9 +399,10 @@ def _remove(obj, action, helpers):
     bpy.context.view_layer.update()
 
 
-def _figures(result, index, fps, weights, heads, tails, heads_after, tails_after):
-    """Sliding after the cleanup, joint angle changes off the plants, knee and elbow pops."""
-    changes, pops_before, pops_after, added = [0.0], [0.0], [0.0], [0.0]
+def _figures(result, index, middle, fps, weights, heads, tails, heads_after, tails_after):
+    """Sliding after the cleanup, joint angle changes off the plants, knee and elbow steps
+    (``middle``: per paw bone, the knee's or elbow's place in its chain)."""
+    changes, added = [0.0], [0.0]
     for paw, chain in result.chains.items():
         result.sliding_after[paw] = footplant.sliding_speed(
             tails_after[:, index[paw]], fps, result.plants[paw])
@@ -401,13 +411,13 @@ def _figures(result, index, fps, weights, heads, tails, heads_after, tails_after
             before = _joint_angle(heads, tails, index, chain, joint)
             after = _joint_angle(heads_after, tails_after, index, chain, joint)
             changes.append(float(np.abs(after - before)[free].max(initial=0.0)))
-            if joint == 1:  # the knee or elbow
-                pops_before.append(float(np.abs(np.diff(before)).max()))
-                pops_after.append(float(np.abs(np.diff(after)).max()))
+            if joint == middle[paw]:
+                result.steps_before[paw] = float(np.abs(np.diff(before)).max())
+                result.steps_after[paw] = float(np.abs(np.diff(after)).max())
                 added.append(float(np.abs(np.diff(after - before)).max()))
     result.angle_change_outside = max(changes)
-    result.pop_before = max(pops_before)
-    result.pop_after = max(pops_after)
+    result.pop_before = max(result.steps_before.values())
+    result.pop_after = max(result.steps_after.values())
     result.pop_added = max(added)
 
 

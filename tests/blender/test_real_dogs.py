@@ -47,18 +47,26 @@ def test_a_walk_with_one_limb_moved_early_is_still_a_walk(scene):
 
 
 @pytest.mark.parametrize("stem", sorted(GAITS))
-def test_the_cleanup_takes_out_most_of_the_sliding(scene, stem):
-    """By a measure the contact detector plays no part in: each paw tip's mean horizontal
-    speed over the runs of frames within the lowest 10 % of its height range, over the whole
-    session (the two long ones with their stops, turns and paws swept along the floor)."""
+def test_the_cleanup_takes_out_most_of_the_sliding_and_keeps_knees_and_elbows_smooth(
+        scene, stem):
+    """Sliding by a measure the contact detector plays no part in: each paw tip's mean
+    horizontal speed over the runs of frames within the lowest 10 % of its height range, over
+    the whole session (the two long ones with their stops, turns and paws swept along the
+    floor). Each knee and each elbow (the elbow below the rig's shoulder bone) steps by no more
+    than it did before the cleanup, with 2 degrees a frame to spare: no pop of a leg."""
     obj = import_centimetre_bvh(capture(stem))
     bones = list(bones_of(gaits.analyse(obj)).values())
     before = low_sliding(obj, bones)
     result = footskate.clean_footskate(obj)
     after = low_sliding(obj, bones)
+    steps = ", ".join(f"{paw} {result.steps_before[paw]:.1f} -> {result.steps_after[paw]:.1f}"
+                      for paw in bones)
     print(f"\n{stem}: {result.summary()}; lowest 10 %: {100 * before:.1f} -> "
-          f"{100 * after:.1f} cm/s")
+          f"{100 * after:.1f} cm/s; largest knee/elbow steps (deg/frame) {steps}")
     assert set(result.chains) == set(FEET.values())
     assert after <= 0.2 * before
     assert result.lowered < 0.03
     assert np.isfinite(list(result.sliding_after.values())).all()
+    assert set(result.steps_after) == set(bones)
+    for paw in bones:
+        assert result.steps_after[paw] <= result.steps_before[paw] + 2.0, paw
