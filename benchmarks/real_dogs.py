@@ -5,7 +5,8 @@ For each BVH in ``../shared/dog-captures`` (centimetres, imported with Blender's
 then the footskate cleanup's paw sliding before and after by a measure that needs no contact
 detector (each paw tip's mean horizontal speed over the runs of frames within the lowest 10 %
 of its height range), the largest frame-to-frame change of a knee or elbow angle before and
-after, and the cleanup's wall-clock and processor seconds.
+after (the largest over the four limbs, then each limb's), and the cleanup's wall-clock and
+processor seconds.
 
     .venv/bin/python benchmarks/real_dogs.py [FILE.bvh ...]
 """
@@ -39,10 +40,12 @@ def main(paths):
         processor = time.process_time() - processor
         after = low_sliding(obj, bones)
         print(f"  cleanup: {result.summary()}")
+        steps = ", ".join(f"{paw} {result.steps_before[paw]:.1f} -> "
+                          f"{result.steps_after[paw]:.1f}" for paw in bones)
         print(f"  sliding in the lowest 10 %: {100 * before:.1f} -> {100 * after:.1f} cm/s "
               f"({1 - after / before:.0%} less); largest knee/elbow step {result.pop_before:.1f}"
-              f" -> {result.pop_after:.1f} deg/frame; {seconds:.1f} s ({processor:.1f} s "
-              "processor)")
+              f" -> {result.pop_after:.1f} deg/frame ({steps}); {seconds:.1f} s "
+              f"({processor:.1f} s processor)")
 
 
 if __name__ == "__main__":
