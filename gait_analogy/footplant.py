@@ -7,7 +7,9 @@ the tip's mean position over the stance: where the cleanup holds the paw. Paw-ti
 
 The rest of the module gives what the cleanup needs around the plants, without Blender: the
 influence of each plant's constraint blended in and out (:func:`influence`), the limb chains of
-an arbitrary armature (:func:`limb_chains`), the direction a knee or elbow bends
+an arbitrary armature (:func:`limb_chains`) and their knees and elbows (:func:`knee_or_elbow`),
+holds paced so that a held leg bends and stretches no faster than the animated one
+(:func:`paced_stretch`), the direction a knee or elbow bends
 (:func:`bend_directions`), how far to lower the root so every target is in reach
 (:func:`root_drop`), and the figures the cleanup is judged by: :func:`sliding_speed` over the
 plants, and :func:`low_sliding`, which needs no contact detector at all.
@@ -55,30 +57,6 @@ def within_reach(plants: tuple, tip: np.ndarray, top: np.ndarray, reach: float) 
                 kept.append((plant.start + near[0], plant.start + near[-1] + 1))
         plants = plants_of(kept, tip)
     return plants
-
-
-def split_where_fast(plants: tuple, tip: np.ndarray, top: np.ndarray, fps: float,
-                     speed: float) -> tuple:
-    """The plants without the frames where the paw tip (frames, 3) moves horizontally faster
-    than the limb's ``top`` joint (frames, 3; the hip or shoulder) by more than ``speed``
-    (m/s), each split into its runs of slower frames, each run a plant with its own target.
-
-    A paw swept along the floor that fast is leaving, landing or taking a low step: holding
-    it would drag the leg far from its animated place and fling it after (a knee or elbow
-    turning tens of degrees a frame); the hold passes from one run to the next instead.
-    """
-    tip, top = _as_positions(tip), _as_positions(top)
-    slow = _horizontal_speed(tip, fps) <= _horizontal_speed(top, fps) + speed
-    runs = []
-    for plant in plants:
-        inside = np.r_[False, slow[plant.start : plant.stop], False].astype(np.int8)
-        edges = np.flatnonzero(np.diff(inside))
-        runs += [(plant.start + a, plant.start + b) for a, b in edges.reshape(-1, 2)]
-    return plants_of(runs, tip)
-
-
-def _horizontal_speed(points, fps):
-    return np.linalg.norm(np.gradient(points[:, :2], axis=0), axis=1) * fps
 
 
 def frame_ranges(plants: tuple, first: int = 0) -> str:
@@ -165,37 +143,67 @@ def held_path(tip: np.ndarray, plants: tuple, weights: np.ndarray) -> np.ndarray
     return held
 
 
-def soft_reach(top: np.ndarray, path: np.ndarray, tip: np.ndarray, reach: float,
-               soft: float) -> np.ndarray:
-    """The held ``path`` (frames, 3) brought nearer the limb's ``top`` joint (frames, 3; the
-    hip or shoulder) where it would stretch the leg past ``reach - soft`` metres: its distance
-    d from the top becomes ``reach - soft + soft * (1 - exp(-(d - reach + soft) / soft))``,
-    which comes up to ``reach`` smoothly and never reaches it, so that the knee or elbow
-    straightens gently instead of snapping (near its full stretch a leg turns its joints by
-    tens of degrees for a centimetre). Never nearer the top than the animated ``tip``
-    (frames, 3) is: a leg the animation itself stretches is left so. The paw is raised to
-    that distance, keeping where it is held on the ground (it rolls up a little); only where
-    raising cannot bring it near enough is it drawn along the line to the top.
+def paced_stretch(top: np.ndarray, path: np.ndarray, tip: np.ndarray, weight: np.ndarray,
+                  reach: float, pace: float = 1.0) -> np.ndarray:
+    """The held ``path`` (frames, 3) brought nearer the limb's ``top`` joint (the hip or
+    shoulder; frames, 3) where holding it would bend or stretch the leg faster than the
+    animated leg (``tip``, frames, 3) ever does.
+
+    The leg's bend is measured as the knee angle ``2 arcsin(d / reach)`` of a leg of two equal
+    straight parts spanning ``reach`` (m), d the distance from the top to the paw: near full
+    stretch a centimetre turns it by tens of degrees, so a paw held still while the hip moves
+    on would pop the knee or elbow. The leg as held is the blend, by the hold's influence
+    ``weight`` (frames,), of that angle at the held and at the animated distance; where it
+    steps by more a frame than ``pace`` times the animated angle's largest step, it is brought
+    down to the highest curve below it that steps no more, and the paw raised to the distance
+    that gives (see :func:`_at_distance`), as it is where the path is beyond ``reach``;
+    elsewhere the path is kept.
     """
     top, path, tip = (_as_positions(a) for a in (top, path, tip))
-    soft = max(float(soft), 1e-9)
-    start = reach - soft
+    weight = np.asarray(weight, dtype=np.float64)
+    distance = np.linalg.norm(path - top, axis=1)
+    held = _stretch_angle(distance, reach)
+    animated = _stretch_angle(np.linalg.norm(tip - top, axis=1), reach)
+    step = pace * float(np.nanmax(np.abs(np.diff(animated)), initial=0.0))
+    blended = (1 - weight) * animated + weight * held
+    paced = _lipschitz_below(blended, step)
+    moved = (weight > 1e-6) & (paced < blended - 1e-9)
+    angle = (paced[moved] - (1 - weight[moved]) * animated[moved]) / weight[moved]
+    wanted = np.minimum(distance, reach)  # never farther than the leg reaches
+    wanted[moved] = np.minimum(reach * np.sin(np.radians(np.clip(angle, 0.0, 180.0)) / 2),
+                               wanted[moved])
+    return _at_distance(top, path, wanted)
+
+
+def _stretch_angle(distance, reach):
+    """Degrees (frames,): the knee angle of a leg of two equal parts spanning ``reach`` (m)
+    whose ends are ``distance`` m apart (180 straight)."""
+    return np.degrees(2 * np.arcsin(np.clip(distance / reach, 0.0, 1.0)))
+
+
+def _lipschitz_below(values, step):
+    """The highest curve (frames,) at or below ``values`` that changes by at most ``step`` a
+    frame: min over s of values[s] + step |t - s|."""
+    t = np.arange(len(values)) * step
+    forward = t + np.minimum.accumulate(values - t)
+    backward = -t + np.minimum.accumulate((values + t)[::-1])[::-1]
+    return np.minimum(forward, backward)
+
+
+def _at_distance(top, path, wanted):
+    """``path`` (frames, 3) moved to ``wanted`` (frames,) m from ``top`` (frames, 3): raised
+    where it can be, so that the paw stays where it is held on the ground and only rolls up
+    (a paw below its top joint is nearer it higher up); drawn along the line to the top where
+    raising cannot bring it near enough."""
     along = path - top
     distance = np.linalg.norm(along, axis=1)
-    softened = start + soft * (1.0 - np.exp(-np.maximum(distance - start, 0.0) / soft))
-    animated = np.linalg.norm(tip - top, axis=1)
-    wanted = np.where(distance > start, np.maximum(softened, np.minimum(distance, animated)),
-                      distance)
-    # raised, where it can be, rather than drawn across: the paw stays where it is held and
-    # only rolls up (a paw below its top joint: nearer it is higher)
     across = np.linalg.norm(along[:, :2], axis=1)
-    below = np.sqrt(np.maximum(wanted**2 - across**2, 0.0))
     raised = path.copy()
-    raised[:, 2] = top[:, 2] - below
-    scale = np.where(distance > 0, wanted / np.maximum(distance, 1e-12), 1.0)
-    drawn = top + along * scale[:, None]
+    raised[:, 2] = top[:, 2] - np.sqrt(np.maximum(wanted**2 - across**2, 0.0))
+    drawn = top + along * (wanted / np.maximum(distance, 1e-12))[:, None]
     can = (wanted >= across) & (along[:, 2] < 0)
-    return np.where(can[:, None], raised, drawn)
+    moved = np.where(can[:, None], raised, drawn)
+    return np.where((np.abs(wanted - distance) > 0)[:, None], moved, path)
 
 
 def _smoothstep(x):

@@ -7,7 +7,9 @@ touches down and rolls off on, and those it is swept along at its ground level),
 the leg cannot reach them, each with its target, the tip's mean position over the plant.
 Each limb chain (thigh to paw, upper arm to paw) gets one IK constraint on its paw bone,
 aimed at a target empty keyed where the paw is held (:func:`gait_analogy.footplant.held_path`:
-on each plant, and around it the animated tip shifted by the offset it was held by, eased out);
+on each plant, and around it the animated tip shifted by the offset it was held by, eased out;
+raised a little where the leg would otherwise bend or stretch faster than the animated one,
+:func:`footplant.paced_stretch`);
 the IK's influence is keyed with the same eases (:func:`hold_weights`). A pole empty per limb
 follows the animated knee or elbow, offset along the way it bends, so the IK keeps the limb's
 own bending plane and the joint bends the right way. Where a target is out of the chain's
@@ -36,8 +38,7 @@ HELPER_KEY = "gait_footskate_of"  # on helper empties: the name of the armature 
 CONSTRAINT_NAME = "Footplant"  # the IK; "Footplant 1", ... pull its target onto plants
 _REACH = 0.97  # how far a chain may be stretched, as a fraction of its rest span
 _LOWEST = 0.05  # the root is lowered by at most this fraction of the mean limb span
-_SWEEP = 3.0  # a paw faster than its hip or shoulder by this many spans a second is not held
-_SOFT = 0.3  # a held leg stretched within this fraction of its span of its reach: eased
+_PACE = 0.85  # a held leg bends at most this fraction of the animated leg's fastest, a frame
 _RELEASE = 1.0  # a hold brings the paw back onto its path at most this many limb spans a second
 
 
@@ -123,9 +124,8 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
         paw = bones[label]
         tip = tails[:, index[paw]]
         top = heads[:, index[chains[paw][0]]]
-        stances = footplant.split_where_fast(footplant.plants_of(found.stances(label), tip),
-                                             tip, top, fps, _SWEEP * reach[paw])
-        plants = footplant.within_reach(stances, tip, top, reach[paw])
+        plants = footplant.within_reach(footplant.plants_of(found.stances(label), tip), tip,
+                                        top, reach[paw])
         result.plants[paw] = plants
         result.sliding_before[paw] = footplant.sliding_speed(tip, fps, plants)
         weights[paw] = hold_weights(obj, chains, tip, plants, fps, blend)
@@ -163,9 +163,9 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
         for paw in held:
             chain = chains[paw]
             tip = tails[:, index[paw]] + lift
-            paths[paw] = footplant.soft_reach(
+            paths[paw] = footplant.paced_stretch(
                 heads[:, index[chain[0]]], np.where(np.isnan(targets[paw]), tip, targets[paw]),
-                tip, reach[paw] * _REACH, reach[paw] * _SOFT)
+                tip, weights[paw].sum(axis=0), reach[paw] * _REACH, _PACE)
             made, held_targets[paw] = _hold(
                 obj, action, paw, chain, weights[paw], heads[:, index[chain[0]]],
                 heads[:, index[chain[middle[paw]]]], tip, paths[paw], bends[paw], axes[paw],

@@ -4,8 +4,9 @@ Figures are printed (run with -s to see them) and asserted:
 - paw sliding during plants (mean horizontal paw-tip speed, cm/s) falls by at least 90 %;
 - off the plants and their blend frames, no bone rotates by more than 0.05 degrees;
 - knees and elbows: what the cleanup changes in their angle moves by at most 8 degrees a
-  frame at 60 fps (13 where paws that slid 40 cm/s are held through their whole stance), and
-  their largest frame-to-frame change grows by at most 1 degree.
+  frame at 60 fps (13 where paws that slid 40 cm/s are held through their whole stance), their
+  largest frame-to-frame change over the four limbs grows by at most 1 degree, and each
+  limb's by at most 2.
 """
 
 from pathlib import Path
@@ -124,7 +125,17 @@ def check_cleanup(obj, label, pop_bound):
     assert turned < 0.05
     assert added <= pop_bound
     assert pop_after <= pop_before + 1.0
+    assert_knees_and_elbows_smooth(knees_before, knees_after)
     return slide_before, slide_after
+
+
+def assert_knees_and_elbows_smooth(before, after):
+    """Each knee and elbow (angles per paw bone, degrees per frame) steps by at most 2 degrees
+    a frame more than it did before the cleanup: no pop of a leg."""
+    for paw in before:
+        steps = [float(np.abs(np.diff(k)).max()) for k in (before[paw], after[paw])]
+        print(f"  {paw}: largest knee/elbow step {steps[0]:.1f} -> {steps[1]:.1f} deg/frame")
+        assert steps[1] <= steps[0] + 2.0, paw
 
 
 def test_hip_dysplasia_paws_stop_sliding(scene):
@@ -271,12 +282,13 @@ def test_the_last_step_of_a_synthesis_cleans_b_prime_only(scene):
     (b_prime,) = set(bpy.data.objects) - before
     assert bpy.context.active_object == b_prime
     untouched = [snapshot(obj) for obj in inputs]
-    plants, sliding, _, _ = measure(b_prime)
+    plants, sliding, knees_before, _ = measure(b_prime)
     assert bpy.ops.gait.clean_footskate() == {"FINISHED"}
-    _, after, _, _ = measure(b_prime, plants)
+    _, after, knees_after, _ = measure(b_prime, plants)
     print(f"\nB' {b_prime.name!r}: paw sliding {np.mean(list(sliding.values())) * 100:.1f} -> "
           f"{np.mean(list(after.values())) * 100:.2f} cm/s")
     assert np.mean(list(after.values())) <= 0.1 * np.mean(list(sliding.values()))
+    assert_knees_and_elbows_smooth(knees_before, knees_after)
     for obj, was in zip(inputs, untouched, strict=True):
         now = snapshot(obj)
         assert now[:2] == was[:2] and all(np.array_equal(now[2][k], was[2][k]) for k in was[2])

@@ -159,6 +159,58 @@ def test_plants_are_cut_where_the_leg_cannot_reach():
     assert fp.within_reach(plants, tip, hip + [0.0, 0.0, 1.0], reach=0.55) == ()
 
 
+def stretch(distance, reach):
+    """The knee angle (degrees) of a leg of two equal parts spanning ``reach`` at ``distance``."""
+    return np.degrees(2 * np.arcsin(np.clip(distance / reach, 0.0, 1.0)))
+
+
+def test_a_held_leg_bends_no_faster_than_the_animated_one():
+    """The hip walks on at 0.66 m/s from over a paw held at the origin until the leg, 0.55 m long,
+    is nearly straight; animated, the paw slides along under the hip and the knee turns at
+    most a few degrees a frame. Held, its knee would turn three times as fast near full
+    stretch: it turns no faster than the animated one, the paw raised (never slid) where
+    needed, and where the held leg turns slowly (its first frames) the paw is held exactly."""
+    frames = 31
+    hip = np.zeros((frames, 3))
+    hip[:, 0] = np.linspace(0.0, 0.33, frames)  # 1.1 cm a frame, from right over the paw
+    hip[:, 2] = 0.42
+    animated = hip - [0.0, 0.0, 0.42]
+    animated[:, 2] = 0.0
+    animated[:, 0] -= 0.08 * np.sin(np.linspace(0.0, np.pi, frames))  # bends at most 4 deg/frame
+    path = np.zeros((frames, 3))
+    weight = np.ones(frames)
+    held = fp.paced_stretch(hip, path, animated, weight, reach=0.55)
+    fastest = np.abs(np.diff(stretch(np.linalg.norm(animated - hip, axis=1), 0.55))).max()
+    wanted = stretch(np.linalg.norm(path - hip, axis=1), 0.55)
+    got = stretch(np.linalg.norm(held - hip, axis=1), 0.55)
+    assert np.abs(np.diff(wanted)).max() > 3 * fastest  # held as it is, the knee would pop
+    assert np.abs(np.diff(got)).max() <= fastest + 1e-9
+    np.testing.assert_allclose(held[:, :2], 0.0, atol=1e-12)  # raised, not slid
+    assert held[:, 2].max() > 0.01 and (held[:, 2] >= -1e-12).all()
+    slow = np.flatnonzero(np.abs(np.diff(wanted)) < 0.5 * fastest)
+    np.testing.assert_allclose(held[: slow[0] + 1], path[: slow[0] + 1], atol=1e-12)
+    # not held (no influence): the path is left as it is
+    np.testing.assert_allclose(fp.paced_stretch(hip, path, animated, 0 * weight, 0.55), path)
+    # a lower pace holds the leg's turning lower still
+    slower = fp.paced_stretch(hip, path, animated, weight, 0.55, pace=0.5)
+    assert np.abs(np.diff(stretch(np.linalg.norm(slower - hip, axis=1), 0.55))).max() <= (
+        0.5 * fastest + 1e-9)
+
+
+def test_the_knee_and_the_elbow_in_limb_chains_with_and_without_a_scapula():
+    made_up = fp.limb_chains(SKELETON.joints, SKELETON.parents, list(sk.PAWS))
+    labels = dict(zip(ff.PAW_LABELS, sk.PAWS, strict=True))
+    middle = fp.knee_or_elbow({label: made_up[paw] for label, paw in labels.items()})
+    assert {made_up[labels[label]][at] for label, at in middle.items()} == {
+        "shin_L", "forearm_L", "shin_R", "forearm_R"}
+    real = {"LH": ("LeftUpLeg", "LeftLeg", "LeftFoot"),
+            "LF": ("LeftShoulder", "LeftArm", "LeftForeArm", "LeftHand"),
+            "RH": ("RightUpLeg", "RightLeg", "RightFoot"),
+            "RF": ("RightShoulder", "RightArm", "RightForeArm", "RightHand")}
+    assert {real[label][at] for label, at in fp.knee_or_elbow(real).items()} == {
+        "LeftLeg", "LeftForeArm", "RightLeg", "RightForeArm"}
+
+
 def test_sliding_speed_in_plants():
     tip = np.zeros((61, 3))
     tip[:, 0] = 0.1 * np.arange(61) / FPS  # slides 10 cm/s
