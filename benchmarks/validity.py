@@ -40,6 +40,9 @@ sys.path.insert(0, str(ROOT))
 
 from benchmarks.baseline import plain_analogy  # noqa: E402
 from gait_analogy import markers_to_motion, skeleton, synthetic  # noqa: E402
+from gait_analogy import synthetic_markers as sm  # noqa: E402
+from gait_analogy.c3d import write_c3d  # noqa: E402
+from gait_analogy.markers import json_path, write_measurements_json  # noqa: E402
 from gait_analogy.timewarp import resample  # noqa: E402
 from tools import bvh_arrays as ba  # noqa: E402
 from tools import conditions as co  # noqa: E402
@@ -210,6 +213,62 @@ def marker_cases():
     return [Case("markers, own hip dysplasia", files, arrays, truth, y_up=False)]
 
 
+def _walk(breed, strides, phase, fps):
+    """(Breed, Motion, Bvh Z-up in metres) of a made-up dog walking from stride ``phase``."""
+    dog = synthetic.breed(breed)
+    motion = synthetic.walk(dog, strides=strides, fps=fps, phase=phase)
+    return dog, motion, ba.from_motion(skeleton.canine(dog.proportions), motion)
+
+
+def mid_stride_cases(folder):
+    """The made-up dogs uncut from mid-stride: five strides, A from 30 % and B from 70 % of a
+    stride, with the conditions of ``tools/conditions.py``."""
+    lab, gsd = (ba.in_axes(_walk(breed, 5, phase, 60.0)[2], Z_TO_Y_UP)
+                for breed, phase in (("labrador", 0.3), ("german_shepherd", 0.7)))
+    cases = []
+    for cond_name in ("hip_dysplasia_like", "hind_lameness_LH"):
+        cond = co.CONDITIONS[cond_name]
+        a2 = co.apply(lab, cond, co.CANINE_PAWS)
+        truth, times = co.apply_timed(gsd, cond, co.CANINE_PAWS)
+        files = tuple(_write(m, folder, f"mid_stride_{cond_name}_{role}") for m, role in
+                      ((lab, "A"), (a2, "A2"), (gsd, "B")))
+        cases.append(Case(f"made-up mid-stride, {cond_name}", files, (lab, a2, gsd), truth,
+                          truth_times=times))
+    return cases
+
+
+def soft_tissue_cases(folder):
+    """The made-up dogs as another lab's marker captures: five strides from the left hind
+    touchdown, 1 cm of soft-tissue movement on bony landmarks and 2 cm on muscle bellies,
+    2 mm noise and eight gaps, with the conditions of ``tools/conditions.py``."""
+    dogs = {breed: _walk(breed, 5, 0.0, 100.0) for breed in ("labrador", "german_shepherd")}
+    cases = []
+    for cond_name in ("hip_dysplasia_like", "hind_lameness_LH"):
+        cond = co.CONDITIONS[cond_name]
+        truth, times = co.apply_timed(dogs["german_shepherd"][2], cond, co.CANINE_PAWS, up=2)
+        captures = (("A", dogs["labrador"], dogs["labrador"][2]),
+                    ("A2", dogs["labrador"],
+                     co.apply(dogs["labrador"][2], cond, co.CANINE_PAWS, up=2)),
+                    ("B", dogs["german_shepherd"], dogs["german_shepherd"][2]))
+        files = tuple(_soft_tissue_c3d(folder / f"soft_{cond_name}_{role}.c3d", dog,
+                                       ba.to_motion(bvh, motion), seed)
+                      for seed, (role, (dog, motion, _), bvh) in enumerate(captures))
+        arrays = tuple(ba.from_motion(*markers_to_motion.motion_from_c3d(f)[:2]) for f in files)
+        cases.append(Case(f"soft-tissue markers, {cond_name}", files, arrays, truth,
+                          truth_times=times, y_up=False))
+    return cases
+
+
+def _soft_tissue_c3d(path, dog, motion, seed):
+    """Write ``motion``'s markers with soft-tissue movement as a C3D file (and its JSON)."""
+    measurements = sm.measurements_of(dog)
+    labels, positions = sm.place_markers(dog.proportions, motion, measurements, seed=seed,
+                                         wobble_mm=10.0, noise_mm=2.0, gaps=8)
+    write_c3d(path, labels, positions, motion.fps)
+    write_measurements_json(json_path(path), measurements)
+    return path
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--only", default="", help="run the cases whose name holds this")
@@ -218,7 +277,8 @@ def main(argv=None):
     with tempfile.TemporaryDirectory() as scratch:
         folder = args.keep or Path(scratch)
         folder.mkdir(parents=True, exist_ok=True)
-        cases = real_cases(folder) + made_up_cases(folder) + marker_cases()
+        cases = (real_cases(folder) + made_up_cases(folder) + marker_cases()
+                 + mid_stride_cases(folder) + soft_tissue_cases(folder))
         print(f"{'case':44} {'product':>22} {'baseline':>22}")
         print(f"{'':44} {'recov':>7} {'err cm':>7} {'dur %':>6} {'recov':>7} {'err cm':>7} "
               f"{'dur %':>6}")

@@ -256,6 +256,18 @@ def from_motion(skeleton, motion) -> Bvh:
                tuple(channels), ends, 1.0 / motion.fps, np.stack(columns, axis=1))
 
 
+def to_motion(bvh: Bvh, template):
+    """The core motion a Bvh written by :func:`from_motion` holds, with ``template``'s DOF
+    names and fields (a Motion of the same skeleton) and the Bvh's frames and frame rate."""
+    columns = {}
+    for j, joint in enumerate(bvh.joints):
+        for channel, column in bvh.columns(j).items():
+            kind = "loc" if channel in POSITION_CHANNELS else "rot"
+            columns[f"{joint}.{kind}_{channel[0].lower()}"] = column
+    values = bvh.data[:, [columns[name] for name in template.dof_names]]
+    return replace(template, values=values, fps=bvh.fps)
+
+
 def in_axes(bvh: Bvh, matrix) -> Bvh:
     """The same capture in other axes: positions p become M p, every frame M W M^-1."""
     turn = Rotation.from_matrix(matrix)

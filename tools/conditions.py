@@ -290,13 +290,18 @@ def _lame(cap, rotations, cond):
 
 def _retiming(count, phase, cond):
     """Source times (float frames, (out frames,)) of the affected frames: each stride
-    ``slower`` times as long, time hurried and lingered inside it (``phase``: (count,))."""
+    ``slower`` times as long, time hurried and lingered inside it (``phase``: (count,)).
+
+    A capture that starts or ends inside a stride would need healthy moments before its
+    first frame or after its last; the affected frames that would show them are left out
+    (never shown as the first or last frame held still)."""
     frames = np.arange(count, dtype=np.float64)
     out = int(np.floor((count - 1) * cond.slower)) + 1
     clock = np.arange(out) / cond.slower
     source_phase = np.interp(clock, frames, phase)
     warped = source_phase + cond.hurry / (2 * np.pi) * np.sin(2 * np.pi * source_phase)
-    return np.clip(np.interp(warped, phase, frames), 0, count - 1)
+    inside = (warped >= phase[0]) & (warped <= phase[-1])
+    return np.interp(warped[inside], phase, frames)
 
 
 def corresponding(times, start, stop):
