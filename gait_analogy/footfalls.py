@@ -20,6 +20,8 @@ _SMOOTH_S = 0.02  # Gaussian smoothing of paw trajectories before detection (s)
 _MIN_VALID = 0.5  # fraction of frames a paw must have data in
 _STILL = 0.005  # fraction of the dog's size per second: speeds this close are equally slow
 _LOW = 0.1  # a stance goes on while the paw is within this fraction of its lift above ground
+_WOBBLE = 3.0  # a wobbling tip's stance ends are looked for this many wobbles off its plant
+_BRISK = 0.2  # ... and placed where its speed passes this share of its swing speed (95th pct.)
 
 
 def _paw_index(paw) -> int:
@@ -115,8 +117,13 @@ def find_footfalls(
     leaves the position it had at its slowest frame near that end by more than 1.5 % of
     ``size`` (or 4.5 standard deviations of the noise left on the lightly smoothed tips, if that
     is more; plus the drift of a paw that slides), so that the stance and swing durations do
-    not depend on the thresholds (then extended with ``rolling``). Made for overground walks
-    (on a treadmill the paws do not stop).
+    not depend on the thresholds (then extended with ``rolling``). Where soft-tissue movement
+    makes a planted tip wobble by more than that (its height's 90th percentile off a line
+    through the middle of its stances), the ends are first found three wobbles off the plant,
+    then moved to where the tip's horizontal speed passes a fifth of its swing speed (95th
+    percentile): a wobble of 1 to 2 cm on the skin moves the rebuilt paw tip by 3 to 8 cm,
+    which would place a distance-based end several frames off. Made for overground walks (on
+    a treadmill the paws do not stop).
     """
     tips = _checked_tips(paw_tips, fps)
     frames = tips.shape[0]
@@ -157,7 +164,10 @@ def find_footfalls(
             max(0.4 * size + 0.5 * speed, slow + 0.5 * (fast - slow)),
         )
         coarse = _hysteresis(height, horizontal[:, p], *thresholds)
-        tolerance = max(0.015 * size, 4.5 * noise[p])
+        base = max(0.015 * size, 4.5 * noise[p])
+        base = max(0.015 * size, 4.5 * noise[p])
+        tolerance = (base, _WOBBLE * _wobble(coarse, fine[:, p, 2]),
+                     _BRISK * np.percentile(horizontal[:, p], 95))
         refined = _refine(coarse, fine[:, p], horizontal[:, p], tolerance,
                           (min_frames, min_swing_frames), _STILL * size)
         if rolling:
@@ -168,6 +178,23 @@ def find_footfalls(
         merged = ~_drop_short(~refined, min_swing_frames, ends=True)
         contact[:, p] = _drop_short(merged, min_frames, ends=True)
     return Footfalls(contact, float(fps))
+
+
+def _wobble(stance, height, core=0.5):
+    """How far (m) a planted paw's tip strays up and down on its plant (soft-tissue movement,
+    not a slide, which keeps it on the floor): the 90th percentile of its height's distance
+    from a straight line over the middle ``core`` share of each ``stance`` (frames,) bool
+    run; ``height`` (frames,) m."""
+    distances = []
+    for start, stop in _runs(stance):
+        margin = int((stop - start) * (1 - core) / 2)
+        a, b = start + margin, stop - margin
+        if b - a < 3:
+            continue
+        frames = np.arange(a, b, dtype=np.float64)
+        line = np.polynomial.polynomial.Polynomial.fit(frames, height[a:b], 1)
+        distances.append(np.abs(height[a:b] - line(frames)))
+    return float(np.percentile(np.concatenate(distances), 90)) if distances else 0.0
 
 
 def _while_low(stance, low):
@@ -272,7 +299,8 @@ def _runs(mask):
 
 
 def _refine(coarse, position, speed, tolerance, min_frames, still):
-    """Stances whose ends are where the paw leaves its planted position by ``tolerance`` (m).
+    """Stances whose ends are where the paw leaves its planted position by the tolerance
+    (``tolerance``: see :func:`_reach`).
 
     The planted position at each end of a coarse stance is where the paw was at its slowest
     frame in that third of the stance; a paw that slides while planted may drift from it at
@@ -295,18 +323,49 @@ def _refine(coarse, position, speed, tolerance, min_frames, still):
         first = _slowest(position, speed, start, start + third, still)
         last = _slowest(position, speed, stop - third, stop, still)
         drift = np.linalg.norm(position[last] - position[first]) / max(last - first, 1)
-        window = (position[floor:ceiling], np.arange(floor, ceiling), tolerance, drift)
+        window = (position[floor:ceiling], np.arange(floor, ceiling), drift, speed[floor:ceiling])
         # The plant: the median over a few frames from the slowest one inwards (less noisy).
         stance, swing = min_frames
         plant = np.median(position[first: min(first + stance, stop)], axis=0)
-        before = _away(window, plant, first, swing)[: first - floor][::-1]
-        touchdown = first - (int(np.argmax(before)) if before.any() else before.size)
+        touchdown = first - _reach(window, plant, first, -1, swing, tolerance)
         plant = np.median(position[max(last + 1 - stance, start): last + 1], axis=0)
-        after = _away(window, plant, last, swing)[last - floor + 1:]
-        liftoff = last + 1 + (int(np.argmax(after)) if after.any() else after.size)
+        liftoff = last + 1 + _reach(window, plant, last, 1, swing, tolerance)
         refined[touchdown:liftoff] = True
         floor = liftoff
     return refined
+
+
+def _reach(window, plant, frame, direction, min_frames, tolerance):
+    """Frames of stance from ``frame`` outwards (``direction`` -1: earlier, 1: later) up to
+    the first where the paw is off ``plant`` by more than the tolerance.
+
+    ``tolerance`` (base m, wobble m, brisk m/s): where the tip wobbles on its plant by more
+    than the base tolerance (soft-tissue movement), the edge is found at the wobble and then
+    moved to where the paw's speed passes ``brisk`` (about where a steady tip leaves its
+    plant by the base tolerance): a speed passes it within a frame or so however the tip
+    wobbles, a distance only as far off as the wobble takes the tip.
+    """
+    def outwards(values):
+        i = frame - window[1][0]
+        return values[:i][::-1] if direction < 0 else values[i + 1:]
+
+    def frames_to(allowed):
+        away = outwards(_away(window, plant, frame, min_frames, allowed))
+        return int(np.argmax(away)) if away.any() else away.size
+
+    base, wobble, brisk = tolerance
+    edge = frames_to(max(base, wobble))
+    if wobble <= base:
+        return edge
+    fast = outwards(window[3]) > brisk
+    farthest = frames_to(2 * wobble)
+    if edge < fast.size and fast[edge]:
+        while edge > 0 and fast[edge - 1]:
+            edge -= 1
+    else:
+        while edge < min(farthest, fast.size) and not fast[edge]:
+            edge += 1
+    return edge
 
 
 def _slowest(position, speed, begin, end, still):
@@ -316,9 +375,10 @@ def _slowest(position, speed, begin, end, still):
     return begin + int(candidates[np.argmin(position[begin + candidates, 2])])
 
 
-def _away(window, plant, frame, min_frames):
-    """Frames of ``window`` where the paw is off ``plant`` (placed at ``frame``), (frames,)."""
-    positions, numbers, tolerance, drift = window
+def _away(window, plant, frame, min_frames, tolerance):
+    """Frames of ``window`` where the paw is off ``plant`` (placed at ``frame``) by more than
+    ``tolerance`` (m), (frames,)."""
+    positions, numbers, drift, _ = window
     allowed = tolerance + drift * np.abs(numbers - frame)
     return _drop_short(np.linalg.norm(positions - plant, axis=1) > allowed, min_frames)
 
