@@ -1,8 +1,9 @@
 """Sample captures of the made-up dogs: the appendix-B markers on their skin, as C3D + JSON.
 
 Each marker moves with its segment (``markers.skin_layout``), plus soft-tissue wobble (a slow
-oscillation of the skin over the bone, larger on muscle bellies than on bony landmarks), plus
-Gaussian measurement noise, with a few short gaps where a marker is not seen. The motion comes
+oscillation of the skin over the bone, larger on muscle bellies than on bony landmarks: along
+the skin, a fifth of it through the skin, as skin slides over the bone and hardly towards it),
+plus Gaussian measurement noise, with a few short gaps where a marker is not seen. The motion comes
 from ``synthetic.walk`` and ``synthetic.apply_condition``, so the true joint angles are known.
 """
 
@@ -19,6 +20,7 @@ from .motion import Motion
 
 # Muscle-belly and loose-skin markers wobble more than those over bone.
 _SOFT = {"MFEM", "MTIB", "MSCAP", "TRIC", "MHUM", "MRAD", "CLAV", "MANU", "ISCH"}
+_THROUGH_SKIN = 0.2  # share of the wobble along the skin's normal (the skin hardly compresses)
 
 
 def measurements_of(dog: synthetic.Breed) -> dict:
@@ -35,8 +37,10 @@ def place_markers(proportions: sk.Proportions, motion: Motion, measurements: dic
     """Marker labels (63,) and positions (frames, 63, 3) in metres for ``motion``.
 
     ``motion`` is a motion of ``skeleton.canine(proportions)``; ``measurements`` in mm.
-    Wobble: per marker and axis a sum of two sines (stride-rate and twice that, random phase)
-    of ``wobble_mm`` peak on bony landmarks and twice that on muscle bellies. Noise:
+    Wobble: per marker and axis a sum of two sines (1 Hz and 2 Hz, about the stride rate and
+    twice that, random phase) of ``wobble_mm`` peak on bony landmarks and twice that on muscle
+    bellies, along the skin; through it (from the bone's axis to the marker) a fifth of that,
+    so that a marker never passes through the bone. Noise:
     ``noise_mm`` standard deviation per coordinate. ``gaps``: that many markers each lose
     0.03 to 0.08 s of consecutive frames inside the trial (NaN).
     """
@@ -47,6 +51,7 @@ def place_markers(proportions: sk.Proportions, motion: Motion, measurements: dic
     layout = mk.skin_layout(proportions, measurements)
     labels = mk.marker_names()
     positions, rotations = sk.forward_kinematics(skeleton, motion)
+    axes = _bone_axes(skeleton)
     t = np.arange(motion.frames) / motion.fps
     out = np.empty((motion.frames, len(labels), 3))
     for i, label in enumerate(labels):
@@ -56,6 +61,8 @@ def place_markers(proportions: sk.Proportions, motion: Motion, measurements: dic
         phases = rng.uniform(0, 2 * np.pi, size=(2, 3))
         base = 2 * np.pi * t[:, None]
         wobble = amplitude * 0.5 * (np.sin(base + phases[0]) + np.sin(2 * base + phases[1]))
+        normal = _skin_normal(offset, axes.get(j))
+        wobble -= (1.0 - _THROUGH_SKIN) * np.outer(wobble @ normal, normal)
         out[:, i] = positions[:, j] + rotations[j].apply(offset + wobble)
     out += rng.normal(scale=noise_mm / 1000.0, size=out.shape)
     for i in rng.choice(len(labels), size=gaps, replace=False):
@@ -63,6 +70,30 @@ def place_markers(proportions: sk.Proportions, motion: Motion, measurements: dic
         start = int(rng.integers(5, motion.frames - length - 5))
         out[start:start + length, i] = np.nan
     return labels, out
+
+
+def _bone_axes(skeleton: sk.Skeleton) -> dict:
+    """{joint index: unit (3,) along its bone, rest frame} for the joints with one child or
+    an end site (the limb segments); the trunk's and the head's joints have none."""
+    children = {}
+    for j, parent in enumerate(skeleton.parents):
+        children.setdefault(parent, []).append(j)
+    axes = {}
+    for j, joint in enumerate(skeleton.joints):
+        kids = children.get(j, [])
+        bone = skeleton.end_sites.get(joint) if not kids else \
+            skeleton.offsets[kids[0]] if len(kids) == 1 else None
+        if bone is not None and np.linalg.norm(bone) > 0:
+            axes[j] = np.asarray(bone, dtype=np.float64) / np.linalg.norm(bone)
+    return axes
+
+
+def _skin_normal(offset: np.ndarray, axis) -> np.ndarray:
+    """The skin's outward normal (3,) at a marker ``offset`` (rest frame) from its joint: from
+    the bone's ``axis`` (unit (3,), or None: from the joint) out to the marker."""
+    radial = offset if axis is None else offset - (offset @ axis) * axis
+    length = np.linalg.norm(radial)
+    return radial / length if length > 1e-9 else np.zeros(3)
 
 
 def write_sample(path, breed_name: str, condition_name=None, *, strides: float = 3.0,
