@@ -22,6 +22,7 @@ _STILL = 0.005  # fraction of the dog's size per second: speeds this close are e
 _LOW = 0.1  # a stance goes on while the paw is within this fraction of its lift above ground
 _WOBBLE = 3.0  # a wobbling tip's stance ends are looked for this many wobbles off its plant
 _BRISK = 0.2  # ... and placed where its speed passes this share of its swing speed (95th pct.)
+_WOBBLY = 0.15  # ... when the wobble is more than this share of the paws' lift in swing
 
 
 def _paw_index(paw) -> int:
@@ -117,12 +118,16 @@ def find_footfalls(
     leaves the position it had at its slowest frame near that end by more than 1.5 % of
     ``size`` (or 4.5 standard deviations of the noise left on the lightly smoothed tips, if that
     is more; plus the drift of a paw that slides), so that the stance and swing durations do
-    not depend on the thresholds (then extended with ``rolling``). Where soft-tissue movement
-    makes a planted tip wobble by more than that (its height's 90th percentile off a line
-    through the middle of its stances), the ends are first found three wobbles off the plant,
-    then moved to where the tip's horizontal speed passes a fifth of its swing speed (95th
-    percentile): a wobble of 1 to 2 cm on the skin moves the rebuilt paw tip by 3 to 8 cm,
-    which would place a distance-based end several frames off. Made for overground walks (on
+    not depend on the thresholds (then extended with ``rolling``).
+
+    On a marker capture with soft-tissue movement the rebuilt tips wobble on their plants (1 to
+    2 cm on the skin move a rebuilt paw tip by 3 to 8 cm), and a distance from the plant places
+    a stance's ends several frames off. Where three times the tips' wobble (the 90th
+    percentile of a planted tip's height off a line through the middle of each stance, the
+    median of the paws) is more than the tolerance above and than 15 % of the paws' clearance,
+    each end is looked for three wobbles off the plant, then moved to the nearest frame
+    outwards where the tip's horizontal speed passes a fifth of its swing speed (95th
+    percentile), where a steady tip leaves its plant. Made for overground walks (on
     a treadmill the paws do not stop).
     """
     tips = _checked_tips(paw_tips, fps)
@@ -150,30 +155,37 @@ def find_footfalls(
     ground = np.array([np.median(smooth[slowest[:, p], p, 2]) for p in range(4)])
     min_frames = max(2, int(round(min_stance * fps)))
     min_swing_frames = max(2, int(round(min_swing * fps)))
-    contact = np.zeros((frames, 4), dtype=bool)
+    coarse, fast, clearances = {}, {}, []
     for p in range(4):
         if ground[p] - ground.min() > 0.15 * size:
             continue
         height = smooth[:, p, 2] - ground[p]
         clearance = np.percentile(height, 95)
-        slow, fast = np.percentile(horizontal[:, p], [10, 90])
+        clearances.append(clearance)
+        slow, fast[p] = np.percentile(horizontal[:, p], [10, 90])
         thresholds = (
             max(0.04 * size, 0.25 * clearance),
             max(0.08 * size, 0.5 * clearance),
-            max(0.2 * size + 0.25 * speed, slow + 0.25 * (fast - slow)),
-            max(0.4 * size + 0.5 * speed, slow + 0.5 * (fast - slow)),
+            max(0.2 * size + 0.25 * speed, slow + 0.25 * (fast[p] - slow)),
+            max(0.4 * size + 0.5 * speed, slow + 0.5 * (fast[p] - slow)),
         )
-        coarse = _hysteresis(height, horizontal[:, p], *thresholds)
-        base = max(0.015 * size, 4.5 * noise[p])
-        base = max(0.015 * size, 4.5 * noise[p])
-        tolerance = (base, _WOBBLE * _wobble(coarse, fine[:, p, 2]),
+        coarse[p] = _hysteresis(height, horizontal[:, p], *thresholds)
+    # Soft-tissue movement is the capture's, not one paw's: the paws' median wobble, where it
+    # is a good part of their lift (a real paw rolling on its pads moves a few millimetres).
+    wobble = _WOBBLE * float(np.median([_wobble(c, fine[:, p, 2]) for p, c in coarse.items()])) \
+        if coarse else 0.0
+    if wobble < _WOBBLY * float(np.median(clearances or [0.0])):
+        wobble = 0.0
+    contact = np.zeros((frames, 4), dtype=bool)
+    for p, stance in coarse.items():
+        tolerance = (max(0.015 * size, 4.5 * noise[p]), wobble,
                      _BRISK * np.percentile(horizontal[:, p], 95))
-        refined = _refine(coarse, fine[:, p], horizontal[:, p], tolerance,
+        refined = _refine(stance, fine[:, p], horizontal[:, p], tolerance,
                           (min_frames, min_swing_frames), _STILL * size)
         if rolling:
             lifted = fine[:, p, 2] - ground[p]
             low = (lifted <= _LOW * np.percentile(np.abs(lifted), 99)) & (
-                (horizontal[:, p] <= fast) | (lifted <= 0.0))
+                (horizontal[:, p] <= fast[p]) | (lifted <= 0.0))
             refined = _while_low(refined, low)
         merged = ~_drop_short(~refined, min_swing_frames, ends=True)
         contact[:, p] = _drop_short(merged, min_frames, ends=True)
@@ -341,9 +353,10 @@ def _reach(window, plant, frame, direction, min_frames, tolerance):
 
     ``tolerance`` (base m, wobble m, brisk m/s): where the tip wobbles on its plant by more
     than the base tolerance (soft-tissue movement), the edge is found at the wobble and then
-    moved to where the paw's speed passes ``brisk`` (about where a steady tip leaves its
-    plant by the base tolerance): a speed passes it within a frame or so however the tip
-    wobbles, a distance only as far off as the wobble takes the tip.
+    moved to the nearest frame outwards where the paw's speed passes ``brisk`` (about where a
+    steady tip leaves its plant by the base tolerance; a paw only leaves its plant fast): a
+    speed passes it within a frame or so however the tip wobbles, a distance only as far off
+    as the wobble takes the tip.
     """
     def outwards(values):
         i = frame - window[1][0]
@@ -358,12 +371,11 @@ def _reach(window, plant, frame, direction, min_frames, tolerance):
     if wobble <= base:
         return edge
     fast = outwards(window[3]) > brisk
-    farthest = frames_to(2 * wobble)
     if edge < fast.size and fast[edge]:
         while edge > 0 and fast[edge - 1]:
             edge -= 1
-    else:
-        while edge < min(farthest, fast.size) and not fast[edge]:
+    else:  # a paw only leaves its plant fast
+        while edge < fast.size and not fast[edge]:
             edge += 1
     return edge
 
