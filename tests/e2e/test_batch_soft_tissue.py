@@ -1,0 +1,61 @@
+"""batch.py synthesize on marker captures of another lab: soft-tissue movement, noise, gaps.
+
+The made-up Labrador (A), the same dog with a known condition of ``tools/conditions.py`` (A')
+and the made-up German Shepherd (B) walk five strides each, written as C3D captures of the
+appendix-B markers with 1 cm of soft-tissue movement on bony landmarks, 2 cm on muscle
+bellies, 2 mm noise and eight gaps. B' must last as long as the truly affected Shepherd.
+"""
+
+import re
+
+import pytest
+from gait_analogy_extension.gait_analogy import skeleton, synthetic
+from gait_analogy_extension.gait_analogy import synthetic_markers as sm
+from gait_analogy_extension.gait_analogy.c3d import write_c3d
+from gait_analogy_extension.gait_analogy.markers import json_path, write_measurements_json
+
+from tools import bvh_arrays as ba
+from tools import conditions as co
+
+FPS = 100.0
+
+
+def walk(breed_name):
+    """(Breed, Motion, Z-up Bvh) of the made-up dog walking five strides."""
+    dog = synthetic.breed(breed_name)
+    motion = synthetic.walk(dog, strides=5, fps=FPS)
+    return dog, motion, ba.from_motion(skeleton.canine(dog.proportions), motion)
+
+
+def soft_tissue_capture(path, dog, motion, seed):
+    """Write ``motion``'s markers as another lab's capture (C3D and its measurement JSON)."""
+    measurements = sm.measurements_of(dog)
+    labels, positions = sm.place_markers(dog.proportions, motion, measurements, seed=seed,
+                                         wobble_mm=10.0, noise_mm=2.0, gaps=8)
+    write_c3d(path, labels, positions, motion.fps)
+    write_measurements_json(json_path(path), measurements)
+    return path
+
+
+@pytest.mark.parametrize("condition", ["hip_dysplasia_like", "hind_lameness_LH"])
+def test_b_prime_from_soft_tissue_captures_lasts_as_long_as_the_affected_dog(
+        run_batch, tmp_path, condition):
+    cond = co.CONDITIONS[condition]
+    lab, gsd = walk("labrador"), walk("german_shepherd")
+    truth = co.apply(gsd[2], cond, co.CANINE_PAWS, up=2)
+    affected = ba.to_motion(co.apply(lab[2], cond, co.CANINE_PAWS, up=2), lab[1])
+    files = [soft_tissue_capture(tmp_path / f"{role}.c3d", dog, motion, seed)
+             for seed, (role, dog, motion) in enumerate(
+                 (("A", lab[0], lab[1]), ("A2", lab[0], affected), ("B", gsd[0], gsd[1])))]
+    out = tmp_path / "b_prime.bvh"
+    done = run_batch("synthesize", "--healthy", files[0], "--affected", files[1],
+                     "--target", files[2], "--export-bvh", out, "--no-cleanup")
+    assert done.returncode == 0, done.stderr
+    notes = done.stdout + done.stderr
+    # every capture walks throughout: each is used whole, A' cut like A
+    assert "B's frames 1-543" in notes
+    assert len(re.findall(r"the dog moves in its gait through all", notes)) == 3, notes
+    assert "whole strides are repeated" not in notes
+    frames = int(re.search(r"(\d+) frames at 100 fps", done.stdout).group(1))
+    ratio = frames / truth.frames
+    assert abs(ratio - 1) < 0.03, f"B' lasts {frames} frames, the affected dog {truth.frames}"
