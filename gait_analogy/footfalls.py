@@ -121,7 +121,7 @@ def find_footfalls(
     not depend on the thresholds (then extended with ``rolling``).
 
     On a marker capture with soft-tissue movement the rebuilt tips wobble on their plants (1 to
-    2 cm on the skin move a rebuilt paw tip by 3 to 8 cm), and a distance from the plant places
+    2 cm on the skin move a rebuilt paw tip by up to 8 cm), and a distance from the plant places
     a stance's ends several frames off. Where three times the tips' wobble (the 90th
     percentile of a planted tip's height off a line through the middle of each stance, the
     median of the paws) is more than the tolerance above and than 15 % of the paws' clearance,
