@@ -193,8 +193,9 @@ def analyse(names, parents, heads, tails, fps: float, *, override: dict | None =
 def _used(footfalls, stretches, moving, body):
     """The frames to analyse and match, and why: when the dog keeps moving in its gait through
     every stride (``moving``: :func:`moving_strides`), all of them, with the frames before the
-    first and after the last where it moves on at the same pace; else the longest steady
-    stretch."""
+    first and after the last where it moves on at the same pace (the sentence gives the whole
+    strides between left hind touchdowns and the strides those frames hold); else the longest
+    steady stretch."""
     total = len(reference_strides(footfalls))
     if not stretches:
         return (0, footfalls.frames), (
@@ -210,8 +211,10 @@ def _used(footfalls, stretches, moving, body):
         start = 0
     if _moves_on(body, footfalls.fps, stop, footfalls.frames - 1, moving[-1]):
         stop = footfalls.frames
+    phase = stride_phase(footfalls)
     return (start, stop), (
         f"frames {start}-{stop - 1}: the dog moves in its gait through all {total} strides "
+        f"between left hind touchdowns, {phase[stop - 1] - phase[start]:.1f} strides in all "
         f"(the longest steady stretch: {longest.describe()})")
 
 

@@ -55,4 +55,6 @@ def test_soft_tissue_movement_leaves_the_footfalls_and_strides_of_the_clean_capt
     assert soft.pattern.name == clean.pattern.name == "lateral-sequence walk"
     assert [s.strides for s in soft.stretches] == [s.strides for s in clean.stretches]
     assert soft.used == clean.used == (0, soft.footfalls.frames)  # the whole capture
-    assert "moves in its gait through all" in soft.why
+    # the touchdown on the first frame cannot be seen: 3 whole strides, 5 in all
+    assert "through all 3 strides between left hind touchdowns" in soft.why
+    assert "5.0 strides in all" in soft.why
