@@ -20,6 +20,9 @@ _SMOOTH_S = 0.02  # Gaussian smoothing of paw trajectories before detection (s)
 _MIN_VALID = 0.5  # fraction of frames a paw must have data in
 _STILL = 0.005  # fraction of the dog's size per second: speeds this close are equally slow
 _LOW = 0.1  # a stance goes on while the paw is within this fraction of its lift above ground
+_WOBBLE = 3.0  # a wobbling tip's stance ends are looked for this many wobbles off its plant
+_BRISK = 0.2  # ... and placed where its speed passes this share of its swing speed (95th pct.)
+_WOBBLY = 0.15  # ... when the wobble is more than this share of the paws' lift in swing
 
 
 def _paw_index(paw) -> int:
@@ -115,8 +118,17 @@ def find_footfalls(
     leaves the position it had at its slowest frame near that end by more than 1.5 % of
     ``size`` (or 4.5 standard deviations of the noise left on the lightly smoothed tips, if that
     is more; plus the drift of a paw that slides), so that the stance and swing durations do
-    not depend on the thresholds (then extended with ``rolling``). Made for overground walks
-    (on a treadmill the paws do not stop).
+    not depend on the thresholds (then extended with ``rolling``).
+
+    On a marker capture with soft-tissue movement the rebuilt tips wobble on their plants (1 to
+    2 cm on the skin move a rebuilt paw tip by up to 8 cm), and a distance from the plant places
+    a stance's ends several frames off. Where three times the tips' wobble (the 90th
+    percentile of a planted tip's height off a line through the middle of each stance, the
+    median of the paws) is more than the tolerance above and than 15 % of the paws' clearance,
+    each end is looked for three wobbles off the plant, then moved to the nearest frame
+    outwards where the tip's horizontal speed passes a fifth of its swing speed (95th
+    percentile), where a steady tip leaves its plant. Made for overground walks (on
+    a treadmill the paws do not stop).
     """
     tips = _checked_tips(paw_tips, fps)
     frames = tips.shape[0]
@@ -143,31 +155,58 @@ def find_footfalls(
     ground = np.array([np.median(smooth[slowest[:, p], p, 2]) for p in range(4)])
     min_frames = max(2, int(round(min_stance * fps)))
     min_swing_frames = max(2, int(round(min_swing * fps)))
-    contact = np.zeros((frames, 4), dtype=bool)
+    coarse, fast, clearances = {}, {}, []
     for p in range(4):
         if ground[p] - ground.min() > 0.15 * size:
             continue
         height = smooth[:, p, 2] - ground[p]
         clearance = np.percentile(height, 95)
-        slow, fast = np.percentile(horizontal[:, p], [10, 90])
+        clearances.append(clearance)
+        slow, fast[p] = np.percentile(horizontal[:, p], [10, 90])
         thresholds = (
             max(0.04 * size, 0.25 * clearance),
             max(0.08 * size, 0.5 * clearance),
-            max(0.2 * size + 0.25 * speed, slow + 0.25 * (fast - slow)),
-            max(0.4 * size + 0.5 * speed, slow + 0.5 * (fast - slow)),
+            max(0.2 * size + 0.25 * speed, slow + 0.25 * (fast[p] - slow)),
+            max(0.4 * size + 0.5 * speed, slow + 0.5 * (fast[p] - slow)),
         )
-        coarse = _hysteresis(height, horizontal[:, p], *thresholds)
-        tolerance = max(0.015 * size, 4.5 * noise[p])
-        refined = _refine(coarse, fine[:, p], horizontal[:, p], tolerance,
+        coarse[p] = _hysteresis(height, horizontal[:, p], *thresholds)
+    # Soft-tissue movement is the capture's, not one paw's: the paws' median wobble, where it
+    # is a good part of their lift (a real paw rolling on its pads moves a few millimetres).
+    wobble = _WOBBLE * float(np.median([_wobble(c, fine[:, p, 2]) for p, c in coarse.items()])) \
+        if coarse else 0.0
+    if wobble < _WOBBLY * float(np.median(clearances or [0.0])):
+        wobble = 0.0
+    contact = np.zeros((frames, 4), dtype=bool)
+    for p, stance in coarse.items():
+        tolerance = (max(0.015 * size, 4.5 * noise[p]), wobble,
+                     _BRISK * np.percentile(horizontal[:, p], 95))
+        refined = _refine(stance, fine[:, p], horizontal[:, p], tolerance,
                           (min_frames, min_swing_frames), _STILL * size)
         if rolling:
             lifted = fine[:, p, 2] - ground[p]
             low = (lifted <= _LOW * np.percentile(np.abs(lifted), 99)) & (
-                (horizontal[:, p] <= fast) | (lifted <= 0.0))
+                (horizontal[:, p] <= fast[p]) | (lifted <= 0.0))
             refined = _while_low(refined, low)
         merged = ~_drop_short(~refined, min_swing_frames, ends=True)
         contact[:, p] = _drop_short(merged, min_frames, ends=True)
     return Footfalls(contact, float(fps))
+
+
+def _wobble(stance, height, core=0.5):
+    """How far (m) a planted paw's tip strays up and down on its plant (soft-tissue movement,
+    not a slide, which keeps it on the floor): the 90th percentile of its height's distance
+    from a straight line over the middle ``core`` share of each ``stance`` (frames,) bool
+    run; ``height`` (frames,) m."""
+    distances = []
+    for start, stop in _runs(stance):
+        margin = int((stop - start) * (1 - core) / 2)
+        a, b = start + margin, stop - margin
+        if b - a < 3:
+            continue
+        frames = np.arange(a, b, dtype=np.float64)
+        line = np.polynomial.polynomial.Polynomial.fit(frames, height[a:b], 1)
+        distances.append(np.abs(height[a:b] - line(frames)))
+    return float(np.percentile(np.concatenate(distances), 90)) if distances else 0.0
 
 
 def _while_low(stance, low):
@@ -272,7 +311,8 @@ def _runs(mask):
 
 
 def _refine(coarse, position, speed, tolerance, min_frames, still):
-    """Stances whose ends are where the paw leaves its planted position by ``tolerance`` (m).
+    """Stances whose ends are where the paw leaves its planted position by the tolerance
+    (``tolerance``: see :func:`_reach`).
 
     The planted position at each end of a coarse stance is where the paw was at its slowest
     frame in that third of the stance; a paw that slides while planted may drift from it at
@@ -295,18 +335,49 @@ def _refine(coarse, position, speed, tolerance, min_frames, still):
         first = _slowest(position, speed, start, start + third, still)
         last = _slowest(position, speed, stop - third, stop, still)
         drift = np.linalg.norm(position[last] - position[first]) / max(last - first, 1)
-        window = (position[floor:ceiling], np.arange(floor, ceiling), tolerance, drift)
+        window = (position[floor:ceiling], np.arange(floor, ceiling), drift, speed[floor:ceiling])
         # The plant: the median over a few frames from the slowest one inwards (less noisy).
         stance, swing = min_frames
         plant = np.median(position[first: min(first + stance, stop)], axis=0)
-        before = _away(window, plant, first, swing)[: first - floor][::-1]
-        touchdown = first - (int(np.argmax(before)) if before.any() else before.size)
+        touchdown = first - _reach(window, plant, first, -1, swing, tolerance)
         plant = np.median(position[max(last + 1 - stance, start): last + 1], axis=0)
-        after = _away(window, plant, last, swing)[last - floor + 1:]
-        liftoff = last + 1 + (int(np.argmax(after)) if after.any() else after.size)
+        liftoff = last + 1 + _reach(window, plant, last, 1, swing, tolerance)
         refined[touchdown:liftoff] = True
         floor = liftoff
     return refined
+
+
+def _reach(window, plant, frame, direction, min_frames, tolerance):
+    """Frames of stance from ``frame`` outwards (``direction`` -1: earlier, 1: later) up to
+    the first where the paw is off ``plant`` by more than the tolerance.
+
+    ``tolerance`` (base m, wobble m, brisk m/s): where the tip wobbles on its plant by more
+    than the base tolerance (soft-tissue movement), the edge is found at the wobble and then
+    moved to the nearest frame outwards where the paw's speed passes ``brisk`` (about where a
+    steady tip leaves its plant by the base tolerance; a paw only leaves its plant fast): a
+    speed passes it within a frame or so however the tip wobbles, a distance only as far off
+    as the wobble takes the tip.
+    """
+    def outwards(values):
+        i = frame - window[1][0]
+        return values[:i][::-1] if direction < 0 else values[i + 1:]
+
+    def frames_to(allowed):
+        away = outwards(_away(window, plant, frame, min_frames, allowed))
+        return int(np.argmax(away)) if away.any() else away.size
+
+    base, wobble, brisk = tolerance
+    edge = frames_to(max(base, wobble))
+    if wobble <= base:
+        return edge
+    fast = outwards(window[3]) > brisk
+    if edge < fast.size and fast[edge]:
+        while edge > 0 and fast[edge - 1]:
+            edge -= 1
+    else:  # a paw only leaves its plant fast
+        while edge < fast.size and not fast[edge]:
+            edge += 1
+    return edge
 
 
 def _slowest(position, speed, begin, end, still):
@@ -316,9 +387,10 @@ def _slowest(position, speed, begin, end, still):
     return begin + int(candidates[np.argmin(position[begin + candidates, 2])])
 
 
-def _away(window, plant, frame, min_frames):
-    """Frames of ``window`` where the paw is off ``plant`` (placed at ``frame``), (frames,)."""
-    positions, numbers, tolerance, drift = window
+def _away(window, plant, frame, min_frames, tolerance):
+    """Frames of ``window`` where the paw is off ``plant`` (placed at ``frame``) by more than
+    ``tolerance`` (m), (frames,)."""
+    positions, numbers, drift, _ = window
     allowed = tolerance + drift * np.abs(numbers - frame)
     return _drop_short(np.linalg.norm(positions - plant, axis=1) > allowed, min_frames)
 
