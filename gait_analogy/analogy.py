@@ -41,7 +41,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg import solveh_banded
 
-from . import limb_rhythm, pose_space, timewarp
+from . import cut_ends, limb_rhythm, pose_space, timewarp
 from .errors import GaitAnalogyError
 from .motion import Motion, analysed_together, from_analysis_space, moved
 
@@ -170,7 +170,8 @@ class Synthesis:
 
 def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
                weights: Weights = Weights(), max_slope: int = 2,
-               stride_phases: tuple | None = None, limbs=None) -> Synthesis:
+               stride_phases: tuple | None = None, limbs=None,
+               free_ends: tuple = ((0, 0), (0, 0))) -> Synthesis:
     """Make B' from A (healthy), A' (affected) and B (target), all with the same DOFs.
 
     The motions are taken as they are (crop them to corresponding strides first). A and A'
@@ -185,16 +186,19 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     (:func:`phase_timing`); without, at the frames the pose alignment of A onto B matched.
     ``limbs``: optionally the joint names of the four limbs, each top to paw; with them, A''s
     rhythm is the one its limbs share (:mod:`limb_rhythm`), else that of the whole pose.
+    ``free_ends``: for A and for A', how many of its first and last frames are to spare (a
+    source cut from a session with frames beyond the strides matched): its alignment
+    (A onto B, A' onto A) may leave them out (:func:`timewarp.align`), so that where its
+    cut's ends are a few frames off the target's phase the poses still meet.
     """
-    (b_motion, travel), (a_motion, _), (a2_motion, _) = analysed_together(target, healthy,
-                                                                           affected)
-    b_reference, a_reference = pose_space.reference(b_motion), pose_space.reference(a_motion)
-    b_motion = pose_space.to_pose_space(b_motion, b_reference)
-    a_motion = pose_space.to_pose_space(a_motion, a_reference)
-    a2_motion = pose_space.to_pose_space(a2_motion, a_reference)
-    b_features = pose_space.features(b_motion)
-    a_features, a2_features = pose_space.features(a_motion), pose_space.features(a2_motion)
-    a_shape, b_shape = pose_space.matched_spreads(a_features, b_features)
+    if any(free_ends[0]) or any(free_ends[1]):
+        healthy, affected, phase = _trimmed(healthy, affected, target, free_ends, max_slope,
+                                            None if stride_phases is None else stride_phases[0])
+        if stride_phases is not None:
+            stride_phases = (phase, stride_phases[1])
+    b_motion, travel, b_reference, a_motion, a2_motion, (a_shape, b_shape, a_features,
+                                                         a2_features) = _prepared(
+        healthy, affected, target)
     healthy_alignment = timewarp.align(a_shape, b_shape, max_slope=max_slope)
     affected_alignment = timewarp.align(a2_features, a_features, max_slope=max_slope)
     healthy_time = timewarp.refine(a_shape, b_shape, healthy_alignment)
@@ -242,6 +246,38 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
         warped_healthy=warped_healthy,
         warped_affected=warped_affected,
     )
+
+
+def _prepared(healthy, affected, target):
+    """B in pose space, its travel and reference pose, A and A' in pose space (about A's
+    mean pose), and the features the alignments compare: A's and B's shapes
+    (:func:`pose_space.matched_spreads`), A's and A''s features as they are."""
+    (b_motion, travel), (a_motion, _), (a2_motion, _) = analysed_together(target, healthy,
+                                                                           affected)
+    b_reference, a_reference = pose_space.reference(b_motion), pose_space.reference(a_motion)
+    b_motion = pose_space.to_pose_space(b_motion, b_reference)
+    a_motion = pose_space.to_pose_space(a_motion, a_reference)
+    a2_motion = pose_space.to_pose_space(a2_motion, a_reference)
+    b_features = pose_space.features(b_motion)
+    a_features, a2_features = pose_space.features(a_motion), pose_space.features(a2_motion)
+    shapes = pose_space.matched_spreads(a_features, b_features)
+    return b_motion, travel, b_reference, a_motion, a2_motion, \
+        (*shapes, a_features, a2_features)
+
+
+def _trimmed(healthy, affected, target, free_ends, max_slope, healthy_phase):
+    """(A, A', A's stride phase or None) without the frames to spare (``free_ends``, see
+    :func:`synthesize`) that the alignments leave out: A from the frame where its alignment
+    onto B starts to the one where it ends, A' between the (fractional) frames of its
+    alignment onto A that show them (:func:`cut_ends.cut_between`)."""
+    *_, (a_shape, b_shape, a_features, a2_features) = _prepared(healthy, affected, target)
+    path = timewarp.align(a_shape, b_shape, max_slope=max_slope, free_ends=free_ends[0]).path
+    first, last = int(path[0, 0]), int(path[-1, 0])
+    on_healthy = timewarp.refine(a2_features, a_features, timewarp.align(
+        a2_features, a_features, max_slope=max_slope, free_ends=free_ends[1]))
+    phase = None if healthy_phase is None else healthy_phase[first:last + 1]
+    return healthy.crop(first, last + 1), \
+        cut_ends.cut_between(affected, on_healthy[first], on_healthy[last]), phase
 
 
 _HARMONICS = 4  # of the stride phase in A''s rhythm: features down to an eighth of a stride

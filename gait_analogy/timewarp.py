@@ -35,6 +35,7 @@ _BLOCK_ROWS = 256  # source frames whose distances are computed at once
 _FULL_SEARCH_PAIRS = 1_000_000
 _POOLED_FRAMES = 4  # frames per frame of the coarse alignment
 _BAND_RADIUS = 128  # frames searched either side of the coarse alignment's cells
+_ROUNDS = 4  # searches at most, with free ends, to find the charge of a frame left out
 
 
 @dataclass(frozen=True)
@@ -63,8 +64,9 @@ class Alignment:
 
 
 def align(source: np.ndarray, target: np.ndarray, /, *, max_slope: int = 2,
-          search: str = "auto") -> Alignment:
-    """Align ``source`` (n, d) to ``target`` (m, d) pose features; first and last frames meet.
+          search: str = "auto", free_ends: tuple = (0, 0)) -> Alignment:
+    """Align ``source`` (n, d) to ``target`` (m, d) pose features; first and last frames meet,
+    or the source's within ``free_ends``.
 
     Parameters
     ----------
@@ -79,6 +81,15 @@ def align(source: np.ndarray, target: np.ndarray, /, *, max_slope: int = 2,
         (time and memory grow with n + m; the band is widened until the best path in it
         keeps clear of its edges). "auto" searches fully up to a million frame pairs
         (1,000 x 1,000 frames), banded beyond.
+    free_ends : (int, int)
+        How many of the source's first and last frames the alignment may leave out: the
+        target's first frame meets one of the source's first ``free_ends[0] + 1`` frames and
+        its last one of the source's last ``free_ends[1] + 1``, where the poses match best (a
+        source cut with a few frames to spare at each end, so that its ends need not be right
+        to the frame). Of such paths, which leave out more or fewer frames, the one of least
+        mean cost per step weight is taken: every frame left out is charged that mean
+        (found by a few rounds of Dinkelbach's iteration), so that shorter paths are not
+        favoured for their fewer steps.
 
     Examples
     --------
@@ -102,17 +113,32 @@ def align(source: np.ndarray, target: np.ndarray, /, *, max_slope: int = 2,
             f"motions of {n} and {m} frames differ in length by more than the slope limit "
             f"{max_slope}; choose frame ranges that hold the same strides"
         )
+    free = tuple(int(np.clip(f, 0, n - 2)) for f in free_ends)
     full = search == "full" or (search == "auto" and n * m <= _FULL_SEARCH_PAIRS)
-    if full or min(n, m) < 2 * _POOLED_FRAMES:
-        path = _search(source, target, np.zeros(n, dtype=np.int64), m, max_slope)
-    else:
-        path = _banded_search(source, target, max_slope)
+    left_out = 0.0  # the charge of a source frame left out at either end
+    for _ in range(_ROUNDS if any(free) else 1):
+        if full or min(n, m) < 2 * _POOLED_FRAMES:
+            path = _search(source, target, np.zeros(n, dtype=np.int64), m, max_slope, free,
+                           left_out)
+        else:
+            path = _banded_search(source, target, max_slope, free, left_out)
+        if path is None or np.isclose(_mean_cost(source, target, path), left_out):
+            break
+        left_out = _mean_cost(source, target, path)
     if path is None:
         raise GaitAnalogyError(
             "no alignment within the slope limit joins the first and last frames"
         )
     source_time, span = _dense_correspondence(path, m)
     return Alignment(path=path, source_time=source_time, span=span)
+
+
+def _mean_cost(source, target, path):
+    """The cost of ``path`` (steps, 2) per unit of its steps' weight (see :func:`_search`)."""
+    steps = np.diff(path, axis=0)
+    weight = steps.sum(axis=1)
+    gaps = source[path[1:, 0]] - target[path[1:, 1]]
+    return float(np.sum(weight * np.einsum("ij,ij->i", gaps, gaps)) / weight.sum())
 
 
 def _steps(max_slope: int) -> list:
@@ -122,7 +148,7 @@ def _steps(max_slope: int) -> list:
     ]
 
 
-def _banded_search(source, target, max_slope):
+def _banded_search(source, target, max_slope, free, left_out):
     """The best path within a band around the alignment of the pooled motions, (steps, 2).
 
     The coarse alignment takes one more frame per step than ``max_slope`` only where pooling
@@ -133,12 +159,13 @@ def _banded_search(source, target, max_slope):
     n_c, m_c = pooled_source.shape[0], pooled_target.shape[0]
     within = max(n_c - 1, m_c - 1) <= max_slope * (min(n_c, m_c) - 1)
     coarse = align(pooled_source, pooled_target,
-                   max_slope=max_slope if within else max_slope + 1).path
+                   max_slope=max_slope if within else max_slope + 1,
+                   free_ends=tuple(f // _POOLED_FRAMES for f in free)).path
     n, m = source.shape[0], target.shape[0]
     radius = _BAND_RADIUS
     while True:
         lo, width = _band_around(coarse, n, m, radius)
-        path = _search(source, target, lo, width, max_slope)
+        path = _search(source, target, lo, width, max_slope, free, left_out)
         if width == m or (path is not None and _clear_of_edges(path, lo, width, m, max_slope)):
             return path
         radius *= 2
@@ -159,7 +186,7 @@ def _band_around(coarse_path, n, m, radius):
     """
     f = _POOLED_FRAMES
     rows, columns = coarse_path[:, 0], coarse_path[:, 1]
-    pooled_rows = rows[-1] + 1
+    pooled_rows = -(-n // f)  # the path may leave out pooled rows at its ends (free ends)
     lo = np.full(pooled_rows, m, dtype=np.int64)
     hi = np.full(pooled_rows, -1, dtype=np.int64)
     np.minimum.at(lo, rows, columns * f)
@@ -181,8 +208,10 @@ def _clear_of_edges(path, lo, width, m, margin):
     return not (near_low | near_high).any()
 
 
-def _search(source, target, lo, width, max_slope):
+def _search(source, target, lo, width, max_slope, free=(0, 0), left_out=0.0):
     """Slope-limited DP over the band ``lo`` (n,), ``width``; the best path, or None.
+    ``free``: the source's first and last frames the path may leave out (see :func:`align`),
+    each charged ``left_out``.
 
     ``lo`` is non-decreasing; source frame i searches target frames lo[i] + (0 .. width - 1).
     The steps (1, k) and (k, 1) have the same weight, so each row takes the diagonal, then per
@@ -218,10 +247,14 @@ def _search(source, target, lo, width, max_slope):
                 np.minimum(cost[r - 1, a: a + width], cost[r - k, d: d + width], out=scratch)
                 scratch += weighted[k - 1, offset]
                 np.minimum(row, scratch, out=row)
-    if not np.isfinite(cost[top + n - 1, pad + m - 1 - lo[n - 1]]):
+            if i <= free[0] and lo[i] == 0:
+                row[0] = left_out * i  # the path may start here
+    ends = np.arange(n - 1 - free[1], n)
+    last = cost[top + ends, pad + m - 1 - lo[ends]] + left_out * (n - 1 - ends)
+    if not np.isfinite(last).any():
         return None
     choice = _choices(cost[top:], distance, lo, pad, steps)
-    return _backtrack(choice, lo.tolist(), m, steps)
+    return _backtrack(choice, lo.tolist(), int(ends[np.argmin(last)]), m, steps)
 
 
 def _band_distances(source, target, lo, width):
@@ -272,10 +305,12 @@ def _choices(cost, distance, lo, pad, steps):
     return choice
 
 
-def _backtrack(choice, lo, m, steps):
-    i, j = choice.shape[0] - 1, m - 1
+def _backtrack(choice, lo, last, m, steps):
+    """The path (steps, 2) ending at source frame ``last``, target frame m - 1, back to the
+    target's first frame (every cell of which is a start)."""
+    i, j = last, m - 1
     path = [(i, j)]
-    while i > 0 or j > 0:
+    while j > 0:
         di, dj = steps[choice[i, j - lo[i]]]
         i, j = i - di, j - dj
         path.append((i, j))
@@ -286,8 +321,8 @@ def _dense_correspondence(path, target_frames):
     """Per target frame: the source time and the span of gathered source frames."""
     source_time = np.empty(target_frames)
     span = np.full((target_frames, 2), -1, dtype=np.int64)
-    source_time[0] = 0.0
-    span[0] = (0, 0)
+    source_time[0] = path[0, 0]
+    span[0] = path[0, 0]
     (i0, j0), (i1, j1) = path[:-1].T, path[1:].T
     dj = j1 - j0
     one = dj == 1  # (1, 1) or (k, 1): gathers source frames i0 + 1 .. i1

@@ -18,6 +18,7 @@ from . import armature, gaits
 from .keys import INPUT_KEYS, RESULT_KEY, TARGET_FRAMES_KEY
 
 ROLES = ("healthy", "affected", "target")
+_SPARE = 0.15  # strides: frames a source cut from its session gets beyond each end, to spare
 
 
 def synthesize(collection, names, *, ranges, standards, weights, max_slope=2, paws="",
@@ -47,7 +48,8 @@ def synthesize(collection, names, *, ranges, standards, weights, max_slope=2, pa
         for role in ("healthy", "affected"):
             matched = [_matched(source, target, notes, like) for source in inputs[role]]
             like = matched[0][3] or like
-            chosen[role] = _normalized([m[:3] for m in matched], size, standards[role])
+            chosen[role] = _normalized([m[:3] + m[4:] for m in matched], size,
+                                       standards[role])
         jobs += [(target, a, a2) for a in chosen["healthy"] for a2 in chosen["affected"]]
     results = []
     for done, (target, a, a2) in enumerate(jobs):
@@ -55,7 +57,8 @@ def synthesize(collection, names, *, ranges, standards, weights, max_slope=2, pa
             (a[2], target.used_phase())
         limbs = None if target.gait is None else gaits.limb_bones(target.obj, target.gait)
         synthesis = analogy.synthesize(a[1], a2[1], target.used_motion(), weights=weights,
-                                       max_slope=max_slope, stride_phases=phases, limbs=limbs)
+                                       max_slope=max_slope, stride_phases=phases, limbs=limbs,
+                                       free_ends=(a[3], a2[3]))
         results.append(_write_result(collection, target, a[0], a2[0], synthesis.motion))
         if progress is not None:
             progress(done + 1, len(jobs))
@@ -131,8 +134,15 @@ class _Input:
     @functools.cached_property
     def phase(self):
         """The stride phase of ``motion``'s frames (:func:`strides.mean_stride_phase`), or None
-        where the strides were not found; found once."""
-        return None if self.gait is None else strides.mean_stride_phase(self.gait.footfalls)
+        where the strides were not found; found once. Of chosen frames, their session's
+        phase where it is known: inside a capture the footfalls before and after a chosen
+        range tell its first and last strides' course, which the range alone cannot."""
+        if self.gait is None:
+            return None
+        if self.explicit and self.session is not None:
+            whole, offset = self.session
+            return strides.mean_stride_phase(whole.footfalls)[offset:offset + self.motion.frames]
+        return strides.mean_stride_phase(self.gait.footfalls)
 
     def used_phase(self):
         return None if self.gait is None else self.phase[slice(*self.used)]
@@ -159,7 +169,7 @@ class _Input:
 def _matched(source, target, notes, like):
     """(armature, the source's motion cut to the gait phases where the target's frames start
     and end, the cut's stride phase (:attr:`_Input.phase`) or None, what a source of the same
-    dog is to be like or None).
+    dog is to be like or None, the cut's frames to spare at its start and end).
 
     Refuses a source whose gait is not the target's. Frames the user chose, or motions whose
     strides cannot be found, are taken as they are; otherwise the source is cut from the
@@ -167,7 +177,9 @@ def _matched(source, target, notes, like):
     the same phases, see :func:`strides.session_frames`), else from the whole strides of
     its steady stretches most like ``like`` (see :func:`strides.matching_strides`), or from
     its longest steady stretch where none holds enough strides; the target's frames are
-    those of its steady stretch. ``like`` is (strides, trunk length m, placement, same dog, phase):
+    those of its steady stretch. A cut from the session gets a few more frames of it at each
+    end (:func:`_spared`), which the analogy's alignments may leave out. ``like`` is
+    (strides, trunk length m, placement, same dog, phase):
     ``placement`` (motion, first frame, last frame) of a motion of the same dog cut before,
     whose first and last poses the cut's ends are moved to, to a part of a frame
     (:func:`cut_ends.matching_frame`); ``same dog`` (that motion's :class:`_Input`, the
@@ -180,13 +192,14 @@ def _matched(source, target, notes, like):
         missing = source if source.gait is None else target
         notes.append(f"{missing.obj.name}: strides not found ({missing.gait_error}); its frames "
                      "are used as they are")
-        return source.obj, source.motion, None, None
+        return source.obj, source.motion, None, None, (0, 0)
     check_compatible(source.gait.pattern, target.gait.pattern, source.obj.name,
                      target.obj.name)
     notes.append(source.used_note())
     if source.explicit:
         return source.obj, source.motion, source.phase, _like(source, source.gait.strides,
-                                                (0, source.motion.frames), source.gait.phase)
+                                                (0, source.motion.frames), source.gait.phase), \
+            (0, 0)
     name = source.obj.name
     phase = target.gait.phase[slice(*target.used)]
     if like is not None and like[4] is not None:
@@ -233,16 +246,21 @@ def _matched(source, target, notes, like):
     if like is not None and like[2] is not None and len(pieces) == 1:
         start, end = _posed(source, pieces[0], like[2], notes)
         first, stop = int(round(start)), int(round(end)) + 1
+        (start, end), free = _spared(source, start, end)
         cut = cut_ends.cut_between(source.motion, start, end)
         cut_phase = np.interp(np.linspace(start, end, cut.frames), np.arange(source.motion.frames),
                               source.phase)
-        return source.obj, cut, cut_phase, _like(source, chosen, (first, stop), None)
+        return source.obj, cut, cut_phase, _like(source, chosen, (first, stop), None), free
+    if len(pieces) == 1:
+        (first, last), free = _spared(source, pieces[0][0], pieces[0][1] - 1)
+        first, stop = int(first), int(last) + 1
+        return source.obj, source.motion.crop(first, stop), source.phase[first:stop], \
+            _like(source, chosen, (first, stop), None), free
     first, stop = pieces[0][0], pieces[-1][1]
     # strides repeated to cover B are joined at whole frames: the joins break the rhythm of
     # the stride, and the timing goes by the pose alignment
-    cut_phase = source.phase[slice(*pieces[0])] if len(pieces) == 1 else None
-    return source.obj, strides.take(source.motion, pieces), cut_phase, \
-        _like(source, chosen, (first, stop) if len(pieces) == 1 else None, None)
+    return source.obj, strides.take(source.motion, pieces), None, \
+        _like(source, chosen, None, None), (0, 0)
 
 
 def _like(source, chosen, frames, phase):
@@ -280,14 +298,26 @@ def _posed(source, piece, placement, notes):
     return start, end
 
 
+def _spared(source, start, end):
+    """((start, end) frames of ``source``, both included, with up to :data:`_SPARE` of a
+    stride more of its motion at each end; (frames to spare at the start, at the end)): the
+    frames added and as many again, which its alignment may leave out where the cut's ends
+    are off the target's phase."""
+    spare = int(round(_SPARE * source.gait.pattern.stride_period * source.gait.footfalls.fps))
+    before = int(min(spare, np.floor(start)))
+    after = int(min(spare, np.floor(source.motion.frames - 1 - end)))
+    return (start - before, end + after), (2 * before, 2 * after)
+
+
 def _normalized(matched, target_size, as_standard):
-    """(label, motion, stride phase) from (armature, motion, stride phase), the motions
-    carried onto the target's proportions (thesis sec. 3.2); a standard has no one phase."""
-    scaled = [(obj.name, scale_locations(m, target_size / armature.rest_size(obj)), phase)
-              for obj, m, phase in matched]
+    """(label, motion, stride phase, frames to spare) from (armature, motion, stride phase,
+    frames to spare), the motions carried onto the target's proportions (thesis sec. 3.2); a
+    standard has no one phase and no frames to spare."""
+    scaled = [(obj.name, scale_locations(m, target_size / armature.rest_size(obj)), phase,
+               free) for obj, m, phase, free in matched]
     if as_standard and len(scaled) > 1:
-        label = "standard(" + "+".join(name for name, _, _ in scaled) + ")"
-        return [(label, standard([m for _, m, _ in scaled]), None)]
+        label = "standard(" + "+".join(name for name, *_ in scaled) + ")"
+        return [(label, standard([m for _, m, *_ in scaled]), None, (0, 0))]
     return scaled
 
 
