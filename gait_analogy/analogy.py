@@ -156,7 +156,9 @@ class Synthesis:
     ``healthy_alignment`` maps A onto B's frames, ``affected_alignment`` A' onto A's (the
     same dog, so a closer match than A' onto B; S_A'->B is the two composed); ``fit`` holds
     a(t), b(t) per DOF on B's frames, in pose space; ``timing`` is B's frames expressed in B' frames
-    (frames_B,), strictly increasing, the curve S_B->B' of eq. 10 before inversion.
+    (frames_B,), strictly increasing, the curve S_B->B' of eq. 10 before inversion; ``used``
+    the (first, last) frames of A and of A' used (fractional for A'), of the motions given
+    (all of them unless they had frames to spare).
     """
 
     motion: Motion
@@ -166,6 +168,7 @@ class Synthesis:
     timing: np.ndarray
     warped_healthy: np.ndarray = field(repr=False)
     warped_affected: np.ndarray = field(repr=False)
+    used: tuple = ()
 
 
 def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
@@ -191,9 +194,11 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     (A onto B, A' onto A) may leave them out (:func:`timewarp.align`), so that where its
     cut's ends are a few frames off the target's phase the poses still meet.
     """
+    used = ((0, healthy.frames - 1), (0, affected.frames - 1))
     if any(free_ends[0]) or any(free_ends[1]):
-        healthy, affected, phase = _trimmed(healthy, affected, target, free_ends, max_slope,
-                                            None if stride_phases is None else stride_phases[0])
+        healthy, affected, phase, used = _trimmed(
+            healthy, affected, target, free_ends, max_slope,
+            None if stride_phases is None else stride_phases[0])
         if stride_phases is not None:
             stride_phases = (phase, stride_phases[1])
     b_motion, travel, b_reference, a_motion, a2_motion, (a_shape, b_shape, a_features,
@@ -245,6 +250,7 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
         timing=timing,
         warped_healthy=warped_healthy,
         warped_affected=warped_affected,
+        used=used,
     )
 
 
@@ -266,7 +272,8 @@ def _prepared(healthy, affected, target):
 
 
 def _trimmed(healthy, affected, target, free_ends, max_slope, healthy_phase):
-    """(A, A', A's stride phase or None) without the frames to spare (``free_ends``, see
+    """(A, A', A's stride phase or None, the frames of each used (see :class:`Synthesis`))
+    without the frames to spare (``free_ends``, see
     :func:`synthesize`) that the alignments leave out: A from the frame where its alignment
     onto B starts to the one where it ends, A' between the (fractional) frames of its
     alignment onto A that show them (:func:`cut_ends.cut_between`)."""
@@ -276,8 +283,9 @@ def _trimmed(healthy, affected, target, free_ends, max_slope, healthy_phase):
     on_healthy = timewarp.refine(a2_features, a_features, timewarp.align(
         a2_features, a_features, max_slope=max_slope, free_ends=free_ends[1]))
     phase = None if healthy_phase is None else healthy_phase[first:last + 1]
-    return healthy.crop(first, last + 1), \
-        cut_ends.cut_between(affected, on_healthy[first], on_healthy[last]), phase
+    ends = float(on_healthy[first]), float(on_healthy[last])
+    return healthy.crop(first, last + 1), cut_ends.cut_between(affected, *ends), phase, \
+        ((first, last), ends)
 
 
 _HARMONICS = 4  # of the stride phase in A''s rhythm: features down to an eighth of a stride

@@ -58,7 +58,11 @@ def synthesize(collection, names, *, ranges, standards, weights, max_slope=2, pa
         limbs = None if target.gait is None else gaits.limb_bones(target.obj, target.gait)
         synthesis = analogy.synthesize(a[1], a2[1], target.used_motion(), weights=weights,
                                        max_slope=max_slope, stride_phases=phases, limbs=limbs,
-                                       free_ends=(a[3], a2[3]))
+                                       free_ends=(a[3][:2], a2[3][:2]))
+        for (label, _, _, (*_, origin)), used in zip((a, a2), synthesis.used, strict=True):
+            if origin is not None:
+                notes.append(f"{label}: frames {origin + used[0]:.1f}-{origin + used[1]:.1f}, "
+                             "where its poses meet those of the motion it is aligned to.")
         results.append(_write_result(collection, target, a[0], a2[0], synthesis.motion))
         if progress is not None:
             progress(done + 1, len(jobs))
@@ -169,7 +173,8 @@ class _Input:
 def _matched(source, target, notes, like):
     """(armature, the source's motion cut to the gait phases where the target's frames start
     and end, the cut's stride phase (:attr:`_Input.phase`) or None, what a source of the same
-    dog is to be like or None, the cut's frames to spare at its start and end).
+    dog is to be like or None, (the cut's frames to spare at its start and end, the action's
+    frame of its first frame or None where it has none to spare)).
 
     Refuses a source whose gait is not the target's. Frames the user chose, or motions whose
     strides cannot be found, are taken as they are; otherwise the source is cut from the
@@ -192,14 +197,14 @@ def _matched(source, target, notes, like):
         missing = source if source.gait is None else target
         notes.append(f"{missing.obj.name}: strides not found ({missing.gait_error}); its frames "
                      "are used as they are")
-        return source.obj, source.motion, None, None, (0, 0)
+        return source.obj, source.motion, None, None, (0, 0, None)
     check_compatible(source.gait.pattern, target.gait.pattern, source.obj.name,
                      target.obj.name)
     notes.append(source.used_note())
     if source.explicit:
         return source.obj, source.motion, source.phase, _like(source, source.gait.strides,
                                                 (0, source.motion.frames), source.gait.phase), \
-            (0, 0)
+            (0, 0, None)
     name = source.obj.name
     phase = target.gait.phase[slice(*target.used)]
     if like is not None and like[4] is not None:
@@ -250,17 +255,18 @@ def _matched(source, target, notes, like):
         cut = cut_ends.cut_between(source.motion, start, end)
         cut_phase = np.interp(np.linspace(start, end, cut.frames), np.arange(source.motion.frames),
                               source.phase)
-        return source.obj, cut, cut_phase, _like(source, chosen, (first, stop), None), free
+        return source.obj, cut, cut_phase, _like(source, chosen, (first, stop), None), \
+            (*free, source.first + start)
     if len(pieces) == 1:
         (first, last), free = _spared(source, pieces[0][0], pieces[0][1] - 1)
         first, stop = int(first), int(last) + 1
         return source.obj, source.motion.crop(first, stop), source.phase[first:stop], \
-            _like(source, chosen, (first, stop), None), free
+            _like(source, chosen, (first, stop), None), (*free, source.first + first)
     first, stop = pieces[0][0], pieces[-1][1]
     # strides repeated to cover B are joined at whole frames: the joins break the rhythm of
     # the stride, and the timing goes by the pose alignment
     return source.obj, strides.take(source.motion, pieces), None, \
-        _like(source, chosen, None, None), (0, 0)
+        _like(source, chosen, None, None), (0, 0, None)
 
 
 def _like(source, chosen, frames, phase):
@@ -310,14 +316,15 @@ def _spared(source, start, end):
 
 
 def _normalized(matched, target_size, as_standard):
-    """(label, motion, stride phase, frames to spare) from (armature, motion, stride phase,
-    frames to spare), the motions carried onto the target's proportions (thesis sec. 3.2); a
-    standard has no one phase and no frames to spare."""
+    """(label, motion, stride phase, spare) from (armature, motion, stride phase, spare), the
+    motions carried onto the target's proportions (thesis sec. 3.2); ``spare``: the frames to
+    spare at the motion's start and end and the action's frame of its first frame (None
+    where it has none to spare). A standard has no one phase and no frames to spare."""
     scaled = [(obj.name, scale_locations(m, target_size / armature.rest_size(obj)), phase,
                free) for obj, m, phase, free in matched]
     if as_standard and len(scaled) > 1:
         label = "standard(" + "+".join(name for name, *_ in scaled) + ")"
-        return [(label, standard([m for _, m, *_ in scaled]), None, (0, 0))]
+        return [(label, standard([m for _, m, *_ in scaled]), None, (0, 0, None))]
     return scaled
 
 
