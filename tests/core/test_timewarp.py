@@ -40,6 +40,22 @@ def test_steps_respect_the_slope_limit():
         assert tuple(path[0]) == (0, 0) and tuple(path[-1]) == (119, 199)
 
 
+@pytest.mark.parametrize("search", ["full", "banded"])
+@pytest.mark.parametrize("ratio", [0.8, 1.0, 1.25])
+def test_free_ends_leave_out_the_source_frames_beyond_the_target(search, ratio):
+    # the target is a stretch of a longer, slower or faster source with 9 frames more before
+    # it and 14 after; given 25 frames to spare at each end, the path starts and ends within
+    # a frame of where the target's first and last frames are in the source
+    whole = sine(int(round(400 * ratio)), cycles=6.0)
+    before, after = 9, 14
+    first = int(round(100 * ratio))
+    source = whole[first - before: int(round(300 * ratio)) + after + 1]
+    target = sine(400, cycles=6.0)[100:301]
+    path = timewarp.align(source, target, free_ends=(25, 25), search=search).path
+    assert abs(path[0, 0] - before) <= 1 and path[0, 1] == 0
+    assert abs(path[-1, 0] - (source.shape[0] - 1 - after)) <= 1 and path[-1, 1] == 200
+
+
 def test_the_three_warping_cases():
     source = np.arange(10.0)[:, None] ** 2
     # (0,0) copy, (2,1) gathers source 1 and 2, (3,3) skips target 2, then copies.
