@@ -4,8 +4,11 @@ For each case, A' and the true B' are A and B with the same known condition; B' 
 A, A', B by the product (``batch.py synthesize --no-cleanup``, as a user runs it) and by the
 baseline (``benchmarks/baseline.py``), and scored against the true B' by joint positions:
 
-- ``err``: RMS distance of every joint (cm), the result brought to the truth's frame count;
-- ``recovered`` = 1 - err(B') / err(B): 1 is the true B', 0 no better than leaving B as it is;
+- ``err``: RMS distance of every joint (cm), frame by frame at the truth's times, so that a
+  wrong duration counts; at the best constant shift of at most a frame (where a clip starts,
+  to within a frame, is a convention and no part of a condition);
+- ``recovered`` = 1 - err(B') / err(B): 1 is the true B', 0 no better than leaving B as it is
+  (B brought to the truth's frame count: at the condition's duration);
 - ``dur``: B''s duration against the true B''s (%).
 
 B' spans the frames of B the product chose (on an uncut session its steady stretch; batch.py
@@ -87,8 +90,24 @@ def joint_positions(bvh, joints, metres, y_up):
 def error_cm(result, truth):
     """RMS joint distance (cm) of ``result`` (frames, joints, 3) brought to ``truth``'s frames."""
     flat = result.reshape(result.shape[0], -1)
-    same = resample(flat, np.linspace(0, result.shape[0] - 1, truth.shape[0]))
-    return 100 * float(np.sqrt(np.mean(np.sum((same.reshape(truth.shape) - truth) ** 2, 2))))
+    return _rms_cm(resample(flat, np.linspace(0, result.shape[0] - 1, truth.shape[0])), truth)
+
+
+_SHIFTS = np.linspace(-1.0, 1.0, 21)  # frames: where a clip starts, to within a frame
+
+
+def timed_error_cm(result, result_fps, truth, truth_fps):
+    """RMS joint distance (cm) of ``result`` (frames, joints, 3) against ``truth``, frame by
+    frame at the same time (a wrong duration counts), at the best constant shift of at most
+    a frame (which frame of the motion a clip starts on is a convention, not a condition)."""
+    flat = result.reshape(result.shape[0], -1)
+    frames = np.arange(truth.shape[0]) * (result_fps / truth_fps)
+    return min(_rms_cm(resample(flat, np.clip(frames + shift, 0, result.shape[0] - 1)), truth)
+               for shift in _SHIFTS)
+
+
+def _rms_cm(flat, truth):
+    return 100 * float(np.sqrt(np.mean(np.sum((flat.reshape(truth.shape) - truth) ** 2, 2))))
 
 
 def score(case, result, metres, y_up, stretch=None):
@@ -106,7 +125,8 @@ def score(case, result, metres, y_up, stretch=None):
         target = ba.cropped(target, *stretch)
     joints = truth.joints
     true = joint_positions(truth, joints, case.metres, case.y_up)
-    error = error_cm(joint_positions(result, joints, metres, y_up), true)
+    error = timed_error_cm(joint_positions(result, joints, metres, y_up), result.fps,
+                           true, truth.fps)
     recovered = 1 - error / error_cm(joint_positions(target, joints, case.metres, case.y_up),
                                      true)
     duration = 100 * (result.frames * result.frame_time / (truth.frames * truth.frame_time) - 1)

@@ -220,16 +220,19 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
                         weights=weights, max_slope=max_slope)
         # the pose alignment's first frames are matched by force and say nothing of a delay
         timing = timing - timing[0]
-        duration = timing[-1]
+        first, last = 0, int(np.floor(timing[-1] + _LAST_FRAME))
     else:
-        *on_b, stretch = phase_timing(*stride_phases, affected_on_healthy,
-                                      fps=(a_motion.fps, b_motion.fps))
+        *on_b, _ = phase_timing(*stride_phases, affected_on_healthy,
+                                fps=(a_motion.fps, b_motion.fps))
         timing = retime(*on_b, fps=b_motion.fps, weights=weights, max_slope=max_slope)
-        duration = stretch * (b_motion.frames - 1)  # the rhythm moves frames, not the length
-    # B' frame k at B' time k, the frames B's timing reaches (and one it misses by less
-    # than the fit's smoothing)
-    count = int(np.floor(duration + _LAST_FRAME)) + 1
-    frames = np.interp(np.arange(count, dtype=np.float64), timing, np.arange(timing.size))
+        # B's first and last frames fall where A''s rhythm puts them (B' time 0 is B's time
+        # 0, the rhythm is zero on average): B' is the whole B' frames between
+        start, end = on_b[1][0] * b_motion.fps, on_b[1][-1] * b_motion.fps
+        first, last = int(np.ceil(start)), int(np.floor(end))
+    # B' frame k at B' time first + k
+    count = last - first + 1
+    frames = np.interp(first + np.arange(count, dtype=np.float64), timing,
+                       np.arange(timing.size))
     result = b_motion.with_values(timewarp.resample(aligned_result, frames))
     travel = moved(travel, pose_space.distance_at(aligned_result, b_motion, frames[0]))
     result = pose_space.from_pose_space(result, b_reference)

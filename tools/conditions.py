@@ -292,13 +292,19 @@ def _retiming(count, phase, cond):
     """Source times (float frames, (out frames,)) of the affected frames: each stride
     ``slower`` times as long, time hurried and lingered inside it (``phase``: (count,)).
 
-    A capture that starts or ends inside a stride would need healthy moments before its
-    first frame or after its last; the affected frames that would show them are left out
-    (never shown as the first or last frame held still)."""
+    The affected clock runs on both sides of the healthy one's first frame as far as the
+    healthy frames reach: the affected motion shows every healthy frame, from the first to
+    the last, however the rhythm hurries the stride it starts and ends in.
+    """
     frames = np.arange(count, dtype=np.float64)
-    out = int(np.floor((count - 1) * cond.slower)) + 1
-    clock = np.arange(out) / cond.slower
-    source_phase = np.interp(clock, frames, phase)
+    per_frame = float(np.median(np.diff(phase)))  # strides
+    margin = int(np.ceil(cond.slower / per_frame)) + 2  # more than a stride of frames
+    clock = np.arange(-margin, int(np.floor((count - 1) * cond.slower)) + margin + 1)
+    healthy = clock / cond.slower
+    source_phase = np.interp(healthy, frames, phase)
+    source_phase += np.where(healthy < 0, healthy, 0) * (phase[1] - phase[0])
+    source_phase += np.where(healthy > count - 1, healthy - (count - 1), 0) * \
+        (phase[-1] - phase[-2])
     warped = source_phase + cond.hurry / (2 * np.pi) * np.sin(2 * np.pi * source_phase)
     inside = (warped >= phase[0]) & (warped <= phase[-1])
     return np.interp(warped[inside], phase, frames)
