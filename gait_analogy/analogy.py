@@ -220,17 +220,18 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
                         weights=weights, max_slope=max_slope)
         # the pose alignment's first frames are matched by force and say nothing of a delay
         timing = timing - timing[0]
-        first, last = 0, int(np.floor(timing[-1] + _LAST_FRAME))
+        first, last = 0.0, timing[-1]
     else:
         *on_b, _ = phase_timing(*stride_phases, affected_on_healthy,
                                 fps=(a_motion.fps, b_motion.fps))
         timing = retime(*on_b, fps=b_motion.fps, weights=weights, max_slope=max_slope)
-        # B's first and last frames fall where A''s rhythm puts them (B' time 0 is B's time
-        # 0, the rhythm is zero on average): B' is the whole B' frames between
+        # B's first and last frames fall where A''s rhythm puts them: B' starts with B's
+        # first frame and holds as many frames as the rhythm puts between the two
         start, end = on_b[1][0] * b_motion.fps, on_b[1][-1] * b_motion.fps
-        first, last = int(np.ceil(start)), int(np.floor(end))
-    # B' frame k at B' time first + k
-    count = last - first + 1
+        first, last = timing[0], timing[0] + end - start
+    # B' frame k at B' time first + k, to the last frame B's timing reaches (or misses by less
+    # than the fit's smoothing)
+    count = int(np.floor(last - first + _LAST_FRAME)) + 1
     frames = np.interp(first + np.arange(count, dtype=np.float64), timing,
                        np.arange(timing.size))
     result = b_motion.with_values(timewarp.resample(aligned_result, frames))
