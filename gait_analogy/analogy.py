@@ -229,16 +229,20 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
                         weights=weights, max_slope=max_slope)
         # the pose alignment's first frames are matched by force and say nothing of a delay
         timing = timing - timing[0]
-        duration = timing[-1]
+        first, last = 0.0, timing[-1]
     else:
-        *on_b, stretch = phase_timing(*stride_phases, affected_on_healthy,
-                                      fps=(a_motion.fps, b_motion.fps))
+        *on_b, _ = phase_timing(*stride_phases, affected_on_healthy,
+                                fps=(a_motion.fps, b_motion.fps))
         timing = retime(*on_b, fps=b_motion.fps, weights=weights, max_slope=max_slope)
-        duration = stretch * (b_motion.frames - 1)  # the rhythm moves frames, not the length
-    # B' frame k at B' time k, the frames B's timing reaches (and one it misses by less
+        # B's first and last frames fall where A''s rhythm puts them: B' starts with B's
+        # first frame and holds as many frames as the rhythm puts between the two
+        start, end = on_b[1][0] * b_motion.fps, on_b[1][-1] * b_motion.fps
+        first, last = timing[0], timing[0] + end - start
+    # B' frame k at B' time first + k, to the last frame B's timing reaches (or misses by less
     # than the fit's smoothing)
-    count = int(np.floor(duration + _LAST_FRAME)) + 1
-    frames = np.interp(np.arange(count, dtype=np.float64), timing, np.arange(timing.size))
+    count = int(np.floor(last - first + _LAST_FRAME)) + 1
+    frames = np.interp(first + np.arange(count, dtype=np.float64), timing,
+                       np.arange(timing.size))
     result = b_motion.with_values(timewarp.resample(aligned_result, frames))
     travel = moved(travel, pose_space.distance_at(aligned_result, b_motion, frames[0]))
     result = pose_space.from_pose_space(result, b_reference)
