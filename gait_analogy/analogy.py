@@ -24,6 +24,13 @@ Conventions that make the result meaningful whatever the units:
 - **A DOF that does not move.** Where x carries no information (A's spread under 1e-6 of the
   pair's), a = 1 and b is the smoothed offset; elsewhere a small ``eps`` pull of a towards 1
   keeps the system well-posed. Never NaN.
+- **A scale only where the change is one** (``min_scale_share``, the spatial fit's 0.9). With
+  b(t) nearly free, a(t) is set by the curves' details: a change that comes and goes with the
+  stride (a paw lifted higher at mid-swing, a stiffer swing) is taken in part for a scale of
+  the whole swing, and that scale, applied to B's own swing, changes B at every phase. Where a
+  constant scale of A's curve (least squares) explains less than that share of the variance
+  of A''s change y - x, the DOF gets a = 1 and the change is carried as it is at each moment,
+  b(t) = y - x smoothed; where it explains more (a hip's range cut by a third), a(t) is fitted.
 
 The normal equations form a symmetric positive definite system with bandwidth 2 when a and b
 are interleaved, solved by banded Cholesky in O(frames) per DOF.
@@ -50,6 +57,7 @@ _PRIOR_A = 1e-6
 _SPREAD_FLOOR = 1e-9
 _LAST_FRAME = 0.1  # B' keeps a last frame its timing misses by less than this (frames)
 _STILL = 1e-6  # A's spread, relative to A and A' together, below which a DOF does not move
+SCALE_SHARE = 0.9  # of A''s change that a scale must explain to be carried as a (spatial fit)
 
 
 @dataclass(frozen=True)
@@ -83,8 +91,12 @@ class Fit:
 
 
 def fit(healthy: np.ndarray, affected: np.ndarray, /, *, weights: Weights = Weights(),
-        fps: float = REFERENCE_FPS) -> Fit:
+        fps: float = REFERENCE_FPS, min_scale_share: float = 0.0) -> Fit:
     """Fit ``affected ~ a * healthy + b`` per DOF on time-aligned curves of shape (frames, dofs).
+
+    ``min_scale_share`` (0 to 1): DOFs whose change from ``healthy`` to ``affected`` a constant
+    scale of ``healthy`` explains less of (share of its variance) get a = 1 (see the module
+    docstring); 0 fits a(t) everywhere.
 
     Examples
     --------
@@ -112,9 +124,26 @@ def fit(healthy: np.ndarray, affected: np.ndarray, /, *, weights: Weights = Weig
     rate = (fps / REFERENCE_FPS) ** 2
     a, b = _solve(xn, yn, weights.wa * rate, weights.wb * rate)
     still = np.sqrt(np.mean(xn**2, axis=0)) < _STILL
+    if min_scale_share > 0:
+        still |= scale_share(xn, yn) < min_scale_share
     a[:, still] = 1.0
     b[:, still] = _smooth(yn[:, still] - xn[:, still], weights.wb * rate)
     return Fit(a=a, b=b * spread, source_mean=mean)
+
+
+def scale_share(healthy: np.ndarray, affected: np.ndarray, /) -> np.ndarray:
+    """Per DOF (dofs,), the share of the variance of the change ``affected - healthy`` that a
+    constant scale of ``healthy`` explains (least squares), both (frames, dofs) about
+    ``healthy``'s mean: 1 for a pure change of range, near 0 for a change that comes and goes
+    at some phases."""
+    x = np.asarray(healthy, dtype=np.float64)
+    change = np.asarray(affected, dtype=np.float64) - x
+    change = change - change.mean(axis=0)
+    x = x - x.mean(axis=0)
+    power = np.sum(x**2, axis=0)
+    covariance = np.sum(change * x, axis=0)
+    explained = covariance**2 / np.maximum(power, np.finfo(float).tiny)
+    return explained / np.maximum(np.sum(change**2, axis=0), np.finfo(float).tiny)
 
 
 def _smooth(y, w):
@@ -209,7 +238,8 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
         warped_affected[:, carried] = timewarp.resample(
             a2_motion.values[:, carried],
             np.interp(healthy_time, np.arange(a_motion.frames), affected_on_healthy))
-    spatial = fit(warped_healthy, warped_affected, weights=weights, fps=b_motion.fps)
+    spatial = fit(warped_healthy, warped_affected, weights=weights, fps=b_motion.fps,
+                  min_scale_share=SCALE_SHARE)
     aligned_result = spatial.apply(b_motion.values)
     if stride_phases is None:
         # A's seconds in B's: a change of rhythm within A's strides carries over in proportion

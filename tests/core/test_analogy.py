@@ -27,6 +27,42 @@ def test_fit_recovers_a_constant_scale_and_offset():
     assert np.allclose(fit.b, 4.0, atol=1e-2)
 
 
+def mid_swing_change(degrees=12.0):
+    """Three strides of a joint's swing (degrees, (180, 1)) and the same with ``degrees`` more
+    flexion for a fifth of each stride around mid-swing (a paw lifted higher), plus noise."""
+    phase = np.arange(180)[:, None] / 60.0
+    healthy = 20 * np.sin(2 * np.pi * phase) + 6 * np.sin(4 * np.pi * phase + 1.0)
+    distance = (phase - 0.8 + 0.5) % 1.0 - 0.5
+    window = np.where(np.abs(distance) < 0.2, np.cos(np.pi * distance / 0.4) ** 2, 0.0)
+    noise = np.random.default_rng(2).normal(0.0, 0.3, phase.shape)
+    return healthy, healthy + degrees * window + noise, window
+
+
+def test_a_change_at_some_phases_is_carried_as_it_is_not_as_a_scale():
+    """A change that comes and goes with the stride is carried to a dog that swings 40 % further
+    at those phases only: within 1.5 degrees there, within 1 degree elsewhere. Fitted with
+    a(t) (the change in part taken for a scale of the whole swing) it moved the other phases
+    of the bigger swing by up to 2.4 degrees (a = 0.71)."""
+    healthy, affected, window = mid_swing_change()
+    target = 1.4 * healthy
+    for share, elsewhere in ((analogy.SCALE_SHARE, 1.0), (0.0, 2.0)):
+        change = analogy.fit(healthy, affected, min_scale_share=share).apply(target) - target
+        outside = np.abs(change[window == 0]).max()
+        if share:
+            assert outside < elsewhere, outside
+            assert np.abs(change - 12.0 * window).max() < 1.5
+        else:
+            assert outside > elsewhere, outside
+
+
+def test_a_change_of_range_is_still_carried_as_a_scale():
+    """A swing cut by a third (with capture noise) is a scale: a = 0.65 within 0.02."""
+    healthy, _, _ = mid_swing_change()
+    noise = np.random.default_rng(3).normal(0.0, 0.3, healthy.shape)
+    fit = analogy.fit(healthy, 0.65 * healthy + noise, min_scale_share=analogy.SCALE_SHARE)
+    assert np.allclose(fit.a, 0.65, atol=0.02)
+
+
 def test_a_constant_dof_gives_a_one_and_the_offset():
     healthy = np.full((200, 1), 12.0)
     affected = np.full((200, 1), 15.0)
