@@ -240,6 +240,8 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
             np.interp(healthy_time, np.arange(a_motion.frames), affected_on_healthy))
     spatial = fit(warped_healthy, warped_affected, weights=weights, fps=b_motion.fps,
                   min_scale_share=SCALE_SHARE)
+    if stride_phases is not None:
+        spatial = travel_over_strides(spatial, b_motion, stride_phases[1])
     aligned_result = spatial.apply(b_motion.values)
     if stride_phases is None:
         # A's seconds in B's: a change of rhythm within A's strides carries over in proportion
@@ -272,6 +274,29 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
         warped_healthy=warped_healthy,
         warped_affected=warped_affected,
     )
+
+
+def travel_over_strides(spatial: Fit, motion: Motion, phase: np.ndarray, /) -> Fit:
+    """``spatial`` with b(t) of the root's travel (its distance along and across the heading)
+    smoothed over a stride of ``motion`` (B; ``phase`` (frames,) its stride phase).
+
+    A' is compared with A at the frames its alignment gives, a few tenths of a frame off,
+    and at a trot that is a centimetre of travel; what changes the distance inside a stride
+    is carried by the timing. The smoothing weight is the stride's frames squared (a(t), b(t)
+    smoothing of :func:`fit` in frames).
+    """
+    phase = np.asarray(phase, dtype=np.float64)
+    strides = phase[-1] - phase[0]
+    if not strides > 0:
+        return spatial
+    stride_frames = (phase.size - 1) / strides
+    columns = [motion.index(f"{motion.root}.loc_{axis}") for axis in "xy"]
+    b = spatial.b.copy()
+    frames = np.arange(b.shape[0], dtype=np.float64)
+    line = np.polynomial.polynomial.polyfit(frames, b[:, columns], 1)
+    trend = np.polynomial.polynomial.polyval(frames, line).T
+    b[:, columns] = trend + _smooth(b[:, columns] - trend, stride_frames**2)
+    return Fit(a=spatial.a, b=b, source_mean=spatial.source_mean)
 
 
 _HARMONICS = 4  # of the stride phase in A''s rhythm: features down to an eighth of a stride

@@ -63,6 +63,27 @@ def test_a_change_of_range_is_still_carried_as_a_scale():
     assert np.allclose(fit.a, 0.65, atol=0.02)
 
 
+def test_the_travel_keeps_what_changes_over_strides_not_inside_one(labrador):
+    """b(t) of the root's travel with a steady change of speed (2 cm a stride) and a wobble
+    inside each stride (the alignment's tenths of a frame at a trot, 5 mm): the trend stays
+    within 1 mm, the wobble is cut to a fifth, the other DOFs keep their b(t)."""
+    frames = np.arange(labrador.frames, dtype=np.float64)
+    phase = frames / 50.0  # a stride of 50 frames
+    rng = np.random.default_rng(4)
+    b = rng.normal(size=labrador.values.shape)
+    travel = [labrador.index(f"{labrador.root}.loc_{axis}") for axis in "xy"]
+    trend = 0.02 * phase
+    wobble = 0.005 * np.sin(2 * np.pi * phase)
+    b[:, travel[0]] = trend + wobble
+    b[:, travel[1]] = wobble
+    spatial = analogy.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
+    kept = analogy.travel_over_strides(spatial, labrador, phase)
+    assert np.abs(kept.b[:, travel[0]] - trend).max() < 0.001
+    assert np.abs(kept.b[:, travel[1]]).max() < 0.2 * 0.005
+    others = np.setdiff1d(np.arange(b.shape[1]), travel)
+    np.testing.assert_array_equal(kept.b[:, others], b[:, others])
+
+
 def test_a_constant_dof_gives_a_one_and_the_offset():
     healthy = np.full((200, 1), 12.0)
     affected = np.full((200, 1), 15.0)
