@@ -278,12 +278,15 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
 
 def travel_over_strides(spatial: Fit, motion: Motion, phase: np.ndarray, /) -> Fit:
     """``spatial`` with b(t) of the root's travel (its distance along and across the heading)
-    smoothed over a stride of ``motion`` (B; ``phase`` (frames,) its stride phase).
+    kept as what changes over strides and what repeats in every stride of ``motion`` (B;
+    ``phase`` (frames,) its stride phase), the rest smoothed over a stride.
 
-    A' is compared with A at the frames its alignment gives, a few tenths of a frame off,
-    and at a trot that is a centimetre of travel; what changes the distance inside a stride
-    is carried by the timing. The smoothing weight is the stride's frames squared (a(t), b(t)
-    smoothing of :func:`fit` in frames).
+    A' is compared with A at the frames its alignment gives, a few tenths of a frame off and
+    not the same in every stride, and at a trot that is a centimetre of travel. The change of
+    the distance is taken as a linear trend (a steady change of speed), the first four
+    harmonics of the stride phase (a lurch in every stride, fitted by least squares) and the
+    remainder smoothed with weight the stride's frames squared (:func:`fit`'s smoothing, in
+    frames).
     """
     phase = np.asarray(phase, dtype=np.float64)
     strides = phase[-1] - phase[0]
@@ -295,12 +298,22 @@ def travel_over_strides(spatial: Fit, motion: Motion, phase: np.ndarray, /) -> F
     frames = np.arange(b.shape[0], dtype=np.float64)
     line = np.polynomial.polynomial.polyfit(frames, b[:, columns], 1)
     trend = np.polynomial.polynomial.polyval(frames, line).T
-    b[:, columns] = trend + _smooth(b[:, columns] - trend, stride_frames**2)
+    residual = b[:, columns] - trend
+    waves = _stride_waves(phase, _HARMONICS)
+    periodic = waves @ np.linalg.lstsq(waves, residual, rcond=None)[0]
+    b[:, columns] = trend + periodic + _smooth(residual - periodic, stride_frames**2)
     return Fit(a=spatial.a, b=b, source_mean=spatial.source_mean)
 
 
 _HARMONICS = 4  # of the stride phase in A''s rhythm: features down to an eighth of a stride
 _END_FRAMES = 0.05  # share of A's frames at each end left out of the rhythm's fit
+
+
+def _stride_waves(phase, harmonics: int) -> np.ndarray:
+    """Cosines and sines of the first ``harmonics`` harmonics of the stride phase,
+    (frames, 2 * harmonics)."""
+    angle = 2 * np.pi * np.outer(np.asarray(phase, dtype=np.float64), np.arange(1, harmonics + 1))
+    return np.hstack([np.cos(angle), np.sin(angle)])
 
 
 def stride_rhythm(healthy_phase: np.ndarray, affected_on_healthy: np.ndarray, /) -> tuple:
@@ -319,8 +332,7 @@ def stride_rhythm(healthy_phase: np.ndarray, affected_on_healthy: np.ndarray, /)
     harmonics = _HARMONICS if phase[-1] - phase[0] >= 2 else int(phase[-1] - phase[0] >= 1)
 
     def waves(at):
-        angle = 2 * np.pi * np.outer(np.asarray(at, dtype=np.float64), np.arange(1, harmonics + 1))
-        return np.hstack([np.cos(angle), np.sin(angle)])
+        return _stride_waves(at, harmonics)
 
     end = int(np.ceil(_END_FRAMES * phase.size))
     kept = slice(end, phase.size - end) if phase.size - 2 * end >= 4 * harmonics + 4 else \

@@ -63,23 +63,27 @@ def test_a_change_of_range_is_still_carried_as_a_scale():
     assert np.allclose(fit.a, 0.65, atol=0.02)
 
 
-def test_the_travel_keeps_what_changes_over_strides_not_inside_one(labrador):
-    """b(t) of the root's travel with a steady change of speed (2 cm a stride) and a wobble
-    inside each stride (the alignment's tenths of a frame at a trot, 5 mm): the trend stays
-    within 1 mm, the wobble is cut to a fifth, the other DOFs keep their b(t)."""
+def test_the_travel_keeps_what_repeats_in_every_stride_not_what_differs(labrador):
+    """b(t) of the root's travel with a steady change of speed (2 cm a stride), a lurch in
+    every stride (3 mm) and a wobble that differs from stride to stride (the alignment's
+    tenths of a frame at a trot, 5 mm): the trend and the lurch stay within 1 mm RMS, the
+    wobble is cut to a quarter of its RMS, the other DOFs keep their b(t)."""
     frames = np.arange(labrador.frames, dtype=np.float64)
     phase = frames / 50.0  # a stride of 50 frames
-    rng = np.random.default_rng(4)
-    b = rng.normal(size=labrador.values.shape)
+    b = np.random.default_rng(4).normal(size=labrador.values.shape)
     travel = [labrador.index(f"{labrador.root}.loc_{axis}") for axis in "xy"]
-    trend = 0.02 * phase
-    wobble = 0.005 * np.sin(2 * np.pi * phase)
-    b[:, travel[0]] = trend + wobble
+    kept_part = 0.02 * phase + 0.003 * np.sin(2 * np.pi * phase + 0.5)
+    wobble = 0.005 * np.sin(2 * np.pi * 2.5 * phase)
+    b[:, travel[0]] = kept_part + wobble
     b[:, travel[1]] = wobble
     spatial = analogy.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
     kept = analogy.travel_over_strides(spatial, labrador, phase)
-    assert np.abs(kept.b[:, travel[0]] - trend).max() < 0.001
-    assert np.abs(kept.b[:, travel[1]]).max() < 0.2 * 0.005
+
+    def rms(values):
+        return float(np.sqrt(np.mean(values**2)))
+
+    assert rms(kept.b[:, travel[0]] - kept_part) < 0.001
+    assert rms(kept.b[:, travel[1]]) < 0.25 * rms(wobble)
     others = np.setdiff1d(np.arange(b.shape[1]), travel)
     np.testing.assert_array_equal(kept.b[:, others], b[:, others])
 
