@@ -204,7 +204,8 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     warped_affected = timewarp.resample(a2_motion.values, affected_time)
     if limbs:
         affected_on_healthy = limb_rhythm.shared_rhythm(a2_features, a_features, a_motion,
-                                                        limbs, affected_on_healthy, max_slope)
+                                                        limbs, affected_on_healthy, max_slope,
+                                                        around=affected_alignment)
         carried = limb_rhythm.carried_by_limbs(a_motion, limbs)
         warped_affected[:, carried] = timewarp.resample(
             a2_motion.values[:, carried],

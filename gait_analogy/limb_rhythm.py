@@ -17,21 +17,23 @@ from .motion import Motion
 
 
 def shared_rhythm(affected: np.ndarray, healthy: np.ndarray, motion: Motion, limbs,
-                  whole: np.ndarray, max_slope: int = 2) -> np.ndarray:
+                  whole: np.ndarray, max_slope: int = 2,
+                  around: timewarp.Alignment | None = None) -> np.ndarray:
     """A''s frame at each of A's frames (frames_A,) as A's limbs share it.
 
     ``affected`` and ``healthy`` are the pose features (frames, dofs) of A' and A in
     ``motion``'s DOF order; ``limbs`` the joint names of each limb, top to paw; ``whole``
     (frames_A,) the alignment on the whole pose, which takes part in the median as a fifth.
+    The limbs are aligned together (:func:`timewarp.align_all`), on long motions within a band
+    around ``around``, the whole pose's alignment, where given.
     """
-    times = [np.asarray(whole, dtype=np.float64)]
-    for limb in limbs:
-        columns = [motion.index(f"{joint}.rot_{axis}") for joint in limb for axis in "xyz"
-                   if f"{joint}.rot_{axis}" in motion.dof_names]
-        if columns:
-            alignment = timewarp.align(affected[:, columns], healthy[:, columns],
-                                       max_slope=max_slope)
-            times.append(timewarp.refine(affected[:, columns], healthy[:, columns], alignment))
+    limb_columns = [[motion.index(f"{joint}.rot_{axis}") for joint in limb for axis in "xyz"
+                     if f"{joint}.rot_{axis}" in motion.dof_names] for limb in limbs]
+    pairs = [(affected[:, columns], healthy[:, columns]) for columns in limb_columns if columns]
+    alignments = timewarp.align_all(pairs, max_slope=max_slope, around=around) if pairs else []
+    times = [np.asarray(whole, dtype=np.float64)] + [
+        timewarp.refine(source, target, alignment)
+        for (source, target), alignment in zip(pairs, alignments, strict=True)]
     return np.maximum.accumulate(np.median(times, axis=0))
 
 

@@ -31,7 +31,7 @@ from scipy.interpolate import make_interp_spline
 
 from .errors import GaitAnalogyError
 
-_BLOCK_ROWS = 256  # source frames whose distances are computed at once
+_BLOCK_ROWS = 256  # at most this many source frames' distances are computed at once
 _FULL_SEARCH_PAIRS = 1_000_000
 _POOLED_FRAMES = 4  # frames per frame of the coarse alignment
 _BAND_RADIUS = 128  # frames searched either side of the coarse alignment's cells
@@ -88,9 +88,27 @@ def align(source: np.ndarray, target: np.ndarray, /, *, max_slope: int = 2,
     >>> a.target_frames, float(a.source_time[-1])
     (90, 44.0)
     """
-    source = np.asarray(source, dtype=np.float64)
-    target = np.asarray(target, dtype=np.float64)
-    n, m = source.shape[0], target.shape[0]
+    return align_all([(source, target)], max_slope=max_slope, search=search)[0]
+
+
+def align_all(pairs, /, *, max_slope: int = 2, search: str = "auto",
+              around: Alignment | None = None) -> list:
+    """:func:`align` of several (source, target) pairs at once, one :class:`Alignment` each.
+
+    Every source has the same number of frames n, every target m; the features of each pair
+    may differ (the limbs of one motion, say). The pairs are searched together, one
+    vectorised step per source frame for all of them, each in its own band and with the
+    path it would have alone. ``around``: an alignment of the same frames (on other
+    features, the whole pose, say); a banded search then keeps to a band around its path
+    instead of aligning each pair's pooled motions first.
+    """
+    pairs = [(np.asarray(s, dtype=np.float64), np.asarray(t, dtype=np.float64))
+             for s, t in pairs]
+    lengths = {(s.shape[0], t.shape[0]) for s, t in pairs}
+    if len(lengths) != 1:
+        raise GaitAnalogyError(f"motions aligned together must share their lengths; got "
+                               f"{sorted(lengths)} frames")
+    (n, m), = lengths
     if max_slope < 2:
         raise GaitAnalogyError(f"max_slope must be at least 2; got {max_slope}")
     if search not in ("auto", "full", "banded"):
@@ -102,17 +120,22 @@ def align(source: np.ndarray, target: np.ndarray, /, *, max_slope: int = 2,
             f"motions of {n} and {m} frames differ in length by more than the slope limit "
             f"{max_slope}; choose frame ranges that hold the same strides"
         )
+    sources, targets = [s for s, _ in pairs], [t for _, t in pairs]
     full = search == "full" or (search == "auto" and n * m <= _FULL_SEARCH_PAIRS)
     if full or min(n, m) < 2 * _POOLED_FRAMES:
-        path = _search(source, target, np.zeros(n, dtype=np.int64), m, max_slope)
+        band = (np.zeros(n, dtype=np.int64), m)
+        paths = _search(sources, targets, [band] * len(pairs), max_slope)
     else:
-        path = _banded_search(source, target, max_slope)
-    if path is None:
+        paths = _banded_search(sources, targets, max_slope, around)
+    if any(path is None for path in paths):
         raise GaitAnalogyError(
             "no alignment within the slope limit joins the first and last frames"
         )
-    source_time, span = _dense_correspondence(path, m)
-    return Alignment(path=path, source_time=source_time, span=span)
+    alignments = []
+    for path in paths:
+        source_time, span = _dense_correspondence(path, m)
+        alignments.append(Alignment(path=path, source_time=source_time, span=span))
+    return alignments
 
 
 def _steps(max_slope: int) -> list:
@@ -122,26 +145,38 @@ def _steps(max_slope: int) -> list:
     ]
 
 
-def _banded_search(source, target, max_slope):
-    """The best path within a band around the alignment of the pooled motions, (steps, 2).
+def _banded_search(sources, targets, max_slope, around=None):
+    """The best path of each pair within a band around the alignment of its pooled motions,
+    or around the alignment ``around`` of the same frames.
 
     The coarse alignment takes one more frame per step than ``max_slope`` only where pooling
-    rounds the lengths beyond the limit. The band is doubled until the path found keeps
+    rounds the lengths beyond the limit. A pair's band is doubled until the path found keeps
     ``max_slope`` frames clear of its inner edges; at the full width this is the full search.
     """
-    pooled_source, pooled_target = _pool(source), _pool(target)
-    n_c, m_c = pooled_source.shape[0], pooled_target.shape[0]
-    within = max(n_c - 1, m_c - 1) <= max_slope * (min(n_c, m_c) - 1)
-    coarse = align(pooled_source, pooled_target,
-                   max_slope=max_slope if within else max_slope + 1).path
-    n, m = source.shape[0], target.shape[0]
-    radius = _BAND_RADIUS
-    while True:
-        lo, width = _band_around(coarse, n, m, radius)
-        path = _search(source, target, lo, width, max_slope)
-        if width == m or (path is not None and _clear_of_edges(path, lo, width, m, max_slope)):
-            return path
+    n, m = sources[0].shape[0], targets[0].shape[0]
+    if around is not None:
+        coarse, scale = [around.path] * len(sources), 1
+    else:
+        pooled = [(_pool(source), _pool(target))
+                  for source, target in zip(sources, targets, strict=True)]
+        n_c, m_c = pooled[0][0].shape[0], pooled[0][1].shape[0]
+        within = max(n_c - 1, m_c - 1) <= max_slope * (min(n_c, m_c) - 1)
+        coarse = [alignment.path for alignment in
+                  align_all(pooled, max_slope=max_slope if within else max_slope + 1)]
+        scale = _POOLED_FRAMES
+    paths = [None] * len(sources)
+    pending, radius = list(range(len(sources))), _BAND_RADIUS
+    while pending:
+        bands = [_band_around(coarse[p], n, m, radius, scale) for p in pending]
+        found = _search([sources[p] for p in pending], [targets[p] for p in pending], bands,
+                        max_slope)
+        for p, (lo, width), path in zip(pending, bands, found, strict=True):
+            if width == m or (path is not None and
+                              _clear_of_edges(path, lo, width, m, max_slope)):
+                paths[p] = path
+        pending = [p for p in pending if paths[p] is None]
         radius *= 2
+    return paths
 
 
 def _pool(features):
@@ -151,13 +186,13 @@ def _pool(features):
     return np.add.reduceat(features, starts, axis=0) / counts
 
 
-def _band_around(coarse_path, n, m, radius):
-    """Band of the full grid around a path of the pooled grid: (lo (n,) int64, width).
+def _band_around(coarse_path, n, m, radius, f):
+    """Band of the full grid around a path of the grid pooled over ``f`` frames (1: the
+    full grid itself): (lo (n,) int64, width).
 
     Each source frame i searches target frames lo[i] .. lo[i] + width - 1: the frames of the
     pooled cells the path crosses, widened by ``radius`` target frames on each side.
     """
-    f = _POOLED_FRAMES
     rows, columns = coarse_path[:, 0], coarse_path[:, 1]
     pooled_rows = rows[-1] + 1
     lo = np.full(pooled_rows, m, dtype=np.int64)
@@ -173,6 +208,13 @@ def _band_around(coarse_path, n, m, radius):
     return np.minimum(lo, m - width), width
 
 
+def _common_band(bands, m):
+    """One band (lo (n,), width) of an m-frame target that holds every band (lo, width)."""
+    lo = np.minimum.reduce([band_lo for band_lo, _ in bands])
+    width = max(int((band_lo + band_width - lo).max()) for band_lo, band_width in bands)
+    return np.minimum(lo, m - width), width
+
+
 def _clear_of_edges(path, lo, width, m, margin):
     """True if no cell of ``path`` lies within ``margin`` frames of an inner band edge."""
     i, j = path[:, 0], path[:, 1]
@@ -181,95 +223,98 @@ def _clear_of_edges(path, lo, width, m, margin):
     return not (near_low | near_high).any()
 
 
-def _search(source, target, lo, width, max_slope):
-    """Slope-limited DP over the band ``lo`` (n,), ``width``; the best path, or None.
+def _search(sources, targets, bands, max_slope):
+    """Slope-limited DP of each pair (n, d) x (m, d) over its band (lo (n,), width); the best
+    path of each pair, or None where no path joins the first and last frames.
 
     ``lo`` is non-decreasing; source frame i searches target frames lo[i] + (0 .. width - 1).
-    The steps (1, k) and (k, 1) have the same weight, so each row takes the diagonal, then per
-    k the cheaper of those two predecessors plus the weighted distance. The first step of least
-    cost wins a tie, as in a cell-by-cell search.
+    The pairs share one band that holds all of theirs (:func:`_common_band`); to each pair,
+    the cells outside its own band are out of reach, so it finds the path it would alone.
+    A row of cells holds every pair's band, each between inf cells, so that each source frame
+    is one vectorised step for all pairs: the accumulated cost of each step into the row
+    (its predecessors' costs plus the weighted distance), and their least. Rows are searched
+    in blocks whose distances are computed together; only the block's rows and the
+    ``max_slope`` before them are kept, and of every cell the step of least cost (the first
+    where several tie, as in a cell-by-cell search).
     """
-    n, m = source.shape[0], target.shape[0]
+    n, m, pairs = sources[0].shape[0], targets[0].shape[0], len(sources)
     steps = _steps(max_slope)
-    top = max_slope  # rows of inf before frame 0, where (k, 1) steps would start
+    lo, width = _common_band(bands, m)
+    top = max_slope  # rows kept before the block's: inf before frame 0
     lo_rows = np.r_[np.zeros(top, dtype=np.int64), lo]
     shift = max(int((lo_rows[di:] - lo_rows[:-di]).max()) for di in range(1, max_slope + 1))
-    pad = max_slope  # inf cells left of every band row, and ``shift`` more on its right
-    cost = np.full((top + n, pad + width + shift), np.inf)
-    cost[top, pad] = 0.0
-    distance = _band_distances(source, target, lo, width)
-    # per stored row r and step (di, dj): where the predecessor cells start in row r - di
-    starts = {step: (pad + lo_rows[top:] - lo_rows[top - step[0]: top + n - step[0]]
-                     - step[1]).tolist() for step in steps}
-    diagonal = starts[(1, 1)]
-    sides = [(k, starts[(1, k)], starts[(k, 1)]) for k in range(2, max_slope + 1)]
+    pad = max_slope  # inf cells left of every band, and ``shift`` more on its right
+    cells = pad + width + shift  # of one pair in a row
+    span = (pairs - 1) * cells + width  # from the first pair's band to the last's
+    block_rows = max(int(np.clip(width // 2, 16, _BLOCK_ROWS)), top)
+    cost = np.full((top + block_rows, pairs * cells), np.inf)
+    cost[top, pad::cells] = 0.0
+    distance = np.full((block_rows, pairs, cells), np.inf)
+    candidates = np.empty((len(steps), block_rows, span))
+    choice = np.zeros((n, pairs * cells), dtype=np.int8)
+    squares = [(np.einsum("ij,ij->i", s, s), np.einsum("ij,ij->i", t, t))
+               for s, t in zip(sources, targets, strict=True)]
+    # per row i and step (di, dj): where the predecessor cells start in row i - di, and the
+    # step's weight (di + dj - 2 in ``weights``)
+    starts = [(pad + lo_rows[top:] - lo_rows[top - di: top + n - di] - dj).tolist()
+              for di, dj in steps]
+    moves = [(q, di, di + dj - 2) for q, (di, dj) in enumerate(steps)]
     weights = np.arange(2, max_slope + 2, dtype=np.float64)[:, None, None]
-    scratch = np.empty(width)
-    for block_start in range(0, n, _BLOCK_ROWS):
-        weighted = weights * distance[block_start: block_start + _BLOCK_ROWS]
-        for offset in range(1 if block_start == 0 else 0, weighted.shape[1]):
-            i = block_start + offset
-            r = i + top
-            row = cost[r, pad: pad + width]
-            start = diagonal[i]
-            np.add(cost[r - 1, start: start + width], weighted[0, offset], out=row)
-            for k, along, down in sides:
-                a, d = along[i], down[i]
-                np.minimum(cost[r - 1, a: a + width], cost[r - k, d: d + width], out=scratch)
-                scratch += weighted[k - 1, offset]
-                np.minimum(row, scratch, out=row)
-    if not np.isfinite(cost[top + n - 1, pad + m - 1 - lo[n - 1]]):
-        return None
-    choice = _choices(cost[top:], distance, lo, pad, steps)
-    return _backtrack(choice, lo.tolist(), m, steps)
+    for block_start in range(0, n, block_rows):
+        block = slice(block_start, min(block_start + block_rows, n))
+        count = block.stop - block.start
+        for pair, (source, target, band) in enumerate(zip(sources, targets, bands,
+                                                          strict=True)):
+            within = distance[:count, pair, pad: pad + width]
+            _band_distances(source, target, *squares[pair], lo[block], width, block, within)
+            _out_of_band(within, band[0][block] - lo[block], band[1])
+        weighted = weights * distance[:count].reshape(count, -1)[:, pad: pad + span]
+        first = 1 if block_start == 0 else 0
+        for offset in range(first, count):
+            i, r = block_start + offset, top + offset
+            for q, di, w in moves:
+                start = starts[q][i]
+                np.add(cost[r - di, start: start + span], weighted[w, offset],
+                       out=candidates[q, offset])
+            row = cost[r, pad: pad + span]
+            np.minimum(candidates[0, offset], candidates[1, offset], out=row)
+            for q in range(2, len(steps)):
+                np.minimum(row, candidates[q, offset], out=row)
+        best = cost[top + first: top + count, pad: pad + span]
+        chosen = choice[block.start + first: block.stop, : span]
+        for q in range(len(steps) - 1, -1, -1):
+            np.putmask(chosen, candidates[q, first: count] == best, q)
+        last_row = top + count - 1
+        cost[:top] = cost[count: count + top]
+    final = cost[last_row, pad + m - 1 - lo[n - 1]:: cells]
+    return [_backtrack(choice[:, pair * cells: pair * cells + width], lo.tolist(), m, steps)
+            if np.isfinite(final[pair]) else None for pair in range(pairs)]
 
 
-def _band_distances(source, target, lo, width):
-    """Squared pose distances of each source frame i to target frames lo[i] + (0 .. width - 1)."""
-    n = source.shape[0]
-    distance = np.empty((n, width))
-    target_sq = np.einsum("ij,ij->i", target, target)
-    source_sq = np.einsum("ij,ij->i", source, source)
-    # a block's products span its rows' bands: about rows + width target frames
-    rows = int(np.clip(width // 2, 16, _BLOCK_ROWS))
-    for block_start in range(0, n, rows):
-        block = slice(block_start, min(block_start + rows, n))
-        block_lo = lo[block]
-        first, last = int(block_lo[0]), int(block_lo[-1])
-        # |t|^2 - 2 s.t over the target frames of the block's bands, then each row's band
-        spanned = np.multiply(source[block] @ target[first: last + width].T, -2.0)
-        spanned += target_sq[first: last + width]
-        out = distance[block]
-        if first == last:  # a block of the full grid, or of a band standing still
-            out[:] = spanned
-        else:
-            windows = np.lib.stride_tricks.sliding_window_view(spanned, width, axis=1)
-            out[:] = windows[np.arange(out.shape[0]), block_lo - first]
-        out += source_sq[block, None]
-        np.maximum(out, 0.0, out=out)
-    return distance
+def _out_of_band(distance, offset, band_width):
+    """Make inf the cells of ``distance`` (rows, width) outside a band of ``band_width``
+    cells starting at ``offset`` (rows,) in each row."""
+    rows, width = distance.shape
+    if band_width < width:
+        outside = (offset[:, None] + band_width + np.arange(width - band_width)) % width
+        np.put_along_axis(distance, outside, np.inf, axis=1)
 
 
-def _choices(cost, distance, lo, pad, steps):
-    """The step into each band cell of least accumulated cost: (n, width) int8 step indices,
-    the first such step where several tie."""
-    n, width = distance.shape
-    windows = np.lib.stride_tricks.sliding_window_view(cost, width, axis=1)
-    choice = np.zeros((n, width), dtype=np.int8)
-    candidate = np.empty((_BLOCK_ROWS, width))
-    for block_start in range(1, n, _BLOCK_ROWS):
-        block = slice(block_start, min(block_start + _BLOCK_ROWS, n))
-        rows = np.arange(block.start, block.stop)
-        best = cost[block, pad: pad + width]
-        out = candidate[: rows.shape[0]]
-        for k in range(len(steps) - 1, -1, -1):
-            di, dj = steps[k]
-            previous = np.maximum(rows - di, 0)
-            np.multiply(distance[block], di + dj, out=out)
-            out += windows[previous, pad + lo[rows] - lo[previous] - dj]
-            out[rows < di] = np.inf
-            np.putmask(choice[block], out == best, k)
-    return choice
+def _band_distances(source, target, source_sq, target_sq, lo, width, block, out):
+    """Squared pose distances of the source frames of ``block`` (a slice of rows) to target
+    frames lo + (0 .. width - 1), ``lo`` being theirs, written to ``out`` (rows, width).
+    ``source_sq`` and ``target_sq`` are the frames' squared norms."""
+    first, last = int(lo[0]), int(lo[-1])
+    # |t|^2 - 2 s.t over the target frames of the block's bands, then each row's band
+    spanned = np.multiply(source[block] @ target[first: last + width].T, -2.0)
+    spanned += target_sq[first: last + width]
+    if first == last:  # a block of the full grid, or of a band standing still
+        out[:] = spanned
+    else:
+        windows = np.lib.stride_tricks.sliding_window_view(spanned, width, axis=1)
+        out[:] = windows[np.arange(out.shape[0]), lo - first]
+    out += source_sq[block, None]
+    np.maximum(out, 0.0, out=out)
 
 
 def _backtrack(choice, lo, m, steps):
