@@ -35,6 +35,7 @@ _BLOCK_ROWS = 256  # at most this many source frames' distances are computed at 
 _FULL_SEARCH_PAIRS = 1_000_000
 _POOLED_FRAMES = 4  # frames per frame of the coarse alignment
 _BAND_RADIUS = 128  # frames searched either side of the coarse alignment's cells
+_RUN_CELLS = 16_384  # cells of the rows searched between two choices of steps
 
 
 @dataclass(frozen=True)
@@ -232,61 +233,75 @@ def _search(sources, targets, bands, max_slope):
     the cells outside its own band are out of reach, so it finds the path it would alone.
     A row of cells holds every pair's band, each between inf cells, so that each source frame
     is one vectorised step for all pairs: the accumulated cost of each step into the row
-    (its predecessors' costs plus the weighted distance), and their least. Rows are searched
-    in blocks whose distances are computed together; only the block's rows and the
-    ``max_slope`` before them are kept, and of every cell the step of least cost (the first
-    where several tie, as in a cell-by-cell search).
+    (its predecessors' costs plus the weighted distance), and their least. Distances are
+    computed for blocks of rows, searched in runs small enough to stay in the processor's
+    cache; only a run's rows and the ``max_slope`` before them are kept, and of every cell
+    the step of least cost (the first where several tie, as in a cell-by-cell search).
     """
     n, m, pairs = sources[0].shape[0], targets[0].shape[0], len(sources)
     steps = _steps(max_slope)
     lo, width = _common_band(bands, m)
-    top = max_slope  # rows kept before the block's: inf before frame 0
+    top = max_slope  # rows kept before the run's: inf before frame 0
     lo_rows = np.r_[np.zeros(top, dtype=np.int64), lo]
     shift = max(int((lo_rows[di:] - lo_rows[:-di]).max()) for di in range(1, max_slope + 1))
     pad = max_slope  # inf cells left of every band, and ``shift`` more on its right
     cells = pad + width + shift  # of one pair in a row
     span = (pairs - 1) * cells + width  # from the first pair's band to the last's
     block_rows = max(int(np.clip(width // 2, 16, _BLOCK_ROWS)), top)
-    cost = np.full((top + block_rows, pairs * cells), np.inf)
-    cost[top, pad::cells] = 0.0
+    run_rows = int(np.clip(_RUN_CELLS // span, top, block_rows))
+    row_cells = pairs * cells
+    cost = np.full((top + run_rows) * row_cells, np.inf)  # the run's rows after ``top`` more
+    cost[top * row_cells + pad:: cells][:pairs] = 0.0
     distance = np.full((block_rows, pairs, cells), np.inf)
-    candidates = np.empty((len(steps), block_rows, span))
-    choice = np.zeros((n, pairs * cells), dtype=np.int8)
-    squares = [(np.einsum("ij,ij->i", s, s), np.einsum("ij,ij->i", t, t))
-               for s, t in zip(sources, targets, strict=True)]
-    # per row i and step (di, dj): where the predecessor cells start in row i - di, and the
-    # step's weight (di + dj - 2 in ``weights``)
-    starts = [(pad + lo_rows[top:] - lo_rows[top - di: top + n - di] - dj).tolist()
-              for di, dj in steps]
-    moves = [(q, di, di + dj - 2) for q, (di, dj) in enumerate(steps)]
+    weighted = np.empty((max_slope, run_rows, span))
+    candidates = np.empty((len(steps), run_rows, span))
+    differs = np.empty((run_rows, span), dtype=bool)
+    choice = np.zeros((n, row_cells), dtype=np.int8)
+    features = _stacked(sources, targets)
+    # per row i and step (di, dj): where the predecessor cells start in row i - di, counted
+    # from the start of row i in ``cost``, and the step's weight (di + dj - 2 in ``weights``)
+    starts = [(pad + lo_rows[top:] - lo_rows[top - di: top + n - di] - dj - di * row_cells
+               ).tolist() for di, dj in steps]
     weights = np.arange(2, max_slope + 2, dtype=np.float64)[:, None, None]
     for block_start in range(0, n, block_rows):
         block = slice(block_start, min(block_start + block_rows, n))
-        count = block.stop - block.start
-        for pair, (source, target, band) in enumerate(zip(sources, targets, bands,
-                                                          strict=True)):
-            within = distance[:count, pair, pad: pad + width]
-            _band_distances(source, target, *squares[pair], lo[block], width, block, within)
-            _out_of_band(within, band[0][block] - lo[block], band[1])
-        weighted = weights * distance[:count].reshape(count, -1)[:, pad: pad + span]
-        first = 1 if block_start == 0 else 0
-        for offset in range(first, count):
-            i, r = block_start + offset, top + offset
-            for q, di, w in moves:
-                start = starts[q][i]
-                np.add(cost[r - di, start: start + span], weighted[w, offset],
-                       out=candidates[q, offset])
-            row = cost[r, pad: pad + span]
-            np.minimum(candidates[0, offset], candidates[1, offset], out=row)
-            for q in range(2, len(steps)):
-                np.minimum(row, candidates[q, offset], out=row)
-        best = cost[top + first: top + count, pad: pad + span]
-        chosen = choice[block.start + first: block.stop, : span]
-        for q in range(len(steps) - 1, -1, -1):
-            np.putmask(chosen, candidates[q, first: count] == best, q)
-        last_row = top + count - 1
-        cost[:top] = cost[count: count + top]
-    final = cost[last_row, pad + m - 1 - lo[n - 1]:: cells]
+        within = distance[: block.stop - block.start, :, pad: pad + width]
+        _band_distances(*features, lo[block], width, block, within.transpose(1, 0, 2))
+        for pair, (band_lo, band_width) in enumerate(bands):
+            _out_of_band(within[:, pair], band_lo[block] - lo[block], band_width)
+        rows = distance.reshape(block_rows, -1)[:, pad: pad + span]
+        for run_start in range(block.start, block.stop, run_rows):
+            count = min(run_rows, block.stop - run_start)
+            first = 1 if run_start == 0 else 0
+            np.multiply(weights, rows[run_start - block.start:][:count],
+                        out=weighted[:, :count])
+            # each step's candidates and weighted distances, row by row
+            moves = [(starts[q], list(weighted[di + dj - 2, :count]), list(candidates[q, :count]))
+                     for q, (di, dj) in enumerate(steps)]
+            (_, _, diagonal), (_, _, second), *others = moves
+            for offset in range(first, count):
+                i, at = run_start + offset, (top + offset) * row_cells
+                for step_starts, step_weighted, step_candidates in moves:
+                    start = at + step_starts[i]
+                    np.add(cost[start: start + span], step_weighted[offset],
+                           step_candidates[offset])
+                row = cost[at + pad: at + pad + span]
+                np.minimum(diagonal[offset], second[offset], row)
+                for _, _, step_candidates in others:
+                    np.minimum(row, step_candidates[offset], row)
+            # the step chosen: how many steps, in order, come before the first of least cost
+            best = cost[(top + first) * row_cells: (top + count) * row_cells].reshape(
+                count - first, row_cells)[:, pad: pad + span]
+            chosen = choice[run_start + first: run_start + count, :span]
+            different = differs[: count - first]
+            np.not_equal(candidates[0, first:count], best, out=different)
+            np.copyto(chosen, different)
+            for q in range(1, len(steps) - 1):
+                different &= candidates[q, first:count] != best
+                chosen += different
+            last_row = top + count - 1
+            cost[: top * row_cells] = cost[count * row_cells: (count + top) * row_cells]
+    final = cost[last_row * row_cells + pad + m - 1 - lo[n - 1]:: cells][:pairs]
     return [_backtrack(choice[:, pair * cells: pair * cells + width], lo.tolist(), m, steps)
             if np.isfinite(final[pair]) else None for pair in range(pairs)]
 
@@ -300,20 +315,37 @@ def _out_of_band(distance, offset, band_width):
         np.put_along_axis(distance, outside, np.inf, axis=1)
 
 
-def _band_distances(source, target, source_sq, target_sq, lo, width, block, out):
-    """Squared pose distances of the source frames of ``block`` (a slice of rows) to target
-    frames lo + (0 .. width - 1), ``lo`` being theirs, written to ``out`` (rows, width).
-    ``source_sq`` and ``target_sq`` are the frames' squared norms."""
+def _stacked(sources, targets):
+    """The pairs' features for distances computed together, zero-padded to the most features:
+    -2 times the sources (pairs, n, d), the targets transposed (pairs, d, m), and the frames'
+    squared norms (pairs, n) and (pairs, m)."""
+    d = max(source.shape[1] for source in sources)
+    doubled = np.zeros((len(sources), sources[0].shape[0], d))
+    transposed = np.zeros((len(targets), d, targets[0].shape[0]))
+    for pair, (source, target) in enumerate(zip(sources, targets, strict=True)):
+        doubled[pair, :, : source.shape[1]] = -2.0 * source
+        transposed[pair, : target.shape[1]] = target.T
+    return (doubled, transposed, np.array([np.einsum("ij,ij->i", s, s) for s in sources]),
+            np.array([np.einsum("ij,ij->i", t, t) for t in targets]))
+
+
+def _band_distances(doubled, transposed, source_sq, target_sq, lo, width, block, out):
+    """Squared pose distances of every pair's source frames of ``block`` (a slice of rows) to
+    target frames lo + (0 .. width - 1), ``lo`` being theirs, written to ``out`` (pairs, rows,
+    width); the features as :func:`_stacked` gives them."""
     first, last = int(lo[0]), int(lo[-1])
     # |t|^2 - 2 s.t over the target frames of the block's bands, then each row's band
-    spanned = np.multiply(source[block] @ target[first: last + width].T, -2.0)
-    spanned += target_sq[first: last + width]
+    spanned = np.matmul(doubled[:, block], transposed[:, :, first: last + width])
+    spanned += target_sq[:, None, first: last + width]
     if first == last:  # a block of the full grid, or of a band standing still
-        out[:] = spanned
+        gathered = spanned
     else:
-        windows = np.lib.stride_tricks.sliding_window_view(spanned, width, axis=1)
-        out[:] = windows[np.arange(out.shape[0]), lo - first]
-    out += source_sq[block, None]
+        pairs, rows, columns = spanned.shape
+        windows = np.lib.stride_tricks.as_strided(
+            spanned, (pairs, rows, columns - width + 1, width),
+            spanned.strides + spanned.strides[-1:], writeable=False)
+        gathered = windows[:, np.arange(rows), lo - first]
+    np.add(gathered, source_sq[:, block, None], out=out)
     np.maximum(out, 0.0, out=out)
 
 
