@@ -196,16 +196,18 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     a_features, a2_features = pose_space.features(a_motion), pose_space.features(a2_motion)
     a_shape, b_shape = pose_space.matched_spreads(a_features, b_features)
     healthy_alignment = timewarp.align(a_shape, b_shape, max_slope=max_slope)
-    affected_alignment = timewarp.align(a2_features, a_features, max_slope=max_slope)
+    if limbs:
+        affected_alignment, limb_times = limb_rhythm.align_limbs(a2_features, a_features,
+                                                                 a_motion, limbs, max_slope)
+    else:
+        affected_alignment = timewarp.align(a2_features, a_features, max_slope=max_slope)
     healthy_time = timewarp.refine(a_shape, b_shape, healthy_alignment)
     affected_on_healthy = timewarp.refine(a2_features, a_features, affected_alignment)
     affected_time = np.interp(healthy_time, np.arange(a_motion.frames), affected_on_healthy)
     warped_healthy = timewarp.resample(a_motion.values, healthy_time)
     warped_affected = timewarp.resample(a2_motion.values, affected_time)
     if limbs:
-        affected_on_healthy = limb_rhythm.shared_rhythm(a2_features, a_features, a_motion,
-                                                        limbs, affected_on_healthy, max_slope,
-                                                        around=affected_alignment)
+        affected_on_healthy = limb_rhythm.shared_rhythm(affected_on_healthy, limb_times)
         carried = limb_rhythm.carried_by_limbs(a_motion, limbs)
         warped_affected[:, carried] = timewarp.resample(
             a2_motion.values[:, carried],

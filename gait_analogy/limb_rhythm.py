@@ -16,25 +16,31 @@ from . import timewarp
 from .motion import Motion
 
 
-def shared_rhythm(affected: np.ndarray, healthy: np.ndarray, motion: Motion, limbs,
-                  whole: np.ndarray, max_slope: int = 2,
-                  around: timewarp.Alignment | None = None) -> np.ndarray:
-    """A''s frame at each of A's frames (frames_A,) as A's limbs share it.
+def align_limbs(affected: np.ndarray, healthy: np.ndarray, motion: Motion, limbs,
+                max_slope: int = 2) -> tuple:
+    """A' onto A on the whole pose and limb by limb, searched together (the limbs in bands
+    around the whole pose's alignment, :func:`timewarp.align_all`).
 
     ``affected`` and ``healthy`` are the pose features (frames, dofs) of A' and A in
-    ``motion``'s DOF order; ``limbs`` the joint names of each limb, top to paw; ``whole``
-    (frames_A,) the alignment on the whole pose, which takes part in the median as a fifth.
-    The limbs are aligned together (:func:`timewarp.align_all`), on long motions within a band
-    around ``around``, the whole pose's alignment, where given.
+    ``motion``'s DOF order; ``limbs`` the joint names of each limb, top to paw. Returns the
+    whole pose's :class:`timewarp.Alignment` and, for each limb with rotations, A''s frame at
+    each of A's frames (frames_A,) by that limb.
     """
     limb_columns = [[motion.index(f"{joint}.rot_{axis}") for joint in limb for axis in "xyz"
                      if f"{joint}.rot_{axis}" in motion.dof_names] for limb in limbs]
-    pairs = [(affected[:, columns], healthy[:, columns]) for columns in limb_columns if columns]
-    alignments = timewarp.align_all(pairs, max_slope=max_slope, around=around) if pairs else []
-    times = [np.asarray(whole, dtype=np.float64)] + [
-        timewarp.refine(source, target, alignment)
-        for (source, target), alignment in zip(pairs, alignments, strict=True)]
-    return np.maximum.accumulate(np.median(times, axis=0))
+    pairs = [(affected, healthy)] + [(affected[:, columns], healthy[:, columns])
+                                     for columns in limb_columns if columns]
+    whole, *by_limb = timewarp.align_all(pairs, max_slope=max_slope, guide=0)
+    return whole, [timewarp.refine(source, target, alignment)
+                   for (source, target), alignment in zip(pairs[1:], by_limb, strict=True)]
+
+
+def shared_rhythm(whole: np.ndarray, by_limb: list) -> np.ndarray:
+    """A''s frame at each of A's frames (frames_A,) as A's limbs share it: the median per frame
+    of the limbs' alignments and the whole pose's (``whole``, (frames_A,)), as a fifth, kept
+    non-decreasing (:func:`align_limbs` gives them)."""
+    return np.maximum.accumulate(np.median([np.asarray(whole, dtype=np.float64), *by_limb],
+                                           axis=0))
 
 
 def carried_by_limbs(motion: Motion, limbs) -> np.ndarray:

@@ -93,15 +93,15 @@ def align(source: np.ndarray, target: np.ndarray, /, *, max_slope: int = 2,
 
 
 def align_all(pairs, /, *, max_slope: int = 2, search: str = "auto",
-              around: Alignment | None = None) -> list:
+              guide: int | None = None) -> list:
     """:func:`align` of several (source, target) pairs at once, one :class:`Alignment` each.
 
     Every source has the same number of frames n, every target m; the features of each pair
     may differ (the limbs of one motion, say). The pairs are searched together, one
     vectorised step per source frame for all of them, each in its own band and with the
-    path it would have alone. ``around``: an alignment of the same frames (on other
-    features, the whole pose, say); a banded search then keeps to a band around its path
-    instead of aligning each pair's pooled motions first.
+    path it would have alone. ``guide``: for pairs that are features of the same two motions
+    (the whole pose and each limb, say), the index of the pair whose pooled alignment sets
+    every pair's band in a banded search, instead of each pair's own.
     """
     pairs = [(np.asarray(s, dtype=np.float64), np.asarray(t, dtype=np.float64))
              for s, t in pairs]
@@ -127,7 +127,7 @@ def align_all(pairs, /, *, max_slope: int = 2, search: str = "auto",
         band = (np.zeros(n, dtype=np.int64), m)
         paths = _search(sources, targets, [band] * len(pairs), max_slope)
     else:
-        paths = _banded_search(sources, targets, max_slope, around)
+        paths = _banded_search(sources, targets, max_slope, guide)
     if any(path is None for path in paths):
         raise GaitAnalogyError(
             "no alignment within the slope limit joins the first and last frames"
@@ -146,29 +146,28 @@ def _steps(max_slope: int) -> list:
     ]
 
 
-def _banded_search(sources, targets, max_slope, around=None):
+def _banded_search(sources, targets, max_slope, guide=None):
     """The best path of each pair within a band around the alignment of its pooled motions,
-    or around the alignment ``around`` of the same frames.
+    or of pair ``guide``'s for every pair.
 
     The coarse alignment takes one more frame per step than ``max_slope`` only where pooling
     rounds the lengths beyond the limit. A pair's band is doubled until the path found keeps
     ``max_slope`` frames clear of its inner edges; at the full width this is the full search.
     """
     n, m = sources[0].shape[0], targets[0].shape[0]
-    if around is not None:
-        coarse, scale = [around.path] * len(sources), 1
-    else:
-        pooled = [(_pool(source), _pool(target))
-                  for source, target in zip(sources, targets, strict=True)]
-        n_c, m_c = pooled[0][0].shape[0], pooled[0][1].shape[0]
-        within = max(n_c - 1, m_c - 1) <= max_slope * (min(n_c, m_c) - 1)
-        coarse = [alignment.path for alignment in
-                  align_all(pooled, max_slope=max_slope if within else max_slope + 1)]
-        scale = _POOLED_FRAMES
+    pooled = [(_pool(source), _pool(target)) for source, target in
+              (zip(sources, targets, strict=True) if guide is None else
+               [(sources[guide], targets[guide])])]
+    n_c, m_c = pooled[0][0].shape[0], pooled[0][1].shape[0]
+    within = max(n_c - 1, m_c - 1) <= max_slope * (min(n_c, m_c) - 1)
+    coarse = [alignment.path for alignment in
+              align_all(pooled, max_slope=max_slope if within else max_slope + 1)]
+    if guide is not None:
+        coarse = coarse * len(sources)
     paths = [None] * len(sources)
     pending, radius = list(range(len(sources))), _BAND_RADIUS
     while pending:
-        bands = [_band_around(coarse[p], n, m, radius, scale) for p in pending]
+        bands = [_band_around(coarse[p], n, m, radius) for p in pending]
         found = _search([sources[p] for p in pending], [targets[p] for p in pending], bands,
                         max_slope)
         for p, (lo, width), path in zip(pending, bands, found, strict=True):
@@ -187,13 +186,13 @@ def _pool(features):
     return np.add.reduceat(features, starts, axis=0) / counts
 
 
-def _band_around(coarse_path, n, m, radius, f):
-    """Band of the full grid around a path of the grid pooled over ``f`` frames (1: the
-    full grid itself): (lo (n,) int64, width).
+def _band_around(coarse_path, n, m, radius):
+    """Band of the full grid around a path of the pooled grid: (lo (n,) int64, width).
 
     Each source frame i searches target frames lo[i] .. lo[i] + width - 1: the frames of the
     pooled cells the path crosses, widened by ``radius`` target frames on each side.
     """
+    f = _POOLED_FRAMES
     rows, columns = coarse_path[:, 0], coarse_path[:, 1]
     pooled_rows = rows[-1] + 1
     lo = np.full(pooled_rows, m, dtype=np.int64)

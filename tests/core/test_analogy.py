@@ -211,8 +211,9 @@ def test_a_limb_swinging_early_leaves_the_rhythm_its_other_limbs_keep(labrador):
     affected[:, lame] = resample(labrador.values[:, lame], np.clip(frames + 6, 0, frames[-1]))
     healthy = labrador.values * labrador.rotation_mask()
     affected = affected * labrador.rotation_mask()
-    whole = timewarp.refine(affected, healthy, timewarp.align(affected, healthy))
-    shared = limb_rhythm.shared_rhythm(affected, healthy, labrador, limbs, whole)
+    alignment, by_limb = limb_rhythm.align_limbs(affected, healthy, labrador, limbs)
+    whole = timewarp.refine(affected, healthy, alignment)
+    shared = limb_rhythm.shared_rhythm(whole, by_limb)
     inner = slice(12, -12)
     assert np.abs(shared - frames)[inner].max() < 0.2
     assert np.abs(whole - frames)[inner].max() > 1.0

@@ -125,6 +125,24 @@ def test_the_banded_search_finds_the_full_path_on_real_captures(dog_capture, sou
     assert_banded_equals_full(source_features, target_features)
 
 
+@pytest.mark.parametrize("strides", [3, 20])
+def test_alignments_searched_together_are_the_ones_searched_alone(strides):
+    """The whole pose and four groups of its columns (limbs, say) of a lame walk onto the
+    healthy one: aligned together, each on its own band or all on the whole pose's, every
+    path is the one its pair gives alone (full search at 3 strides, banded at 20)."""
+    healthy, affected = features(long_walk("golden_retriever", strides=strides, seed=4),
+                                 long_walk("golden_retriever", "muscular_dystrophy",
+                                           strides=strides, seed=5))
+    groups = [slice(None), slice(9, 21), slice(21, 33), slice(33, 48), slice(48, 60)]
+    pairs = [(affected[:, columns], healthy[:, columns]) for columns in groups]
+    alone = [timewarp.align(source, target).path for source, target in pairs]
+    assert (affected.shape[0] * healthy.shape[0] > 1_000_000) == (strides == 20)
+    for guide in (None, 0):
+        together = timewarp.align_all(pairs, guide=guide)
+        for group, path, alignment in zip(groups, alone, together, strict=True):
+            assert np.array_equal(alignment.path, path), (guide, group)
+
+
 def test_the_banded_search_recovers_a_real_time_warp(dog_capture):
     """A real capture played back at a varying speed (0.65 to 1.55 times) is realigned to
     itself within half a frame (median) and 1.5 frames (95th percentile)."""
