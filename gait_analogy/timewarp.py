@@ -181,9 +181,12 @@ def _banded_search(sources, targets, max_slope, guide=None):
 
 def _pool(features):
     """Means of consecutive groups of ``_POOLED_FRAMES`` frames (the last may be shorter)."""
-    starts = np.arange(0, features.shape[0], _POOLED_FRAMES)
-    counts = np.diff(np.r_[starts, features.shape[0]])[:, None]
-    return np.add.reduceat(features, starts, axis=0) / counts
+    n, f = features.shape[0], _POOLED_FRAMES
+    starts = np.arange(0, n, f)
+    sums = features[starts].copy()
+    for k in range(1, f):
+        sums[: (n - k - 1) // f + 1] += features[k::f]
+    return sums / np.diff(np.r_[starts, n])[:, None]
 
 
 def _band_around(coarse_path, n, m, radius):
@@ -262,6 +265,10 @@ def _search(sources, targets, bands, max_slope):
     starts = [(pad + lo_rows[top:] - lo_rows[top - di: top + n - di] - dj - di * row_cells
                ).tolist() for di, dj in steps]
     weights = np.arange(2, max_slope + 2, dtype=np.float64)[:, None, None]
+    # each step's predecessor starts, weighted distances and candidates, row by row
+    moves = [(starts[q], list(weighted[di + dj - 2]), list(candidates[q]))
+             for q, (di, dj) in enumerate(steps)]
+    (_, _, diagonal), (_, _, second), *others = moves
     for block_start in range(0, n, block_rows):
         block = slice(block_start, min(block_start + block_rows, n))
         within = distance[: block.stop - block.start, :, pad: pad + width]
@@ -274,10 +281,6 @@ def _search(sources, targets, bands, max_slope):
             first = 1 if run_start == 0 else 0
             np.multiply(weights, rows[run_start - block.start:][:count],
                         out=weighted[:, :count])
-            # each step's candidates and weighted distances, row by row
-            moves = [(starts[q], list(weighted[di + dj - 2, :count]), list(candidates[q, :count]))
-                     for q, (di, dj) in enumerate(steps)]
-            (_, _, diagonal), (_, _, second), *others = moves
             for offset in range(first, count):
                 i, at = run_start + offset, (top + offset) * row_cells
                 for step_starts, step_weighted, step_candidates in moves:
@@ -301,7 +304,7 @@ def _search(sources, targets, bands, max_slope):
             last_row = top + count - 1
             cost[: top * row_cells] = cost[count * row_cells: (count + top) * row_cells]
     final = cost[last_row * row_cells + pad + m - 1 - lo[n - 1]:: cells][:pairs]
-    return [_backtrack(choice[:, pair * cells: pair * cells + width], lo.tolist(), m, steps)
+    return [_backtrack(choice.ravel(), np.arange(n) * row_cells + pair * cells - lo, m, steps)
             if np.isfinite(final[pair]) else None for pair in range(pairs)]
 
 
@@ -315,16 +318,11 @@ def _out_of_band(distance, offset, band_width):
 
 
 def _stacked(sources, targets):
-    """The pairs' features for distances computed together, zero-padded to the most features:
-    -2 times the sources (pairs, n, d), the targets transposed (pairs, d, m), and the frames'
-    squared norms (pairs, n) and (pairs, m)."""
-    d = max(source.shape[1] for source in sources)
-    doubled = np.zeros((len(sources), sources[0].shape[0], d))
-    transposed = np.zeros((len(targets), d, targets[0].shape[0]))
-    for pair, (source, target) in enumerate(zip(sources, targets, strict=True)):
-        doubled[pair, :, : source.shape[1]] = -2.0 * source
-        transposed[pair, : target.shape[1]] = target.T
-    return (doubled, transposed, np.array([np.einsum("ij,ij->i", s, s) for s in sources]),
+    """The pairs' features for distances computed together: -2 times each source (n, d),
+    each target transposed (d, m), and the frames' squared norms of all pairs, (pairs, n) and
+    (pairs, m)."""
+    return ([-2.0 * source for source in sources], [target.T for target in targets],
+            np.array([np.einsum("ij,ij->i", s, s) for s in sources]),
             np.array([np.einsum("ij,ij->i", t, t) for t in targets]))
 
 
@@ -333,26 +331,32 @@ def _band_distances(doubled, transposed, source_sq, target_sq, lo, width, block,
     target frames lo + (0 .. width - 1), ``lo`` being theirs, written to ``out`` (pairs, rows,
     width); the features as :func:`_stacked` gives them."""
     first, last = int(lo[0]), int(lo[-1])
+    columns = slice(first, last + width)
     # |t|^2 - 2 s.t over the target frames of the block's bands, then each row's band
-    spanned = np.matmul(doubled[:, block], transposed[:, :, first: last + width])
-    spanned += target_sq[:, None, first: last + width]
+    spanned = np.empty((len(doubled), block.stop - block.start, last - first + width))
+    for pair, (source, target) in enumerate(zip(doubled, transposed, strict=True)):
+        np.matmul(source[block], target[:, columns], out=spanned[pair])
+    spanned += target_sq[:, None, columns]
     if first == last:  # a block of the full grid, or of a band standing still
         gathered = spanned
     else:
-        pairs, rows, columns = spanned.shape
+        pairs, rows, spanned_columns = spanned.shape
         windows = np.lib.stride_tricks.as_strided(
-            spanned, (pairs, rows, columns - width + 1, width),
+            spanned, (pairs, rows, spanned_columns - width + 1, width),
             spanned.strides + spanned.strides[-1:], writeable=False)
         gathered = windows[:, np.arange(rows), lo - first]
     np.add(gathered, source_sq[:, block, None], out=out)
     np.maximum(out, 0.0, out=out)
 
 
-def _backtrack(choice, lo, m, steps):
-    i, j = choice.shape[0] - 1, m - 1
+def _backtrack(choice, row_start, m, steps):
+    """The path (steps, 2) into the last cell of an n x m grid from the step chosen into each
+    cell: that of (i, j) at ``choice[row_start[i] + j]``."""
+    row_start = row_start.tolist()
+    i, j = len(row_start) - 1, m - 1
     path = [(i, j)]
     while i > 0 or j > 0:
-        di, dj = steps[choice[i, j - lo[i]]]
+        di, dj = steps[choice.item(row_start[i] + j)]
         i, j = i - di, j - dj
         path.append((i, j))
     return np.array(path[::-1], dtype=np.int64)
