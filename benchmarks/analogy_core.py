@@ -1,6 +1,7 @@
 """Benchmark of the analogy core: alignment, fit, timing and inverse for 78 DOFs.
 
     python benchmarks/analogy_core.py [FRAMES ...]
+    python benchmarks/analogy_core.py --stages [FRAMES]
 
 For each size (frames per motion; default 300, 1,000, 3,000 and 10,000) it makes a Labrador,
 a Labrador with hip dysplasia and a German Shepherd walking that long, padded from the
@@ -13,8 +14,14 @@ and as the product runs it (``scene/synthesis.py``), with A's and B's stride pha
 four limbs found from the walks' own joint positions (:func:`strides.analyse`, as
 ``scene/gaits.py`` does on an armature). Goals: 10,000 frames under 1 s, and at most 4 times the
 time at 3,000 frames.
+
+``--stages`` profiles one product synthesis (default 10,000 frames) and prints where its time
+goes: the processor seconds inside each stage (cumulative, under the profiler, which slows
+Python loops most) and their share of the whole.
 """
 
+import cProfile
+import pstats
 import sys
 import time
 import tracemalloc
@@ -110,10 +117,49 @@ def main(sizes):
               f"{result.motion.frames:>8}")
 
 
+STAGES = (  # (label, module file, function) of the product's synthesis
+    ("alignments (timewarp.align_all)", "timewarp.py", "align_all"),
+    ("  their DP (timewarp._search)", "timewarp.py", "_search"),
+    ("  their distances", "timewarp.py", "_band_distances"),
+    ("  their paths read back", "timewarp.py", "_backtrack"),
+    ("sub-frame refinement (timewarp.refine)", "timewarp.py", "refine"),
+    ("splines (timewarp.resample)", "timewarp.py", "resample"),
+    ("pose space there (pose_space.to_pose_space)", "pose_space.py", "to_pose_space"),
+    ("pose space references (pose_space.reference)", "pose_space.py", "reference"),
+    ("pose space back (pose_space.from_pose_space)", "pose_space.py", "from_pose_space"),
+    ("a(t), b(t) fits (analogy.fit)", "analogy.py", "fit"),
+    ("analysis space (motion.analysed_together)", "motion.py", "analysed_together"),
+)
+
+
+def stages(frames):
+    """Print the processor seconds of each stage of one product synthesis of ``frames``."""
+    healthy = dog("labrador", frames)
+    affected = dog("labrador", frames, "hip_dysplasia")
+    target = dog("german_shepherd", frames)
+    healthy_phase, _ = stride_phase_and_limbs(healthy, "labrador")
+    target_phase, limbs = stride_phase_and_limbs(target, "german_shepherd")
+    run = partial(analogy.synthesize, healthy, affected, target,
+                  stride_phases=(healthy_phase, target_phase), limbs=limbs)
+    run()
+    profile = cProfile.Profile(timer=time.process_time)
+    profile.runcall(run)
+    table = pstats.Stats(profile).stats
+    total = max(cumulative for _, _, _, cumulative, _ in table.values())
+    print(f"product synthesis of {target.frames} frames: {total:.3f} s processor (profiled)")
+    for label, file, name in STAGES:
+        seconds = sum(cumulative for (path, _, function), (_, _, _, cumulative, _)
+                      in table.items() if path.endswith(file) and function == name)
+        print(f"{label:<46} {seconds:>7.3f} s {100 * seconds / total:>5.1f} %")
+
+
 def timed(seconds):
     wall, processor = seconds
     return f"{wall:>6.3f} ({processor:>6.3f})"
 
 
 if __name__ == "__main__":
-    main([int(a) for a in sys.argv[1:]] or [300, 1000, 3000, 10000])
+    if sys.argv[1:2] == ["--stages"]:
+        stages(int(sys.argv[2]) if sys.argv[2:] else 10000)
+    else:
+        main([int(a) for a in sys.argv[1:]] or [300, 1000, 3000, 10000])

@@ -13,8 +13,14 @@ motions are first pooled over 4 frames and aligned (recursively, the same way), 
 resolution search keeps to a band of 128 frames either side of that coarse path, so time and
 memory grow with the frames, not their square; the band is doubled wherever the best path in
 it comes near its edge. On long sample walks and on real captures the banded path is the one
-the full search finds (``tests/core/test_timewarp.py``). Each source frame is one vectorised
-step over its band; the step taken into each cell is recovered afterwards in bulk.
+the full search finds (``tests/core/test_timewarp.py``).
+
+Several alignments of motions of the same lengths (the whole pose and each limb of A' onto A)
+are searched together (:func:`align_all`): each source frame is one vectorised step over the
+bands of all of them, each pair keeping to its own band and finding the path it would alone.
+Distances are computed per block of source frames and the rows searched in runs that stay in
+the processor's cache; of each cell only the step of least cost is kept, the path is read
+back from those, so memory grows with the band's cells at one byte each.
 
 Warping follows the thesis's three cases for each target frame:
 
