@@ -292,11 +292,11 @@ def _search(sources, targets, bands, max_slope):
                 for step_starts, step_weighted, step_candidates in moves:
                     start = at + step_starts[i]
                     np.add(cost[start: start + span], step_weighted[offset],
-                           step_candidates[offset])
+                           out=step_candidates[offset])
                 row = cost[at + pad: at + pad + span]
-                np.minimum(diagonal[offset], second[offset], row)
+                np.minimum(diagonal[offset], second[offset], out=row)
                 for _, _, step_candidates in others:
-                    np.minimum(row, step_candidates[offset], row)
+                    np.minimum(row, step_candidates[offset], out=row)
             # the step chosen: how many steps, in order, come before the first of least cost
             best = cost[(top + first) * row_cells: (top + count) * row_cells].reshape(
                 count - first, row_cells)[:, pad: pad + span]
