@@ -13,8 +13,14 @@ motions are first pooled over 4 frames and aligned (recursively, the same way), 
 resolution search keeps to a band of 128 frames either side of that coarse path, so time and
 memory grow with the frames, not their square; the band is doubled wherever the best path in
 it comes near its edge. On long sample walks and on real captures the banded path is the one
-the full search finds (``tests/core/test_timewarp.py``). Each source frame is one vectorised
-step over its band; the step taken into each cell is recovered afterwards in bulk.
+the full search finds (``tests/core/test_timewarp.py``).
+
+Several alignments of motions of the same lengths (the whole pose and each limb of A' onto A)
+are searched together (:func:`align_all`): each source frame is one vectorised step over the
+bands of all of them, each pair keeping to its own band and finding the path it would alone.
+Distances are computed per block of source frames and the rows searched in runs that stay in
+the processor's cache; of each cell only the step of least cost is kept, the path is read
+back from those, so memory grows with the band's cells at one byte each.
 
 Warping follows the thesis's three cases for each target frame:
 
@@ -31,10 +37,11 @@ from scipy.interpolate import make_interp_spline
 
 from .errors import GaitAnalogyError
 
-_BLOCK_ROWS = 256  # source frames whose distances are computed at once
+_BLOCK_ROWS = 256  # at most this many source frames' distances are computed at once
 _FULL_SEARCH_PAIRS = 1_000_000
 _POOLED_FRAMES = 4  # frames per frame of the coarse alignment
 _BAND_RADIUS = 128  # frames searched either side of the coarse alignment's cells
+_RUN_CELLS = 16_384  # cells of the rows searched between two choices of steps
 _ROUNDS = 4  # searches at most, with free ends, to find the charge of a frame left out
 
 
@@ -99,9 +106,29 @@ def align(source: np.ndarray, target: np.ndarray, /, *, max_slope: int = 2,
     >>> a.target_frames, float(a.source_time[-1])
     (90, 44.0)
     """
-    source = np.asarray(source, dtype=np.float64)
-    target = np.asarray(target, dtype=np.float64)
-    n, m = source.shape[0], target.shape[0]
+    return align_all([(source, target)], max_slope=max_slope, search=search,
+                     free_ends=free_ends)[0]
+
+
+def align_all(pairs, /, *, max_slope: int = 2, search: str = "auto",
+              guide: int | None = None, free_ends: tuple = (0, 0)) -> list:
+    """:func:`align` of several (source, target) pairs at once, one :class:`Alignment` each.
+
+    Every source has the same number of frames n, every target m; the features of each pair
+    may differ (the limbs of one motion, say). The pairs are searched together, one
+    vectorised step per source frame for all of them, each in its own band and with the
+    path it would have alone. ``guide``: for pairs that are features of the same two motions
+    (the whole pose and each limb, say), the index of the pair whose pooled alignment sets
+    every pair's band in a banded search, instead of each pair's own. ``free_ends``: as
+    :func:`align`'s, the same for every pair.
+    """
+    pairs = [(np.asarray(s, dtype=np.float64), np.asarray(t, dtype=np.float64))
+             for s, t in pairs]
+    lengths = {(s.shape[0], t.shape[0]) for s, t in pairs}
+    if len(lengths) != 1:
+        raise GaitAnalogyError(f"motions aligned together must share their lengths; got "
+                               f"{sorted(lengths)} frames")
+    (n, m), = lengths
     if max_slope < 2:
         raise GaitAnalogyError(f"max_slope must be at least 2; got {max_slope}")
     if search not in ("auto", "full", "banded"):
@@ -113,24 +140,32 @@ def align(source: np.ndarray, target: np.ndarray, /, *, max_slope: int = 2,
             f"motions of {n} and {m} frames differ in length by more than the slope limit "
             f"{max_slope}; choose frame ranges that hold the same strides"
         )
-    free = tuple(int(np.clip(f, 0, n - 2)) for f in free_ends)
+    sources, targets = [s for s, _ in pairs], [t for _, t in pairs]
     full = search == "full" or (search == "auto" and n * m <= _FULL_SEARCH_PAIRS)
-    left_out = 0.0  # the charge of a source frame left out at either end
+    free = tuple(int(np.clip(f, 0, n - 2)) for f in free_ends)
+    left_out = np.zeros(len(pairs))  # each pair's charge of a source frame left out at an end
     for _ in range(_ROUNDS if any(free) else 1):
         if full or min(n, m) < 2 * _POOLED_FRAMES:
-            path = _search(source, target, np.zeros(n, dtype=np.int64), m, max_slope, free,
-                           left_out)
+            band = (np.zeros(n, dtype=np.int64), m)
+            paths = _search(sources, targets, [band] * len(pairs), max_slope, free, left_out)
         else:
-            path = _banded_search(source, target, max_slope, free, left_out)
-        if path is None or np.isclose(_mean_cost(source, target, path), left_out):
+            paths = _banded_search(sources, targets, max_slope, guide, free, left_out)
+        if any(path is None for path in paths):
             break
-        left_out = _mean_cost(source, target, path)
-    if path is None:
+        costs = np.array([_mean_cost(source, target, path) for source, target, path
+                          in zip(sources, targets, paths, strict=True)])
+        if np.allclose(costs, left_out):
+            break
+        left_out = costs
+    if any(path is None for path in paths):
         raise GaitAnalogyError(
             "no alignment within the slope limit joins the first and last frames"
         )
-    source_time, span = _dense_correspondence(path, m)
-    return Alignment(path=path, source_time=source_time, span=span)
+    alignments = []
+    for path in paths:
+        source_time, span = _dense_correspondence(path, m)
+        alignments.append(Alignment(path=path, source_time=source_time, span=span))
+    return alignments
 
 
 def _mean_cost(source, target, path):
@@ -148,34 +183,48 @@ def _steps(max_slope: int) -> list:
     ]
 
 
-def _banded_search(source, target, max_slope, free, left_out):
-    """The best path within a band around the alignment of the pooled motions, (steps, 2).
+def _banded_search(sources, targets, max_slope, guide, free, left_out):
+    """The best path of each pair within a band around the alignment of its pooled motions,
+    or of pair ``guide``'s for every pair; ``free`` and ``left_out`` as :func:`_search`'s.
 
     The coarse alignment takes one more frame per step than ``max_slope`` only where pooling
-    rounds the lengths beyond the limit. The band is doubled until the path found keeps
+    rounds the lengths beyond the limit. A pair's band is doubled until the path found keeps
     ``max_slope`` frames clear of its inner edges; at the full width this is the full search.
     """
-    pooled_source, pooled_target = _pool(source), _pool(target)
-    n_c, m_c = pooled_source.shape[0], pooled_target.shape[0]
+    n, m = sources[0].shape[0], targets[0].shape[0]
+    pooled = [(_pool(source), _pool(target)) for source, target in
+              (zip(sources, targets, strict=True) if guide is None else
+               [(sources[guide], targets[guide])])]
+    n_c, m_c = pooled[0][0].shape[0], pooled[0][1].shape[0]
     within = max(n_c - 1, m_c - 1) <= max_slope * (min(n_c, m_c) - 1)
-    coarse = align(pooled_source, pooled_target,
-                   max_slope=max_slope if within else max_slope + 1,
-                   free_ends=tuple(f // _POOLED_FRAMES for f in free)).path
-    n, m = source.shape[0], target.shape[0]
-    radius = _BAND_RADIUS
-    while True:
-        lo, width = _band_around(coarse, n, m, radius)
-        path = _search(source, target, lo, width, max_slope, free, left_out)
-        if width == m or (path is not None and _clear_of_edges(path, lo, width, m, max_slope)):
-            return path
+    coarse = [alignment.path for alignment in
+              align_all(pooled, max_slope=max_slope if within else max_slope + 1,
+                        free_ends=tuple(f // _POOLED_FRAMES for f in free))]
+    if guide is not None:
+        coarse = coarse * len(sources)
+    paths = [None] * len(sources)
+    pending, radius = list(range(len(sources))), _BAND_RADIUS
+    while pending:
+        bands = [_band_around(coarse[p], n, m, radius) for p in pending]
+        found = _search([sources[p] for p in pending], [targets[p] for p in pending], bands,
+                        max_slope, free, left_out[pending])
+        for p, (lo, width), path in zip(pending, bands, found, strict=True):
+            if width == m or (path is not None and
+                              _clear_of_edges(path, lo, width, m, max_slope)):
+                paths[p] = path
+        pending = [p for p in pending if paths[p] is None]
         radius *= 2
+    return paths
 
 
 def _pool(features):
     """Means of consecutive groups of ``_POOLED_FRAMES`` frames (the last may be shorter)."""
-    starts = np.arange(0, features.shape[0], _POOLED_FRAMES)
-    counts = np.diff(np.r_[starts, features.shape[0]])[:, None]
-    return np.add.reduceat(features, starts, axis=0) / counts
+    n, f = features.shape[0], _POOLED_FRAMES
+    starts = np.arange(0, n, f)
+    sums = features[starts].copy()
+    for k in range(1, f):
+        sums[: (n - k - 1) // f + 1] += features[k::f]
+    return sums / np.diff(np.r_[starts, n])[:, None]
 
 
 def _band_around(coarse_path, n, m, radius):
@@ -200,6 +249,13 @@ def _band_around(coarse_path, n, m, radius):
     return np.minimum(lo, m - width), width
 
 
+def _common_band(bands, m):
+    """One band (lo (n,), width) of an m-frame target that holds every band (lo, width)."""
+    lo = np.minimum.reduce([band_lo for band_lo, _ in bands])
+    width = max(int((band_lo + band_width - lo).max()) for band_lo, band_width in bands)
+    return np.minimum(lo, m - width), width
+
+
 def _clear_of_edges(path, lo, width, m, margin):
     """True if no cell of ``path`` lies within ``margin`` frames of an inner band edge."""
     i, j = path[:, 0], path[:, 1]
@@ -208,110 +264,147 @@ def _clear_of_edges(path, lo, width, m, margin):
     return not (near_low | near_high).any()
 
 
-def _search(source, target, lo, width, max_slope, free=(0, 0), left_out=0.0):
-    """Slope-limited DP over the band ``lo`` (n,), ``width``; the best path, or None.
-    ``free``: the source's first and last frames the path may leave out (see :func:`align`),
-    each charged ``left_out``.
+def _search(sources, targets, bands, max_slope, free=(0, 0), left_out=None):
+    """Slope-limited DP of each pair (n, d) x (m, d) over its band (lo (n,), width); the best
+    path of each pair, or None where no path joins the first and last frames. ``free``: the
+    sources' first and last frames a path may leave out (see :func:`align`), each charged
+    that pair's ``left_out`` (pairs,).
 
     ``lo`` is non-decreasing; source frame i searches target frames lo[i] + (0 .. width - 1).
-    The steps (1, k) and (k, 1) have the same weight, so each row takes the diagonal, then per
-    k the cheaper of those two predecessors plus the weighted distance. The first step of least
-    cost wins a tie, as in a cell-by-cell search.
+    The pairs share one band that holds all of theirs (:func:`_common_band`); to each pair,
+    the cells outside its own band are out of reach, so it finds the path it would alone.
+    A row of cells holds every pair's band, each between inf cells, so that each source frame
+    is one vectorised step for all pairs: the accumulated cost of each step into the row
+    (its predecessors' costs plus the weighted distance), and their least. Distances are
+    computed for blocks of rows, searched in runs small enough to stay in the processor's
+    cache; only a run's rows and the ``max_slope`` before them are kept, and of every cell
+    the step of least cost (the first where several tie, as in a cell-by-cell search).
     """
-    n, m = source.shape[0], target.shape[0]
+    n, m, pairs = sources[0].shape[0], targets[0].shape[0], len(sources)
     steps = _steps(max_slope)
-    top = max_slope  # rows of inf before frame 0, where (k, 1) steps would start
+    lo, width = _common_band(bands, m)
+    top = max_slope  # rows kept before the run's: inf before frame 0
     lo_rows = np.r_[np.zeros(top, dtype=np.int64), lo]
     shift = max(int((lo_rows[di:] - lo_rows[:-di]).max()) for di in range(1, max_slope + 1))
-    pad = max_slope  # inf cells left of every band row, and ``shift`` more on its right
-    cost = np.full((top + n, pad + width + shift), np.inf)
-    cost[top, pad] = 0.0
-    distance = _band_distances(source, target, lo, width)
-    # per stored row r and step (di, dj): where the predecessor cells start in row r - di
-    starts = {step: (pad + lo_rows[top:] - lo_rows[top - step[0]: top + n - step[0]]
-                     - step[1]).tolist() for step in steps}
-    diagonal = starts[(1, 1)]
-    sides = [(k, starts[(1, k)], starts[(k, 1)]) for k in range(2, max_slope + 1)]
+    pad = max_slope  # inf cells left of every band, and ``shift`` more on its right
+    cells = pad + width + shift  # of one pair in a row
+    span = (pairs - 1) * cells + width  # from the first pair's band to the last's
+    block_rows = max(int(np.clip(width // 2, 16, _BLOCK_ROWS)), top)
+    run_rows = int(np.clip(_RUN_CELLS // span, top, block_rows))
+    row_cells = pairs * cells
+    cost = np.full((top + run_rows) * row_cells, np.inf)  # the run's rows after ``top`` more
+    cost[top * row_cells + pad:: cells][:pairs] = 0.0
+    distance = np.full((block_rows, pairs, cells), np.inf)
+    weighted = np.empty((max_slope, run_rows, span))
+    candidates = np.empty((len(steps), run_rows, span))
+    differs = np.empty((run_rows, span), dtype=bool)
+    choice = np.zeros((n, row_cells), dtype=np.int8)
+    features = _stacked(sources, targets)
+    left_out = np.zeros(pairs) if left_out is None else np.asarray(left_out, dtype=np.float64)
+    ends = np.arange(n - 1 - free[1], n)  # the rows a path may end on
+    end_cost = np.full((ends.size, pairs), np.inf)  # their costs at the target's last frame
+    # per row i and step (di, dj): where the predecessor cells start in row i - di, counted
+    # from the start of row i in ``cost``, and the step's weight (di + dj - 2 in ``weights``)
+    starts = [(pad + lo_rows[top:] - lo_rows[top - di: top + n - di] - dj - di * row_cells
+               ).tolist() for di, dj in steps]
     weights = np.arange(2, max_slope + 2, dtype=np.float64)[:, None, None]
-    scratch = np.empty(width)
-    for block_start in range(0, n, _BLOCK_ROWS):
-        weighted = weights * distance[block_start: block_start + _BLOCK_ROWS]
-        for offset in range(1 if block_start == 0 else 0, weighted.shape[1]):
-            i = block_start + offset
-            r = i + top
-            row = cost[r, pad: pad + width]
-            start = diagonal[i]
-            np.add(cost[r - 1, start: start + width], weighted[0, offset], out=row)
-            for k, along, down in sides:
-                a, d = along[i], down[i]
-                np.minimum(cost[r - 1, a: a + width], cost[r - k, d: d + width], out=scratch)
-                scratch += weighted[k - 1, offset]
-                np.minimum(row, scratch, out=row)
-            if i <= free[0] and lo[i] == 0:
-                row[0] = left_out * i  # the path may start here
-    ends = np.arange(n - 1 - free[1], n)
-    last = cost[top + ends, pad + m - 1 - lo[ends]] + left_out * (n - 1 - ends)
-    if not np.isfinite(last).any():
-        return None
-    choice = _choices(cost[top:], distance, lo, pad, steps)
-    return _backtrack(choice, lo.tolist(), int(ends[np.argmin(last)]), m, steps)
+    # each step's predecessor starts, weighted distances and candidates, row by row
+    moves = [(starts[q], list(weighted[di + dj - 2]), list(candidates[q]))
+             for q, (di, dj) in enumerate(steps)]
+    (_, _, diagonal), (_, _, second), *others = moves
+    for block_start in range(0, n, block_rows):
+        block = slice(block_start, min(block_start + block_rows, n))
+        within = distance[: block.stop - block.start, :, pad: pad + width]
+        _band_distances(*features, lo[block], width, block, within.transpose(1, 0, 2))
+        for pair, (band_lo, band_width) in enumerate(bands):
+            _out_of_band(within[:, pair], band_lo[block] - lo[block], band_width)
+        rows = distance.reshape(block_rows, -1)[:, pad: pad + span]
+        for run_start in range(block.start, block.stop, run_rows):
+            count = min(run_rows, block.stop - run_start)
+            first = 1 if run_start == 0 else 0
+            np.multiply(weights, rows[run_start - block.start:][:count],
+                        out=weighted[:, :count])
+            for offset in range(first, count):
+                i, at = run_start + offset, (top + offset) * row_cells
+                for step_starts, step_weighted, step_candidates in moves:
+                    start = at + step_starts[i]
+                    np.add(cost[start: start + span], step_weighted[offset],
+                           out=step_candidates[offset])
+                row = cost[at + pad: at + pad + span]
+                np.minimum(diagonal[offset], second[offset], out=row)
+                for _, _, step_candidates in others:
+                    np.minimum(row, step_candidates[offset], out=row)
+                if i <= free[0] and lo[i] == 0:
+                    row[:: cells][:pairs] = left_out * i  # a path may start here
+                if i >= ends[0] and m - 1 - lo[i] < width:
+                    end_cost[i - ends[0]] = row[m - 1 - lo[i]:: cells][:pairs]
+            # the step chosen: how many steps, in order, come before the first of least cost
+            best = cost[(top + first) * row_cells: (top + count) * row_cells].reshape(
+                count - first, row_cells)[:, pad: pad + span]
+            chosen = choice[run_start + first: run_start + count, :span]
+            different = differs[: count - first]
+            np.not_equal(candidates[0, first:count], best, out=different)
+            np.copyto(chosen, different)
+            for q in range(1, len(steps) - 1):
+                different &= candidates[q, first:count] != best
+                chosen += different
+            cost[: top * row_cells] = cost[count * row_cells: (count + top) * row_cells]
+    charged = end_cost + np.outer(n - 1 - ends, left_out)
+    return [_backtrack(choice.ravel(), np.arange(n) * row_cells + pair * cells - lo,
+                       int(ends[np.argmin(charged[:, pair])]), m, steps)
+            if np.isfinite(charged[:, pair]).any() else None for pair in range(pairs)]
 
 
-def _band_distances(source, target, lo, width):
-    """Squared pose distances of each source frame i to target frames lo[i] + (0 .. width - 1)."""
-    n = source.shape[0]
-    distance = np.empty((n, width))
-    target_sq = np.einsum("ij,ij->i", target, target)
-    source_sq = np.einsum("ij,ij->i", source, source)
-    # a block's products span its rows' bands: about rows + width target frames
-    rows = int(np.clip(width // 2, 16, _BLOCK_ROWS))
-    for block_start in range(0, n, rows):
-        block = slice(block_start, min(block_start + rows, n))
-        block_lo = lo[block]
-        first, last = int(block_lo[0]), int(block_lo[-1])
-        # |t|^2 - 2 s.t over the target frames of the block's bands, then each row's band
-        spanned = np.multiply(source[block] @ target[first: last + width].T, -2.0)
-        spanned += target_sq[first: last + width]
-        out = distance[block]
-        if first == last:  # a block of the full grid, or of a band standing still
-            out[:] = spanned
-        else:
-            windows = np.lib.stride_tricks.sliding_window_view(spanned, width, axis=1)
-            out[:] = windows[np.arange(out.shape[0]), block_lo - first]
-        out += source_sq[block, None]
-        np.maximum(out, 0.0, out=out)
-    return distance
+def _out_of_band(distance, offset, band_width):
+    """Make inf the cells of ``distance`` (rows, width) outside a band of ``band_width``
+    cells starting at ``offset`` (rows,) in each row."""
+    rows, width = distance.shape
+    if band_width < width:
+        outside = (offset[:, None] + band_width + np.arange(width - band_width)) % width
+        np.put_along_axis(distance, outside, np.inf, axis=1)
 
 
-def _choices(cost, distance, lo, pad, steps):
-    """The step into each band cell of least accumulated cost: (n, width) int8 step indices,
-    the first such step where several tie."""
-    n, width = distance.shape
-    windows = np.lib.stride_tricks.sliding_window_view(cost, width, axis=1)
-    choice = np.zeros((n, width), dtype=np.int8)
-    candidate = np.empty((_BLOCK_ROWS, width))
-    for block_start in range(1, n, _BLOCK_ROWS):
-        block = slice(block_start, min(block_start + _BLOCK_ROWS, n))
-        rows = np.arange(block.start, block.stop)
-        best = cost[block, pad: pad + width]
-        out = candidate[: rows.shape[0]]
-        for k in range(len(steps) - 1, -1, -1):
-            di, dj = steps[k]
-            previous = np.maximum(rows - di, 0)
-            np.multiply(distance[block], di + dj, out=out)
-            out += windows[previous, pad + lo[rows] - lo[previous] - dj]
-            out[rows < di] = np.inf
-            np.putmask(choice[block], out == best, k)
-    return choice
+def _stacked(sources, targets):
+    """The pairs' features for distances computed together: -2 times each source (n, d),
+    each target transposed (d, m), and the frames' squared norms of all pairs, (pairs, n) and
+    (pairs, m)."""
+    return ([-2.0 * source for source in sources], [target.T for target in targets],
+            np.array([np.einsum("ij,ij->i", s, s) for s in sources]),
+            np.array([np.einsum("ij,ij->i", t, t) for t in targets]))
 
 
-def _backtrack(choice, lo, last, m, steps):
-    """The path (steps, 2) ending at source frame ``last``, target frame m - 1, back to the
-    target's first frame (every cell of which is a start)."""
+def _band_distances(doubled, transposed, source_sq, target_sq, lo, width, block, out):
+    """Squared pose distances of every pair's source frames of ``block`` (a slice of rows) to
+    target frames lo + (0 .. width - 1), ``lo`` being theirs, written to ``out`` (pairs, rows,
+    width); the features as :func:`_stacked` gives them."""
+    first, last = int(lo[0]), int(lo[-1])
+    columns = slice(first, last + width)
+    # |t|^2 - 2 s.t over the target frames of the block's bands, then each row's band
+    spanned = np.empty((len(doubled), block.stop - block.start, last - first + width))
+    for pair, (source, target) in enumerate(zip(doubled, transposed, strict=True)):
+        np.matmul(source[block], target[:, columns], out=spanned[pair])
+    spanned += target_sq[:, None, columns]
+    if first == last:  # a block of the full grid, or of a band standing still
+        gathered = spanned
+    else:
+        pairs, rows, spanned_columns = spanned.shape
+        windows = np.lib.stride_tricks.as_strided(
+            spanned, (pairs, rows, spanned_columns - width + 1, width),
+            spanned.strides + spanned.strides[-1:], writeable=False)
+        gathered = windows[:, np.arange(rows), lo - first]
+    np.add(gathered, source_sq[:, block, None], out=out)
+    np.maximum(out, 0.0, out=out)
+
+
+def _backtrack(choice, row_start, last, m, steps):
+    """The path (steps, 2) into cell (``last``, m - 1) of an n x m grid, back to the target's
+    first frame (where a path starts), from the step chosen into each cell: that of (i, j) at
+    ``choice[row_start[i] + j]``."""
+    row_start = row_start.tolist()
     i, j = last, m - 1
     path = [(i, j)]
     while j > 0:
-        di, dj = steps[choice[i, j - lo[i]]]
+        di, dj = steps[choice.item(row_start[i] + j)]
         i, j = i - di, j - dj
         path.append((i, j))
     return np.array(path[::-1], dtype=np.int64)
