@@ -555,6 +555,21 @@ def describe_strides(strides: list) -> str:
             f"{round(float(np.mean([s.turn for s in strides])))} degrees a stride")
 
 
+def joined_phase(phase: np.ndarray, segments: list) -> np.ndarray:
+    """The stride phase of the frames of ``segments`` ((start, stop) ranges of a motion whose
+    stride phase is ``phase`` (frames,)) joined as :func:`take` joins them: each piece after
+    the first goes on by as many whole strides as the cut went back, so that the phase counts
+    on across each join."""
+    phase = np.asarray(phase, dtype=np.float64)
+    pieces = []
+    for start, stop in segments:
+        piece = phase[start:stop]
+        if pieces:
+            piece = piece + np.round(pieces[-1][-1] - piece[0])
+        pieces.append(piece)
+    return np.concatenate(pieces)
+
+
 def take(motion: Motion, segments: list) -> Motion:
     """The frames of ``segments`` ((start, stop) ranges) joined into one motion.
 

@@ -188,7 +188,8 @@ def _matched(source, target, notes, like):
     ``placement`` (motion, first frame, last frame) of a motion of the same dog cut before,
     whose first and last poses the cut's ends are moved to, to a part of a frame
     (:func:`cut_ends.matching_frame`); ``same dog`` (that motion's :class:`_Input`, the
-    (start, stop) frames of it cut or None where strides were repeated) or None;
+    (start, stop) frame ranges of it joined, one unless strides were repeated) or None: the
+    source is cut to the same strides of its session, piece by piece;
     ``phase``: the stride phase (frames,) that the cut is to cover, that motion's own where
     the user chose its frames, else None (the target's).
     """
@@ -203,7 +204,7 @@ def _matched(source, target, notes, like):
     notes.append(source.used_note())
     if source.explicit:
         return source.obj, source.motion, source.phase, _like(source, source.gait.strides,
-                                                (0, source.motion.frames), source.gait.phase), \
+                                                [(0, source.motion.frames)], source.gait.phase), \
             (0, 0, None)
     name = source.obj.name
     phase = target.gait.phase[slice(*target.used)]
@@ -214,14 +215,14 @@ def _matched(source, target, notes, like):
     same = session = None
     if like is not None and like[3] is not None and like[3][0].session is not None:
         (session, offset), cut = like[3][0].session, like[3][1]
-        if cut is not None:
-            same = strides.session_frames(source.gait, session,
-                                          (cut[0] + offset, cut[1] + offset))
+        same = [strides.session_frames(source.gait, session, (a + offset, b + offset))
+                for a, b in cut]
+        same = None if None in same else same
     if same is not None:
-        notes.append(f"{name}: frames {source.first + same[0]}-{source.first + same[1] - 1}, "
-                     "the same strides of its session as the same dog's motion cut before, "
-                     "at the same phases.")
-        pieces = [same]
+        listed = ", ".join(f"{source.first + a}-{source.first + b - 1}" for a, b in same)
+        notes.append(f"{name}: frames {listed}, the same strides of its session as the same "
+                     "dog's motion cut before, at the same phases.")
+        pieces = same
     elif like is not None and like[0]:
         # Whole strides of one stretch; else the frames used where they hold B's strides (a
         # capture used whole, partial strides at its ends); else the most alike of the
@@ -255,28 +256,31 @@ def _matched(source, target, notes, like):
         cut = cut_ends.cut_between(source.motion, start, end)
         cut_phase = np.interp(np.linspace(start, end, cut.frames), np.arange(source.motion.frames),
                               source.phase)
-        return source.obj, cut, cut_phase, _like(source, chosen, (first, stop), None), \
+        return source.obj, cut, cut_phase, _like(source, chosen, [(first, stop)], None), \
             (*free, source.first + start)
     if len(pieces) == 1:
         (first, last), free = _spared(source, pieces[0][0], pieces[0][1] - 1)
         first, stop = int(first), int(last) + 1
         return source.obj, source.motion.crop(first, stop), source.phase[first:stop], \
-            _like(source, chosen, (first, stop), None), (*free, source.first + first)
-    first, stop = pieces[0][0], pieces[-1][1]
-    # strides repeated to cover B are joined at whole frames: the joins break the rhythm of
-    # the stride, and the timing goes by the pose alignment
-    return source.obj, strides.take(source.motion, pieces), None, \
-        _like(source, chosen, None, None), (0, 0, None)
+            _like(source, chosen, [(first, stop)], None), (*free, source.first + first)
+    # strides repeated to cover B, joined at whole frames, the stride phase counting on
+    # across each join; frames to spare before the first piece and after the last
+    (first, last), free = _spared(source, pieces[0][0], pieces[-1][1] - 1)
+    joined = [(int(first), pieces[0][1]), *pieces[1:-1], (pieces[-1][0], int(last) + 1)]
+    return source.obj, strides.take(source.motion, joined), \
+        strides.joined_phase(source.phase, joined), _like(source, chosen, pieces, None), \
+        (*free, None)
 
 
-def _like(source, chosen, frames, phase):
+def _like(source, chosen, pieces, phase):
     """What the next source of the same dog is to be like (see :func:`_matched`): the strides
     of ``chosen`` (:class:`strides.Stride` list of ``source.gait``) that the frames cut
-    ``frames`` (start, stop; None where strides were repeated) overlap, and ``phase``."""
-    first, stop = frames if frames is not None else (0, source.gait.footfalls.frames)
-    overlapped = [s for s in chosen if s.stop > first and s.start < stop - 1]
-    placement = (source.motion, first, stop - 1) if frames is not None else None
-    return overlapped, source.gait.size, placement, (source, frames), phase
+    ``pieces`` ((start, stop) ranges joined, several where strides were repeated) overlap,
+    and ``phase``."""
+    overlapped = [s for s in chosen
+                  if any(s.stop > first and s.start < stop - 1 for first, stop in pieces)]
+    placement = (source.motion, pieces[0][0], pieces[0][1] - 1) if len(pieces) == 1 else None
+    return overlapped, source.gait.size, placement, (source, pieces), phase
 
 
 def _usual(moving):
