@@ -53,13 +53,15 @@ def synthesize(collection, names, *, ranges, standards, weights, max_slope=2, pa
         jobs += [(target, a, a2) for a in chosen["healthy"] for a2 in chosen["affected"]]
     results = []
     for done, (target, a, a2) in enumerate(jobs):
-        phases = None if a[2] is None or target.used_phase() is None else \
+        # A''s rhythm on A times B' by stride phase, unless A' repeats strides at joins of
+        # its own (not at A's): then by the pose alignment
+        phases = None if a[2] is None or a2[4] or target.used_phase() is None else \
             (a[2], target.used_phase())
         limbs = None if target.gait is None else gaits.limb_bones(target.obj, target.gait)
         synthesis = analogy.synthesize(a[1], a2[1], target.used_motion(), weights=weights,
                                        max_slope=max_slope, stride_phases=phases, limbs=limbs,
                                        free_ends=(a[3][:2], a2[3][:2]))
-        for (label, _, _, (*_, origin)), used in zip((a, a2), synthesis.used, strict=True):
+        for (label, _, _, (*_, origin), _), used in zip((a, a2), synthesis.used, strict=True):
             if origin is not None:
                 notes.append(f"{label}: frames {origin + used[0]:.1f}-{origin + used[1]:.1f}, "
                              "where its poses meet those of the motion it is aligned to.")
@@ -174,7 +176,8 @@ def _matched(source, target, notes, like):
     """(armature, the source's motion cut to the gait phases where the target's frames start
     and end, the cut's stride phase (:attr:`_Input.phase`) or None, what a source of the same
     dog is to be like or None, (the cut's frames to spare at its start and end, the action's
-    frame of its first frame or None where it has none to spare)).
+    frame of its first frame or None where it has none to spare), whether its strides are
+    repeated at joins of its own, not at those of the same dog's motion cut before).
 
     Refuses a source whose gait is not the target's. Frames the user chose, or motions whose
     strides cannot be found, are taken as they are; otherwise the source is cut from the
@@ -198,14 +201,14 @@ def _matched(source, target, notes, like):
         missing = source if source.gait is None else target
         notes.append(f"{missing.obj.name}: strides not found ({missing.gait_error}); its frames "
                      "are used as they are")
-        return source.obj, source.motion, None, None, (0, 0, None)
+        return source.obj, source.motion, None, None, (0, 0, None), False
     check_compatible(source.gait.pattern, target.gait.pattern, source.obj.name,
                      target.obj.name)
     notes.append(source.used_note())
     if source.explicit:
         return source.obj, source.motion, source.phase, _like(source, source.gait.strides,
                                                 [(0, source.motion.frames)], source.gait.phase), \
-            (0, 0, None)
+            (0, 0, None), False
     name = source.obj.name
     phase = target.gait.phase[slice(*target.used)]
     if like is not None and like[4] is not None:
@@ -213,11 +216,10 @@ def _matched(source, target, notes, like):
     window = None
     begin, span = float(np.mod(phase[0], 1.0)), float(phase[-1] - phase[0])
     same = session = None
-    if like is not None and like[3] is not None and like[3][0].session is not None:
-        (session, offset), cut = like[3][0].session, like[3][1]
-        same = [strides.session_frames(source.gait, session, (a + offset, b + offset))
-                for a, b in cut]
-        same = None if None in same else same
+    if like is not None and like[3] is not None:
+        if like[3][0].session is not None:
+            session = like[3][0].session[0]
+        same = _same_strides(source, *like[3])
     if same is not None:
         listed = ", ".join(f"{source.first + a}-{source.first + b - 1}" for a, b in same)
         notes.append(f"{name}: frames {listed}, the same strides of its session as the same "
@@ -257,19 +259,33 @@ def _matched(source, target, notes, like):
         cut_phase = np.interp(np.linspace(start, end, cut.frames), np.arange(source.motion.frames),
                               source.phase)
         return source.obj, cut, cut_phase, _like(source, chosen, [(first, stop)], None), \
-            (*free, source.first + start)
+            (*free, source.first + start), False
     if len(pieces) == 1:
         (first, last), free = _spared(source, pieces[0][0], pieces[0][1] - 1)
         first, stop = int(first), int(last) + 1
         return source.obj, source.motion.crop(first, stop), source.phase[first:stop], \
-            _like(source, chosen, [(first, stop)], None), (*free, source.first + first)
+            _like(source, chosen, [(first, stop)], None), (*free, source.first + first), False
     # strides repeated to cover B, joined at whole frames, the stride phase counting on
     # across each join; frames to spare before the first piece and after the last
     (first, last), free = _spared(source, pieces[0][0], pieces[-1][1] - 1)
     joined = [(int(first), pieces[0][1]), *pieces[1:-1], (pieces[-1][0], int(last) + 1)]
+    own_joins = like is not None and like[3] is not None and same is None
     return source.obj, strides.take(source.motion, joined), \
         strides.joined_phase(source.phase, joined), _like(source, chosen, pieces, None), \
-        (*free, None)
+        (*free, None), own_joins
+
+
+def _same_strides(source, before, pieces):
+    """(the (start, stop) frame ranges of ``source`` that show the ranges ``pieces`` of
+    ``before`` (an :class:`_Input` of the same dog cut before): the same strides of its
+    session at the same phases (:func:`strides.session_frames`), so that where strides are
+    repeated the joins fall at the same strides and phases of both), or None."""
+    if before.session is None:
+        return None
+    whole, offset = before.session
+    same = [strides.session_frames(source.gait, whole, (a + offset, b + offset))
+            for a, b in pieces]
+    return None if None in same else same
 
 
 def _like(source, chosen, pieces, phase):
@@ -320,15 +336,17 @@ def _spared(source, start, end):
 
 
 def _normalized(matched, target_size, as_standard):
-    """(label, motion, stride phase, spare) from (armature, motion, stride phase, spare), the
-    motions carried onto the target's proportions (thesis sec. 3.2); ``spare``: the frames to
-    spare at the motion's start and end and the action's frame of its first frame (None
-    where it has none to spare). A standard has no one phase and no frames to spare."""
+    """(label, motion, stride phase, spare, own joins) from (armature, motion, stride phase,
+    spare, own joins), the motions carried onto the target's proportions (thesis sec. 3.2);
+    ``spare``: the frames to spare at the motion's start and end and the action's frame of
+    its first frame (None where it has none to spare); ``own joins``: whether strides are
+    repeated at joins of its own, not at those of the same dog's motion cut before. A
+    standard has no one phase, no frames to spare and no joins."""
     scaled = [(obj.name, scale_locations(m, target_size / armature.rest_size(obj)), phase,
-               free) for obj, m, phase, free in matched]
+               free, joins) for obj, m, phase, free, joins in matched]
     if as_standard and len(scaled) > 1:
         label = "standard(" + "+".join(name for name, *_ in scaled) + ")"
-        return [(label, standard([m for _, m, *_ in scaled]), None, (0, 0, None))]
+        return [(label, standard([m for _, m, *_ in scaled]), None, (0, 0, None), False)]
     return scaled
 
 

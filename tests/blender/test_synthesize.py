@@ -147,6 +147,31 @@ def test_captures_of_any_start_phase_and_length_are_matched_by_strides(scene, a_
     assert error < 2.0, f"B' is {error:.2f} cm RMS from the true affected dog"
 
 
+def test_a_with_fewer_strides_than_b_repeats_the_same_strides_of_a_and_a2(scene):
+    """A from 30 % of a stride, B from 70 %, five strides each: from B's phase A holds 4.6 of
+    B's 5 strides, so a piece of A is repeated; A''s pieces are the same strides, and B'
+    carries the condition as where no stride is repeated."""
+    lab, gsd = synthetic.breed("labrador"), synthetic.breed("german_shepherd")
+    hip_dysplasia = synthetic.condition("hip_dysplasia")
+    healthy = synthetic.walk(lab, strides=5, phase=0.3)
+    affected = synthetic.apply_condition(healthy, hip_dysplasia, lab)
+    target = synthetic.walk(gsd, strides=5, phase=0.7)
+    for name, motion, breed in (("A", healthy, lab), ("A'", affected, lab), ("B", target, gsd)):
+        armature.create_armature(scene.collection, name, skeleton.canine(breed.proportions),
+                                 motion)
+    notes = []
+    b_prime, = synthesis.synthesize(
+        scene.collection, {"healthy": "A", "affected": "A'", "target": "B"},
+        ranges=dict.fromkeys(synthesis.ROLES, (0, 0)),
+        standards={"healthy": False, "affected": False}, weights=Weights(), notes=notes)
+    assert any("A holds only" in note and "repeated" in note for note in notes), notes
+    truth = synthetic.apply_condition(target, hip_dysplasia, gsd)
+    frames = armature.read_motion(b_prime).frames
+    assert abs(frames - truth.frames) <= 2, (frames, truth.frames)
+    error = joint_error_cm(b_prime, truth, gsd)
+    assert error < 1.5, f"B' is {error:.2f} cm RMS from the true affected dog"
+
+
 def uncut_session(pieces, condition=None):
     """A session of walks with a second's standing before each: ``pieces`` of (breed,
     strides), the condition applied to each walk."""

@@ -329,6 +329,20 @@ def test_a_short_source_repeats_whole_strides_or_is_refused():
         st.match_ranges(target, {"A": short}, repeat=False)
 
 
+def test_the_stride_phase_of_repeated_strides_counts_on_across_the_joins():
+    """The joined motion's phase runs from B's first phase to its last a frame a step (a join
+    at whole frames may skip one), as B's does: the timing by stride phase holds across the
+    joins."""
+    _, target = phase_of(LAB, strides=3.0, phase=0.5)
+    _, short = phase_of(LAB, strides=2.2, phase=0.2)
+    _, segments, _ = st.match_ranges(target, {"A": short})
+    phase = st.joined_phase(short, segments["A"])
+    assert phase.size == sum(b - a for a, b in segments["A"])
+    step = np.median(np.diff(short))
+    assert np.all(np.abs(np.diff(phase) - step) < 1.5 * step)  # no stride lost or gained
+    assert phase[-1] - phase[0] == pytest.approx(target[-1] - target[0], abs=0.03)
+
+
 def test_a_target_range_chosen_by_the_user():
     _, target = phase_of(LAB, strides=3.0)
     _, a = phase_of(LAB, strides=3.0, phase=0.5)
