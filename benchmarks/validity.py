@@ -44,8 +44,6 @@ sys.path.insert(0, str(ROOT))
 from benchmarks.baseline import plain_analogy  # noqa: E402
 from gait_analogy import markers_to_motion, skeleton, synthetic  # noqa: E402
 from gait_analogy import synthetic_markers as sm  # noqa: E402
-from gait_analogy.c3d import write_c3d  # noqa: E402
-from gait_analogy.markers import json_path, write_measurements_json  # noqa: E402
 from gait_analogy.timewarp import resample  # noqa: E402
 from tools import bvh_arrays as ba  # noqa: E402
 from tools import conditions as co  # noqa: E402
@@ -53,6 +51,7 @@ from tools import conditions as co  # noqa: E402
 SHARED = ROOT.parent / "shared" / "dog-captures"
 SAMPLES = ROOT / "samples"
 REAL_PAWS = "LH=LeftFoot,LF=LeftHand,RH=RightFoot,RF=RightHand"
+SOFT_TISSUE = dict(wobble_mm=10.0, noise_mm=2.0, gaps=8)  # another lab's marker captures
 Z_TO_Y_UP = np.array([[1.0, 0, 0], [0, 0, 1], [0, -1, 0]])  # as Blender's BVH exporter turns
 
 
@@ -270,23 +269,13 @@ def soft_tissue_cases(folder):
                     ("A2", dogs["labrador"],
                      co.apply(dogs["labrador"][2], cond, co.CANINE_PAWS, up=2)),
                     ("B", dogs["german_shepherd"], dogs["german_shepherd"][2]))
-        files = tuple(_soft_tissue_c3d(folder / f"soft_{cond_name}_{role}.c3d", dog,
-                                       ba.to_motion(bvh, motion), seed)
+        files = tuple(sm.write_capture(folder / f"soft_{cond_name}_{role}.c3d", dog,
+                                       ba.to_motion(bvh, motion), seed=seed, **SOFT_TISSUE)
                       for seed, (role, (dog, motion, _), bvh) in enumerate(captures))
         arrays = tuple(ba.from_motion(*markers_to_motion.motion_from_c3d(f)[:2]) for f in files)
         cases.append(Case(f"soft-tissue markers, {cond_name}", files, arrays, truth,
                           truth_times=times, y_up=False))
     return cases
-
-
-def _soft_tissue_c3d(path, dog, motion, seed):
-    """Write ``motion``'s markers with soft-tissue movement as a C3D file (and its JSON)."""
-    measurements = sm.measurements_of(dog)
-    labels, positions = sm.place_markers(dog.proportions, motion, measurements, seed=seed,
-                                         wobble_mm=10.0, noise_mm=2.0, gaps=8)
-    write_c3d(path, labels, positions, motion.fps)
-    write_measurements_json(json_path(path), measurements)
-    return path
 
 
 def main(argv=None):

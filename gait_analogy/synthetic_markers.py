@@ -105,14 +105,22 @@ def write_sample(path, breed_name: str, condition_name=None, *, strides: float =
     the true motion, for comparison with what is rebuilt from the file.
     """
     dog = synthetic.breed(breed_name)
-    skeleton = sk.canine(dog.proportions)
     motion = synthetic.walk(dog, strides=strides, fps=fps)
     if condition_name is not None:
         motion = synthetic.apply_condition(motion, synthetic.condition(condition_name), dog)
+    write_capture(path, dog, motion, seed=seed, **placement)
+    return sk.canine(dog.proportions), motion
+
+
+def write_capture(path, dog: synthetic.Breed, motion: Motion, *, seed: int = 0,
+                  **placement) -> Path:
+    """Write the markers of ``dog`` moving as ``motion`` (a motion of its canine skeleton) as
+    the C3D capture ``path`` and its measurement JSON beside it; ``placement`` goes to
+    :func:`place_markers`. Returns the path."""
     measurements = measurements_of(dog)
     labels, positions = place_markers(dog.proportions, motion, measurements, seed=seed,
                                      **placement)
     path = Path(path)
     write_c3d(path, labels, positions, motion.fps)
     mk.write_measurements_json(mk.json_path(path), measurements)
-    return skeleton, motion
+    return path

@@ -11,8 +11,6 @@ import re
 import pytest
 from gait_analogy_extension.gait_analogy import skeleton, synthetic
 from gait_analogy_extension.gait_analogy import synthetic_markers as sm
-from gait_analogy_extension.gait_analogy.c3d import write_c3d
-from gait_analogy_extension.gait_analogy.markers import json_path, write_measurements_json
 
 from tools import bvh_arrays as ba
 from tools import conditions as co
@@ -27,16 +25,6 @@ def walk(breed_name):
     return dog, motion, ba.from_motion(skeleton.canine(dog.proportions), motion)
 
 
-def soft_tissue_capture(path, dog, motion, seed):
-    """Write ``motion``'s markers as another lab's capture (C3D and its measurement JSON)."""
-    measurements = sm.measurements_of(dog)
-    labels, positions = sm.place_markers(dog.proportions, motion, measurements, seed=seed,
-                                         wobble_mm=10.0, noise_mm=2.0, gaps=8)
-    write_c3d(path, labels, positions, motion.fps)
-    write_measurements_json(json_path(path), measurements)
-    return path
-
-
 @pytest.mark.parametrize("condition", ["hip_dysplasia_like", "hind_lameness_LH"])
 def test_b_prime_from_soft_tissue_captures_lasts_as_long_as_the_affected_dog(
         run_batch, tmp_path, condition):
@@ -44,7 +32,8 @@ def test_b_prime_from_soft_tissue_captures_lasts_as_long_as_the_affected_dog(
     lab, gsd = walk("labrador"), walk("german_shepherd")
     truth = co.apply(gsd[2], cond, co.CANINE_PAWS, up=2)
     affected = ba.to_motion(co.apply(lab[2], cond, co.CANINE_PAWS, up=2), lab[1])
-    files = [soft_tissue_capture(tmp_path / f"{role}.c3d", dog, motion, seed)
+    files = [sm.write_capture(tmp_path / f"{role}.c3d", dog, motion, seed=seed,
+                              wobble_mm=10.0, noise_mm=2.0, gaps=8)
              for seed, (role, dog, motion) in enumerate(
                  (("A", lab[0], lab[1]), ("A2", lab[0], affected), ("B", gsd[0], gsd[1])))]
     out = tmp_path / "b_prime.bvh"
