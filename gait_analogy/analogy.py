@@ -254,6 +254,8 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
                   min_scale_share=SCALE_SHARE)
     if stride_phases is not None:
         spatial = travel_over_strides(spatial, b_motion, stride_phases[1])
+        spatial = root_turns_at_phase(spatial, b_motion, np.interp(
+            healthy_time, np.arange(a_motion.frames), stride_phases[0]), stride_phases[1])
     aligned_result = spatial.apply(b_motion.values)
     if stride_phases is None:
         # A's seconds in B's: a change of rhythm within A's strides carries over in proportion
@@ -356,6 +358,40 @@ def travel_over_strides(spatial: Fit, motion: Motion, phase: np.ndarray, /) -> F
     return Fit(a=spatial.a, b=b, source_mean=spatial.source_mean)
 
 
+def root_turns_at_phase(spatial: Fit, motion: Motion, healthy_phase: np.ndarray,
+                       phase: np.ndarray, /) -> Fit:
+    """``spatial`` with the part of the root's rotation change b(t) that repeats in every
+    stride moved to B's phase of the stride.
+
+    b(t) is on B's frames through the pose alignment of A onto B, which can match two dogs'
+    poses (a slow walk against a faster, turning one) a fifth of a stride off the phase of
+    their footfalls: the condition's roll and pitch of the trunk with the stride would come
+    at another moment of B's stride. ``healthy_phase`` (frames_B,) is A's stride phase at
+    B's frames through that alignment, ``phase`` (frames_B,) B's own (strides). Where the
+    two differ on average by more than the footfalls' own precision (``PHASE_PRECISION``),
+    the root's b(t) is fitted by least squares as a linear trend and the first four
+    harmonics of A's phase, and those harmonics are taken again at A's phase moved by the
+    mean difference; the rest of b(t) stays as it is. Only the steady lead is moved: from
+    footfall to footfall the phase of a noisy capture jitters by a few hundredths of a
+    stride, where the pose alignment is the steadier.
+    """
+    healthy_phase = np.asarray(healthy_phase, dtype=np.float64)
+    lead = np.angle(np.mean(np.exp(2j * np.pi * (healthy_phase - np.asarray(phase)))))
+    lead /= 2 * np.pi
+    names = [f"{motion.root}.rot_{axis}" for axis in "xyz"]
+    if abs(lead) <= PHASE_PRECISION or names[0] not in motion.dof_names:
+        return spatial
+    columns = [motion.index(name) for name in names]
+    b = spatial.b.copy()
+    frames = np.arange(b.shape[0], dtype=np.float64)
+    waves = _stride_waves(healthy_phase, _HARMONICS)
+    design = np.column_stack([np.ones_like(frames), frames, waves])
+    periodic = np.linalg.lstsq(design, b[:, columns], rcond=None)[0][2:]
+    b[:, columns] += (_stride_waves(healthy_phase - lead, _HARMONICS) - waves) @ periodic
+    return Fit(a=spatial.a, b=b, source_mean=spatial.source_mean)
+
+
+PHASE_PRECISION = 0.05  # strides: footfall phases and a pose alignment agree to about this
 _HARMONICS = 4  # of the stride phase in A''s rhythm: features down to an eighth of a stride
 _END_FRAMES = 0.05  # share of A's frames at each end left out of the rhythm's fit
 
