@@ -51,13 +51,13 @@ def test_the_trunks_roll_with_the_stride_comes_at_bs_phase(tmp_path):
     """A (0.50 m/s, turning) is aligned onto the slow, straight B by their poses a fifth of a
     stride off their footfalls' phase; the hip dysplasia-like condition rolls the trunk 3
     degrees with the stride. B''s pelvis roll was 2.6 degrees RMS off the truth's (B's own
-    3.1): the roll came at another moment of B's stride."""
+    3.1): the roll came at another moment of B's stride (now 1.2)."""
     case, result, stretch = synthesized_from_sessions(tmp_path, "hip_dysplasia_like")
     truth = ba.cropped(case.truth, *co.corresponding(case.truth_times, *stretch))
     true_roll = pelvis_roll(truth)
     frames = np.clip(np.arange(truth.frames) * result.fps / truth.fps, 0, result.frames - 1)
     roll = resample(pelvis_roll(result)[:, None], frames)[:, 0]
     off = float(np.sqrt(np.mean((roll - true_roll) ** 2)))
-    assert off < 2.0, off
+    assert off < 1.6, off
     recovered, error_cm, _ = v.score(case, result, 1.0, True, stretch)
     assert recovered > 0.36, (recovered, error_cm)
