@@ -88,6 +88,30 @@ def test_the_travel_keeps_what_repeats_in_every_stride_not_what_differs(labrador
     np.testing.assert_array_equal(kept.b[:, others], b[:, others])
 
 
+def test_the_trunks_roll_with_the_stride_moves_to_bs_phase(labrador):
+    """b(t) of the root's roll: 3 degrees with A's stride phase, where A's phase at B's
+    frames leads B's by a fifth of a stride (a pose alignment of two unlike walks), plus a
+    steady change of 1 degree a stride. The roll comes at B's phase (within 0.05 degree
+    RMS), the steady change stays; with a lead of 0.03 of a stride (the footfalls' own
+    precision) b(t) stays as it is, as do the other DOFs' b(t)."""
+    frames = np.arange(labrador.frames, dtype=np.float64)
+    phase = frames / 50.0
+    roll = labrador.index(f"{labrador.root}.rot_x")
+    b = np.random.default_rng(5).normal(size=labrador.values.shape)
+    steady = phase - phase.mean()
+    spatial = analogy.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
+    for lead, expected in ((0.2, 3 * np.sin(2 * np.pi * phase)), (0.03, None)):
+        b[:, roll] = 3 * np.sin(2 * np.pi * (phase + lead)) + steady
+        moved = analogy.root_turns_at_phase(spatial, labrador, phase + lead, phase)
+        if expected is None:
+            np.testing.assert_array_equal(moved.b, b)
+            continue
+        assert np.sqrt(np.mean((moved.b[:, roll] - steady - expected) ** 2)) < 0.05
+        others = np.setdiff1d(np.arange(b.shape[1]),
+                              [labrador.index(f"{labrador.root}.rot_{axis}") for axis in "xyz"])
+        np.testing.assert_array_equal(moved.b[:, others], b[:, others])
+
+
 def test_a_constant_dof_gives_a_one_and_the_offset():
     healthy = np.full((200, 1), 12.0)
     affected = np.full((200, 1), 15.0)
