@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .c3d_child import all_finite
 from .errors import GaitAnalogyError
 
 CHILD = Path(__file__).with_name("c3d_child.py")
@@ -94,7 +95,7 @@ class MarkerCapture:
     @property
     def valid(self):
         """(frames, markers) bool: True where the marker was seen."""
-        return np.isfinite(self.positions).all(axis=2)
+        return all_finite(self.positions)
 
     @property
     def frame_count(self):
@@ -146,7 +147,7 @@ def _run_child(path, backend, timeout):
     # child) small on machines with many cores
     env["OPENBLAS_NUM_THREADS"] = env["OMP_NUM_THREADS"] = "1"
     with tempfile.TemporaryDirectory(prefix="gait-c3d-") as folder:
-        target = Path(folder) / "capture.npz"
+        target = Path(folder) / "capture.npy"
         try:
             done = subprocess.run(
                 [sys.executable, "-P", str(CHILD), backend, str(path), str(target)],
@@ -177,8 +178,9 @@ def _run_child(path, backend, timeout):
             if done.returncode == EXIT_UNREADABLE:
                 raise GaitAnalogyError(f"{path}: not a readable C3D file: {reason}.")
             raise GaitAnalogyError(f"{path}: the C3D reader failed: {reason}.")
-        with np.load(target, allow_pickle=False) as archive:
-            return archive["points"], json.loads(str(archive["meta"]))
+        with open(f"{target}.json", encoding="utf-8") as handle:
+            meta = json.load(handle)
+        return np.load(target, allow_pickle=False), meta
 
 
 def _values(parameters, group, name):
@@ -344,7 +346,7 @@ def _capture(path, points, meta):
     # float32, 12 bytes per marker and frame; the product is rounded once, from float64
     positions = np.asarray(points, dtype=np.float32)
     np.multiply(positions, factor, out=positions, dtype=np.float64, casting="same_kind")
-    valid = np.isfinite(positions).all(axis=2)
+    valid = all_finite(positions)
     positions[~valid] = np.nan
     if markers and frames and not valid.any():
         warnings.append("No point in the file is valid (every residual is negative): "

@@ -2,14 +2,17 @@
 
 Run by path, ``python -P c3d_child.py BACKEND SOURCE TARGET`` (``-P`` keeps this folder, with
 its ``c3d.py``, off ``sys.path`` so that ``import c3d`` finds the package): reads the C3D file
-SOURCE and writes TARGET, an ``.npz`` archive holding
+SOURCE and writes two files:
 
-- ``points``: (frames, markers, 3) float32 coordinates in the file's units, NaN at gaps (a
-  negative residual word or a non-finite coordinate). float32 loses nothing: float storage is
-  float32, and integer storage has 16 bits times POINT:SCALE;
-- ``meta``: JSON text with ``header`` (the raw header: processor, frame numbers, rate, header
-  events, frames the data section has room for), ``parameters`` (the groups the importer uses,
-  ``{GROUP: {NAME: [values in file order]}}``) and ``reader`` (the backend that read it).
+- TARGET, an ``.npy`` array: the points, (frames, markers, 3) float32 coordinates in the
+  file's units, NaN at gaps (a negative residual word or a non-finite coordinate). float32
+  loses nothing: float storage is float32, and integer storage has 16 bits times POINT:SCALE.
+  A plain array file, written and read without a copy (an ``.npz`` archive costs a copy and a
+  checksum of the whole array at each end);
+- TARGET with ``.json`` added: the metadata, with ``header`` (the raw header: processor,
+  frame numbers, rate, header events, frames the data section has room for), ``parameters``
+  (the groups the importer uses, ``{GROUP: {NAME: [values in file order]}}``) and ``reader``
+  (the backend that read it).
 
 BACKEND is ``c3d`` (the pure-Python ``c3d`` package for parameters, numpy for the data
 section), ``ezc3d`` or ``auto`` (``c3d``, then ezc3d for a file the ``c3d`` package refuses,
@@ -261,9 +264,14 @@ def read_c3d_package(path, header):
         # int16 times a float32 scale, rounded once: as exact as float64 then float32
         points = table[..., :3].astype(np.float32)
         points *= np.float32(abs(scale))
-    points[invalid] = np.nan
-    points[~np.isfinite(points).all(axis=2)] = np.nan
+    points[invalid | ~all_finite(points)] = np.nan
     return points, parameters
+
+
+def all_finite(points):
+    """(..., 3) coordinates -> (...) bool, True where all three are finite (axis by axis: 8
+    times faster than ``np.isfinite(points).all(axis=-1)`` over a length-3 axis)."""
+    return np.isfinite(points[..., 0]) & np.isfinite(points[..., 1]) & np.isfinite(points[..., 2])
 
 
 ORDER = {"auto": ("c3d", "ezc3d"), "c3d": ("c3d",), "ezc3d": ("ezc3d",)}
@@ -300,9 +308,9 @@ def main(argv):
     except (Unreadable, OSError, MemoryError) as error:
         print(str(error).replace("\n", " "), file=sys.stderr)
         return EXIT_UNREADABLE
-    with open(target, "wb") as handle:
-        np.savez(handle, points=points.astype(np.float32, copy=False),
-                 meta=np.array(json.dumps(meta)))
+    np.save(target, np.ascontiguousarray(points, dtype=np.float32), allow_pickle=False)
+    with open(f"{target}.json", "w", encoding="utf-8") as handle:
+        json.dump(meta, handle)
     return 0
 
 

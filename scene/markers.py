@@ -19,6 +19,7 @@ hold) and are converted one marker at a time, so memory follows the capture's ow
 import bpy
 import numpy as np
 
+from ..gait_analogy.c3d import all_finite
 from . import animation
 
 MARKER_SIZE = 0.01  # m, the empties' display size when the file gives no marker diameter
@@ -94,7 +95,7 @@ def _write_location(action, empty, label, frames, grid, positions, keys):
                                   group=label)
         return
     frames = np.round(frames)
-    seen = np.flatnonzero(np.isfinite(positions).all(axis=1))
+    seen = np.flatnonzero(all_finite(positions))
     if not len(seen):  # seen only between two whole scene frames
         return
     span = slice(seen[0], seen[-1] + 1)
