@@ -14,6 +14,7 @@ Exit status 0 on success; on bad input one line on stderr and a non-zero status.
 import argparse
 import importlib.util
 import os
+import shutil
 import sys
 from pathlib import Path
 
@@ -48,6 +49,23 @@ def skip_crashing_exit(status):
     """
     if bpy.app.binary_path or bpy.app.version >= (5, 0, 0):
         return
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)
+
+
+def end_process(status):
+    """End batch.py's process with ``status`` once its work is done.
+
+    Everything it writes is written and closed by then. With the bpy module the process ends at
+    once: Blender's teardown, which frees every datablock of the scene one by one (0.08 s of
+    processor time after importing 100 s of 63 markers, more for larger scenes), is skipped, and
+    Blender's session temporary folder is removed as the teardown would. In a Blender binary,
+    Blender ends as usual.
+    """
+    if bpy.app.binary_path:
+        sys.exit(status)
+    shutil.rmtree(bpy.app.tempdir, ignore_errors=True)
     sys.stdout.flush()
     sys.stderr.flush()
     os._exit(status)
@@ -345,6 +363,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    status = main()
-    skip_crashing_exit(status)
-    sys.exit(status)
+    end_process(main())
