@@ -268,8 +268,8 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
         timing = timing - timing[0]
         first, last = 0.0, timing[-1]
     else:
-        *on_b, _ = phase_timing(*stride_phases, affected_on_healthy,
-                                fps=(a_motion.fps, b_motion.fps))
+        on_b = phase_timing(*stride_phases, affected_on_healthy,
+                            fps=(a_motion.fps, b_motion.fps))
         timing = retime(*on_b, fps=b_motion.fps, weights=weights, max_slope=max_slope)
         # B's first and last frames fall where A''s rhythm puts them: B' starts with B's
         # first frame and holds as many frames as the rhythm puts between the two
@@ -433,8 +433,7 @@ def stride_rhythm(healthy_phase: np.ndarray, affected_on_healthy: np.ndarray, /)
 
 def phase_timing(healthy_phase: np.ndarray, target_phase: np.ndarray,
                  affected_on_healthy: np.ndarray, /, *, fps: tuple) -> tuple:
-    """S_A->B and S_A'->B (seconds, (frames_B,) each) by stride phase, for :func:`retime`,
-    and A''s stretch of the stride duration.
+    """S_A->B and S_A'->B (seconds, (frames_B,) each) by stride phase, for :func:`retime`.
 
     ``healthy_phase`` (frames_A,) and ``target_phase`` (frames_B,) are A's and B's stride
     phases, ``affected_on_healthy`` (frames_A,) A''s frame at each of A's frames (the
@@ -457,7 +456,7 @@ def phase_timing(healthy_phase: np.ndarray, target_phase: np.ndarray,
                       / ((healthy_phase.size - 1) / (healthy_phase[-1] - healthy_phase[0])))
     clock = np.arange(target_phase.size, dtype=np.float64)
     affected = stretch * clock + b_frames_per_a * rhythm(target_phase)
-    return clock / fps[1], affected / fps[1], stretch
+    return clock / fps[1], affected / fps[1]
 
 
 def retime(healthy_time: np.ndarray, affected_time: np.ndarray, /, *, fps: float,

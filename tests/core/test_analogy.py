@@ -276,8 +276,9 @@ def test_a_rhythm_locked_to_the_stride_is_carried_to_the_same_phase_of_another_d
         return -4 * np.sin(2 * np.pi * phase)
 
     affected_on_healthy = 1.1 * a_frames + rhythm(a_phase)
-    clock, affected, stretch = analogy.phase_timing(a_phase, b_phase, affected_on_healthy,
-                                                    fps=(100.0, 100.0))
+    clock, affected = analogy.phase_timing(a_phase, b_phase, affected_on_healthy,
+                                           fps=(100.0, 100.0))
+    stretch, _ = analogy.stride_rhythm(a_phase, affected_on_healthy)
     assert stretch == pytest.approx(1.1, abs=1e-6)
     np.testing.assert_allclose(clock, b_frames / 100)
     np.testing.assert_allclose(affected * 100, 1.1 * b_frames + 0.6 * rhythm(b_phase), atol=0.05)
