@@ -254,6 +254,7 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
                   min_scale_share=SCALE_SHARE)
     if stride_phases is not None:
         spatial = travel_over_strides(spatial, b_motion, stride_phases[1])
+        spatial = change_over_strides(spatial, b_motion, stride_phases[1])
     aligned_result = spatial.apply(b_motion.values)
     if stride_phases is None:
         # A's seconds in B's: a change of rhythm within A's strides carries over in proportion
@@ -340,23 +341,92 @@ def travel_over_strides(spatial: Fit, motion: Motion, phase: np.ndarray, /) -> F
     frames).
     """
     phase = np.asarray(phase, dtype=np.float64)
-    strides = phase[-1] - phase[0]
-    if not strides > 0:
+    if not phase[-1] - phase[0] > 0:
         return spatial
-    stride_frames = (phase.size - 1) / strides
-    columns = [motion.index(f"{motion.root}.loc_{axis}") for axis in "xy"]
+    columns = _travel_columns(motion)
     b = spatial.b.copy()
-    frames = np.arange(b.shape[0], dtype=np.float64)
-    line = np.polynomial.polynomial.polyfit(frames, b[:, columns], 1)
-    trend = np.polynomial.polynomial.polyval(frames, line).T
-    residual = b[:, columns] - trend
-    waves = _stride_waves(phase, _HARMONICS)
-    periodic = waves @ np.linalg.lstsq(waves, residual, rcond=None)[0]
-    b[:, columns] = trend + periodic + _smooth(residual - periodic, stride_frames**2)
+    b[:, columns] = _over_strides(b[:, columns], phase, _HARMONICS, shrink=False)
     return Fit(a=spatial.a, b=b, source_mean=spatial.source_mean)
 
 
+def change_over_strides(spatial: Fit, motion: Motion, phase: np.ndarray, /) -> Fit:
+    """``spatial`` with b(t) of every DOF but the root's travel kept as what changes slowly
+    over strides and what repeats in every stride of ``motion`` (B; ``phase`` (frames,) its
+    stride phase), each repeating harmonic shrunk by how much of it is stride-to-stride
+    scatter (:func:`repeating_share`).
+
+    A condition of a steady gait repeats in every stride; the movement of markers on the skin
+    and the captures' noise do not (their frequencies are not locked to the stride), yet at 1
+    and 2 Hz they lie inside the stride's band, where no smoothing of b(t) tells them apart.
+    The change is a linear trend, the first :data:`_POSE_HARMONICS` harmonics of the stride
+    phase and the rest smoothed over a stride (as :func:`travel_over_strides`). Where fewer
+    than two whole strides are given, ``spatial`` is returned as it is.
+    """
+    phase = np.asarray(phase, dtype=np.float64)
+    if phase[-1] - phase[0] < 2:
+        return spatial
+    columns = np.setdiff1d(np.arange(spatial.b.shape[1]), _travel_columns(motion))
+    b = spatial.b.copy()
+    b[:, columns] = _over_strides(b[:, columns], phase, _POSE_HARMONICS, shrink=True)
+    return Fit(a=spatial.a, b=b, source_mean=spatial.source_mean)
+
+
+def _travel_columns(motion):
+    """The columns of the root's distance along and across the heading."""
+    return [motion.index(f"{motion.root}.loc_{axis}") for axis in "xy"]
+
+
+def _over_strides(values, phase, harmonics, *, shrink):
+    """(frames, k) curves as a linear trend, the first ``harmonics`` harmonics of the stride
+    ``phase`` (frames,) (least squares; each shrunk by :func:`repeating_share` if ``shrink``)
+    and the rest smoothed with weight the stride's frames squared."""
+    stride_frames = (phase.size - 1) / (phase[-1] - phase[0])
+    frames = np.arange(values.shape[0], dtype=np.float64)
+    line = np.polynomial.polynomial.polyfit(frames, values, 1)
+    trend = np.polynomial.polynomial.polyval(frames, line).T.reshape(values.shape)
+    residual = values - trend
+    waves = _stride_waves(phase, harmonics)
+    coefficients = np.linalg.lstsq(waves, residual, rcond=None)[0]
+    if shrink:
+        coefficients = coefficients * np.tile(
+            repeating_share(residual, phase, harmonics, coefficients), (2, 1))
+    periodic = waves @ coefficients
+    return trend + periodic + _smooth(residual - periodic, stride_frames**2)
+
+
+def repeating_share(values: np.ndarray, phase: np.ndarray, harmonics: int,
+                    coefficients: np.ndarray, /) -> np.ndarray:
+    """How much of each harmonic of the stride in ``values`` (frames, k) repeats in every
+    stride, (harmonics, k) between 0 and 1.
+
+    ``coefficients`` (2 * harmonics, k) are the cosines' and sines' amplitudes fitted over all
+    of ``phase`` (frames,). Each whole stride (a unit of phase from the first frame's) is
+    fitted on its own (a constant and the harmonics); the scatter of those fits about their
+    mean, divided by the number of strides, is the power of the all-strides amplitude that
+    chance alone gives. The share is 1 - that power over the amplitude's power (positive
+    part): 1 for a harmonic the strides agree on, 0 for one that is mostly scatter.
+    """
+    strides = int(np.floor(phase[-1] - phase[0]))
+    which = np.floor(phase - phase[0]).astype(int)
+    per_stride = []
+    for stride in range(strides):
+        frames = np.flatnonzero(which == stride)
+        if frames.size <= 2 * harmonics + 1:
+            continue
+        design = np.column_stack([np.ones(frames.size), _stride_waves(phase[frames],
+                                                                      harmonics)])
+        per_stride.append(np.linalg.lstsq(design, values[frames], rcond=None)[0][1:])
+    if len(per_stride) < 2:
+        return np.ones((harmonics, values.shape[1]))
+    per_stride = np.asarray(per_stride)  # (strides, 2 * harmonics, k)
+    chance = per_stride.var(axis=0, ddof=1) / len(per_stride)
+    chance = chance[:harmonics] + chance[harmonics:]
+    power = coefficients[:harmonics] ** 2 + coefficients[harmonics:] ** 2
+    return np.clip(1.0 - chance / np.maximum(power, np.finfo(float).tiny), 0.0, 1.0)
+
+
 _HARMONICS = 4  # of the stride phase in A''s rhythm: features down to an eighth of a stride
+_POSE_HARMONICS = 8  # of the stride phase in the poses' change: down to a sixteenth
 _END_FRAMES = 0.05  # share of A's frames at each end left out of the rhythm's fit
 
 

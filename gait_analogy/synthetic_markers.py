@@ -33,14 +33,14 @@ def measurements_of(dog: synthetic.Breed) -> dict:
 
 def place_markers(proportions: sk.Proportions, motion: Motion, measurements: dict, *,
                   wobble_mm: float = 0.5, noise_mm: float = 1.0, gaps: int = 4,
-                  seed: int = 0) -> tuple:
+                  seed: int = 0, wobble_hz: tuple = (1.0, 2.0)) -> tuple:
     """Marker labels (63,) and positions (frames, 63, 3) in metres for ``motion``.
 
     ``motion`` is a motion of ``skeleton.canine(proportions)``; ``measurements`` in mm.
-    Wobble: per marker and axis a sum of two sines (1 Hz and 2 Hz, about the stride rate and
-    twice that, random phase) of ``wobble_mm`` peak on bony landmarks and twice that on muscle
-    bellies, along the skin; through it (from the bone's axis to the marker) a fifth of that,
-    so that a marker never passes through the bone. Noise:
+    Wobble: per marker and axis a sum of two sines (``wobble_hz``, by default 1 Hz and 2 Hz,
+    about the stride rate and twice that, random phase) of ``wobble_mm`` peak on bony
+    landmarks and twice that on muscle bellies, along the skin; through it (from the bone's
+    axis to the marker) a fifth of that, so that a marker never passes through the bone. Noise:
     ``noise_mm`` standard deviation per coordinate. ``gaps``: that many markers each lose
     0.03 to 0.08 s of consecutive frames inside the trial (NaN).
     """
@@ -59,8 +59,9 @@ def place_markers(proportions: sk.Proportions, motion: Motion, measurements: dic
         j = skeleton.index(joint)
         amplitude = wobble_mm / 1000.0 * (2.0 if label.split("_")[-1] in _SOFT else 1.0)
         phases = rng.uniform(0, 2 * np.pi, size=(2, 3))
-        base = 2 * np.pi * t[:, None]
-        wobble = amplitude * 0.5 * (np.sin(base + phases[0]) + np.sin(2 * base + phases[1]))
+        angle = 2 * np.pi * t[:, None]
+        wobble = amplitude * 0.5 * (np.sin(wobble_hz[0] * angle + phases[0])
+                                    + np.sin(wobble_hz[1] * angle + phases[1]))
         normal = _skin_normal(offset, axes.get(j))
         wobble -= (1.0 - _THROUGH_SKIN) * np.outer(wobble @ normal, normal)
         out[:, i] = positions[:, j] + rotations[j].apply(offset + wobble)

@@ -88,6 +88,43 @@ def test_the_travel_keeps_what_repeats_in_every_stride_not_what_differs(labrador
     np.testing.assert_array_equal(kept.b[:, others], b[:, others])
 
 
+def test_the_change_keeps_what_repeats_in_every_stride_not_the_skin_movement(labrador):
+    """b(t) over five strides of 60 frames from phase 0.3: a hip flexed 5 degrees more
+    around 70 % of every stride, and skin movement at 1.13 and 2.26 cycles a stride (not
+    locked to it, 3 degrees peak) on the hip and on a stifle that the condition leaves alone.
+    Alone, the hip's change is kept within 0.05 degrees RMS; with the movement, within half
+    the movement's RMS; the stifle's movement is cut to a quarter; the travel keeps its b."""
+    phase = np.arange(300) / 60.0 + 0.3
+    rng = np.random.default_rng(5)
+
+    def skin():
+        start = rng.uniform(0, 2 * np.pi, 2)
+        return 1.5 * (np.sin(2 * np.pi * 1.13 * phase + start[0])
+                      + np.sin(2 * np.pi * 2.26 * phase + start[1]))
+
+    def rms(values):
+        return float(np.sqrt(np.mean(values**2)))
+
+    def kept(b):
+        spatial = analogy.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
+        return analogy.change_over_strides(spatial, labrador, phase).b
+
+    hip, stifle = labrador.index("thigh_L.rot_y"), labrador.index("shin_L.rot_y")
+    travel = [labrador.index(f"{labrador.root}.loc_{axis}") for axis in "xy"]
+    change = 5.0 * np.exp(2.0 * (np.cos(2 * np.pi * (phase - 0.7)) - 1.0))
+    b = np.zeros((phase.size, labrador.values.shape[1]))
+    b[:, hip] = change
+    assert rms(kept(b)[:, hip] - change) < 0.05
+    hip_skin, stifle_skin = skin(), skin()
+    b[:, hip] += hip_skin
+    b[:, stifle] = stifle_skin
+    b[:, travel] = rng.normal(size=(phase.size, 2))
+    result = kept(b)
+    assert rms(result[:, hip] - change) < 0.5 * rms(hip_skin)
+    assert rms(result[:, stifle]) < 0.25 * rms(stifle_skin)
+    np.testing.assert_array_equal(result[:, travel], b[:, travel])
+
+
 def test_a_constant_dof_gives_a_one_and_the_offset():
     healthy = np.full((200, 1), 12.0)
     affected = np.full((200, 1), 15.0)

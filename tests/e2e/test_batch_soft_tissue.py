@@ -8,9 +8,11 @@ bellies, 2 mm noise and eight gaps. B' must last as long as the truly affected S
 
 import re
 
+import numpy as np
 import pytest
 from gait_analogy_extension.gait_analogy import skeleton, synthetic
 from gait_analogy_extension.gait_analogy import synthetic_markers as sm
+from gait_analogy_extension.gait_analogy.timewarp import resample
 
 from tools import bvh_arrays as ba
 from tools import conditions as co
@@ -48,3 +50,34 @@ def test_b_prime_from_soft_tissue_captures_lasts_as_long_as_the_affected_dog(
     frames = int(re.search(r"(\d+) frames at 100 fps", done.stdout).group(1))
     ratio = frames / truth.frames
     assert abs(ratio - 1) < 0.03, f"B' lasts {frames} frames, the affected dog {truth.frames}"
+
+
+def joints_z_up(bvh, joints):
+    """Positions (frames, joints, 3) in metres, Z up, of the named joints of a Y-up Bvh."""
+    positions = ba.world(bvh)[0][:, [bvh.index(j) for j in joints]]
+    return np.stack([positions[..., 0], -positions[..., 2], positions[..., 1]], -1)
+
+
+def test_the_same_dog_captured_again_leaves_b_as_it_is(run_batch, tmp_path):
+    """A' the healthy Labrador captured again: other skin movement (at 1.13 and 2.26 Hz,
+    not locked to its stride of 1.00 Hz) and other noise. What differs from A then repeats in
+    no stride, B' should be B: it stays within 3.5 cm RMS of the true Shepherd, every joint
+    frame by frame over B's duration (the Shepherd rebuilt from its capture is 1.5 cm from it;
+    carried as it was, the captures' difference put B' 4.3 cm from it)."""
+    lab, gsd = walk("labrador"), walk("german_shepherd")
+    files = [sm.write_capture(tmp_path / f"{role}.c3d", dog, motion, seed=seed,
+                              wobble_mm=10.0, noise_mm=2.0, gaps=8, wobble_hz=(1.13, 2.26))
+             for seed, (role, dog, motion) in enumerate(
+                 (("A", lab[0], lab[1]), ("A2", lab[0], lab[1]), ("B", gsd[0], gsd[1])))]
+    out = tmp_path / "b_prime.bvh"
+    done = run_batch("synthesize", "--healthy", files[0], "--affected", files[1],
+                     "--target", files[2], "--export-bvh", out, "--no-cleanup")
+    assert done.returncode == 0, done.stderr
+    result, truth = ba.read(out), gsd[2]
+    assert abs(result.frames / truth.frames - 1) < 0.01, \
+        f"B' lasts {result.frames} frames, B {truth.frames}"
+    frames = np.linspace(0, result.frames - 1, truth.frames)
+    made = resample(joints_z_up(result, truth.joints).reshape(result.frames, -1), frames)
+    true = ba.world(truth)[0]
+    rms_cm = 100 * np.sqrt(np.mean(np.sum((made.reshape(true.shape) - true) ** 2, -1)))
+    assert rms_cm < 3.5, f"B' is {rms_cm:.2f} cm RMS from B"
