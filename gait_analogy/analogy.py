@@ -345,7 +345,7 @@ def travel_over_strides(spatial: Fit, motion: Motion, phase: np.ndarray, /) -> F
         return spatial
     columns = _travel_columns(motion)
     b = spatial.b.copy()
-    b[:, columns] = _over_strides(b[:, columns], phase, _HARMONICS, shrink=False)
+    b[:, columns] = _over_strides(b[:, columns], phase, _HARMONICS, 1.0, shrink=False)
     return Fit(a=spatial.a, b=b, source_mean=spatial.source_mean)
 
 
@@ -359,15 +359,16 @@ def change_over_strides(spatial: Fit, motion: Motion, phase: np.ndarray, /) -> F
     and the captures' noise do not (their frequencies are not locked to the stride), yet at 1
     and 2 Hz they lie inside the stride's band, where no smoothing of b(t) tells them apart.
     The change is a linear trend, the first :data:`_POSE_HARMONICS` harmonics of the stride
-    phase and the rest smoothed over a stride (as :func:`travel_over_strides`). Where fewer
-    than two whole strides are given, ``spatial`` is returned as it is.
+    phase and the rest smoothed over a quarter of a stride (weight a quarter of the stride's
+    frames squared: over a whole stride it lost details of a clean capture's condition). Where
+    fewer than two whole strides are given, ``spatial`` is returned as it is.
     """
     phase = np.asarray(phase, dtype=np.float64)
     if phase[-1] - phase[0] < 2:
         return spatial
     columns = np.setdiff1d(np.arange(spatial.b.shape[1]), _travel_columns(motion))
     b = spatial.b.copy()
-    b[:, columns] = _over_strides(b[:, columns], phase, _POSE_HARMONICS, shrink=True)
+    b[:, columns] = _over_strides(b[:, columns], phase, _POSE_HARMONICS, 0.25, shrink=True)
     return Fit(a=spatial.a, b=b, source_mean=spatial.source_mean)
 
 
@@ -376,10 +377,10 @@ def _travel_columns(motion):
     return [motion.index(f"{motion.root}.loc_{axis}") for axis in "xy"]
 
 
-def _over_strides(values, phase, harmonics, *, shrink):
+def _over_strides(values, phase, harmonics, smoothing, *, shrink):
     """(frames, k) curves as a linear trend, the first ``harmonics`` harmonics of the stride
     ``phase`` (frames,) (least squares; each shrunk by :func:`repeating_share` if ``shrink``)
-    and the rest smoothed with weight the stride's frames squared."""
+    and the rest smoothed with weight (``smoothing`` strides in frames) squared."""
     stride_frames = (phase.size - 1) / (phase[-1] - phase[0])
     frames = np.arange(values.shape[0], dtype=np.float64)
     line = np.polynomial.polynomial.polyfit(frames, values, 1)
@@ -391,7 +392,7 @@ def _over_strides(values, phase, harmonics, *, shrink):
         coefficients = coefficients * np.tile(
             repeating_share(residual, phase, harmonics, coefficients), (2, 1))
     periodic = waves @ coefficients
-    return trend + periodic + _smooth(residual - periodic, stride_frames**2)
+    return trend + periodic + _smooth(residual - periodic, (smoothing * stride_frames) ** 2)
 
 
 def repeating_share(values: np.ndarray, phase: np.ndarray, harmonics: int,

@@ -93,7 +93,7 @@ def test_the_change_keeps_what_repeats_in_every_stride_not_the_skin_movement(lab
     around 70 % of every stride, and skin movement at 1.13 and 2.26 cycles a stride (not
     locked to it, 3 degrees peak) on the hip and on a stifle that the condition leaves alone.
     Alone, the hip's change is kept within 0.05 degrees RMS; with the movement, within half
-    the movement's RMS; the stifle's movement is cut to a quarter; the travel keeps its b."""
+    the movement's RMS; the stifle's movement is cut to a third; the travel keeps its b."""
     phase = np.arange(300) / 60.0 + 0.3
     rng = np.random.default_rng(5)
 
@@ -121,7 +121,7 @@ def test_the_change_keeps_what_repeats_in_every_stride_not_the_skin_movement(lab
     b[:, travel] = rng.normal(size=(phase.size, 2))
     result = kept(b)
     assert rms(result[:, hip] - change) < 0.5 * rms(hip_skin)
-    assert rms(result[:, stifle]) < 0.25 * rms(stifle_skin)
+    assert rms(result[:, stifle]) < rms(stifle_skin) / 3
     np.testing.assert_array_equal(result[:, travel], b[:, travel])
 
 
