@@ -156,6 +156,50 @@ def _window(phase, centre, width):
     return np.where(np.abs(distance) < width / 2, np.cos(np.pi * distance / width) ** 2, 0.0)
 
 
+def over_stride(values, phase, weights=None):
+    """Per frame (frames,) the mean of ``values`` (frames,) over the stride around it
+    (:func:`stride_around`), weighted by ``weights`` (frames,, all 1 by default).
+
+    A limb's neutral: a condition of the dog changes each stride about that stride's own
+    posture, whatever the dog did elsewhere in the session (standing, turning, trotting).
+    """
+    values = np.asarray(values, dtype=np.float64)
+    weights = np.ones_like(values) if weights is None else np.asarray(weights, np.float64)
+    low, high = stride_around(phase)
+    # integrals from the first frame's start, each frame standing for the unit around it
+    edges = np.arange(values.size + 1, dtype=np.float64) - 0.5
+    weighted = np.r_[0.0, np.cumsum(weights * values)]
+    total = np.r_[0.0, np.cumsum(weights)]
+    amount = np.interp(high, edges, total) - np.interp(low, edges, total)
+    return (np.interp(high, edges, weighted) - np.interp(low, edges, weighted)) / \
+        np.maximum(amount, 1e-9)
+
+
+def stride_around(phase):
+    """For each frame, the (start, end) times (frames, (frames,) each; a frame spans half a
+    frame either side) of the stride around it: the times within half a stride of its
+    ``phase`` (frames,, strides, increasing). Near a capture's ends it is the first or last
+    whole stride (all of a capture that holds less than a stride)."""
+    phase = np.asarray(phase, dtype=np.float64)
+    frames = np.arange(phase.size, dtype=np.float64)
+    first = np.clip(phase - 0.5, phase[0], max(phase[-1] - 1.0, phase[0]))
+    low = np.where(first <= phase[0], -0.5, np.interp(first, phase, frames))
+    high = np.where(first + 1.0 >= phase[-1], phase.size - 0.5,
+                    np.interp(first + 1.0, phase, frames))
+    return low, high
+
+
+def _percentiles_over_stride(values, phase, percentiles):
+    """Per frame the ``percentiles`` (k,) of ``values`` (frames,) over the frames of the
+    stride around it (:func:`stride_around`), (k, frames)."""
+    low, high = stride_around(phase)
+    starts = np.ceil(low).astype(int)
+    stops = np.maximum(np.floor(high).astype(int) + 1, starts + 1)
+    return np.stack([np.percentile(values[a:b], percentiles) for a, b in zip(starts, stops,
+                                                                             strict=True)],
+                    axis=1)
+
+
 def _turn(capture, rotations, joint, axis, angle):
     """Turn ``joint``'s segment by ``angle`` (radians, (frames,)) about the body ``axis``."""
     world = Rotation.from_rotvec(axis * angle[:, None])
@@ -188,7 +232,8 @@ def apply_timed(bvh: ba.Bvh, cond: Condition, paws: dict, up: int = 1) -> tuple:
     for label in ("LH", "RH"):
         top, middle = cap.chains[label][0], cap.chains[label][1]
         theta = cap.sagittal(top, middle)
-        _turn(cap, rotations, top, cap.left, (cond.hip_range - 1) * (theta - theta.mean()))
+        neutral = over_stride(theta, cap.phase[label])
+        _turn(cap, rotations, top, cap.left, (cond.hip_range - 1) * (theta - neutral))
         side = 1.0 if label == "LH" else -1.0
         _turn(cap, rotations, top, cap.forward,
               np.full(bvh.frames, -side * np.radians(cond.hind_narrow_deg)))
@@ -234,7 +279,7 @@ def _planted(affected, healthy, cond):
             phase = healthy.phase[label]
             moment = np.clip(np.interp(phase + cond.early, phase, frames), 0, frames[-1])
             healthy_height = np.interp(moment, frames, healthy_height)
-        low, high = np.percentile(healthy_height, [1, 99])
+        low, high = _percentiles_over_stride(healthy_height, healthy.phase[label], [1, 99])
         stance = (healthy_height <= low + 0.25 * (high - low)).astype(np.float64)
         weight = np.clip(gaussian_filter1d(stance, 0.05 * affected.fps), 0, 1) * stance.max()
         tip = cap.tips[label]
@@ -282,7 +327,7 @@ def _lame(cap, rotations, cond):
         if k > 0:
             theta = theta - cap.sagittal(chain[k - 1], joint)
         factor = cond.swing_short if k == 0 else cond.swing_stiff
-        in_stance = np.sum(theta * stance) / max(np.sum(stance), 1e-9)
+        in_stance = over_stride(theta, phase, stance)
         _turn(cap, rotations, joint, cap.left, (factor - 1) * (theta - in_stance) * swing)
     side = 1.0 if label.startswith("L") else -1.0
     _turn(cap, rotations, 0, cap.forward, side * np.radians(cond.hike_deg) * stance)

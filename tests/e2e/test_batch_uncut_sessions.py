@@ -43,7 +43,8 @@ def test_lame_b_prime_from_uncut_sessions_is_near_the_truth(tmp_path):
     # A' cut at A's strides to the whole frame, its ends forced onto A's, recovered 0.03
     # (2.21 cm); with frames to spare, where the poses meet: 0.26 (1.68 cm); with the
     # root's change moved to B's phase of the stride: 0.44 (1.28 cm); with each limb's
-    # change moved to where B's limb swings as A's did: 0.47 (1.19 cm)
+    # change moved to where B's limb swings as A's did: 0.47 (1.19 cm); each stride's
+    # condition made about that stride's own posture (tools/conditions.py): 0.46 (1.22 cm)
     assert error_cm < 1.23 and recovered > 0.455, (recovered, error_cm)
     assert abs(duration) < 3
 
@@ -62,5 +63,6 @@ def test_the_trunks_roll_with_the_stride_comes_at_bs_phase(tmp_path):
     assert off < 1.6, off
     recovered, error_cm, _ = v.score(case, result, 1.0, True, stretch)
     # 0.40 (1.60 cm); with each limb's change moved to where B's limb swings as A's did
-    # (the hind limbs a fifth of a stride): 0.46 (1.44 cm)
+    # (the hind limbs a fifth of a stride): 0.46 (1.44 cm); each stride's condition made
+    # about that stride's own posture (tools/conditions.py): 0.50 (1.36 cm)
     assert recovered > 0.43, (recovered, error_cm)
