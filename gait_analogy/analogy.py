@@ -266,7 +266,7 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
             healthy_time, np.arange(a_motion.frames), stride_phases[0]), stride_phases[1])
         if limbs:
             spatial = limbs_at_their_phase(spatial, b_motion, warped_healthy,
-                                           stride_phases[1], limbs)
+                                           warped_affected, stride_phases[1], limbs)
     aligned_result = spatial.apply(b_motion.values)
     if stride_phases is None:
         # A's seconds in B's: a change of rhythm within A's strides carries over in proportion
@@ -428,40 +428,66 @@ PHASE_PRECISION = 0.05  # strides: footfall phases and a pose alignment agree to
 
 
 def limbs_at_their_phase(spatial: Fit, motion: Motion, healthy: np.ndarray,
-                         phase: np.ndarray, limbs, /) -> Fit:
-    """``spatial`` with each limb's change that repeats in every stride moved to the moment
-    of B's stride where B's limb moves as A's did at the frames it was fitted on.
+                         affected: np.ndarray, phase: np.ndarray, limbs, /) -> Fit:
+    """``spatial`` with the change of each limb that the pose alignment put off B's in its
+    swing made by B's own motion of that limb (:func:`change_by_own_motion`).
 
     b(t) is on B's frames through the pose alignment of A onto B, which matches whole poses:
     two unlike walks keep other lags between their limbs (on the shared real dog a slow,
     straight walk with each paw down three quarters of the stride, against a faster, turning
     one: the alignment put A's hind limbs a fifth of a stride ahead of B's in their swing,
     the forelimbs 0.07), and a change of a limb's swing came at another moment of B's.
-    ``healthy`` (frames_B, dofs) is A at B's frames (the pose alignment), ``phase``
-    (frames_B,) B's stride phase, ``limbs`` the joint names of each limb. Per limb, its
-    rotations in A and in B, each DOF over its spread, are taken as a linear trend and the
-    first four harmonics of B's phase (least squares); the lag is the share of a stride,
-    within half a stride, by which B's cycle best matches A's (least squares over a stride,
-    to 1/200 of a stride). Where it exceeds :data:`LIMB_LAG`, those harmonics of the
-    limb's change as B' gets it, (a - 1) (B - mean(B)) + b, are moved by the lag; the rest
-    stays. With less than a whole stride of B, ``spatial`` is returned as it is.
+    ``healthy`` and ``affected`` (frames_B, dofs) are A and A' at B's frames (the pose
+    alignment), ``phase`` (frames_B,) B's stride phase, ``limbs`` the joint names of each
+    limb. Per limb, its rotations in A and in B, each DOF over its spread, are taken as a
+    linear trend and the first four harmonics of B's phase (least squares); the lag is the
+    share of a stride, within half a stride, by which B's cycle best matches A's (least
+    squares over a stride, to 1/200 of a stride). Where it exceeds :data:`LIMB_LAG`, the
+    limb's DOFs get a = 1 and b(t) the change as A's own motion of each DOF makes it, played
+    on B's; the other limbs stay. With less than a whole stride of B, ``spatial`` is
+    returned as it is.
     """
     phase = np.asarray(phase, dtype=np.float64)
     if phase[-1] - phase[0] < 1:
         return spatial
-    b = spatial.b.copy()
+    a, b = spatial.a.copy(), spatial.b.copy()
     for limb in limbs:
         columns = [motion.index(f"{joint}.rot_{axis}") for joint in limb for axis in "xyz"
                    if f"{joint}.rot_{axis}" in motion.dof_names]
         if not columns:
             continue
         target = motion.values[:, columns]
-        lag = _cycle_lag(np.asarray(healthy)[:, columns], target, phase)
-        if abs(lag) <= LIMB_LAG:
+        source = np.asarray(healthy)[:, columns]
+        if abs(_cycle_lag(source, target, phase)) <= LIMB_LAG:
             continue
-        change = (spatial.a[:, columns] - 1) * (target - target.mean(axis=0)) + b[:, columns]
-        b[:, columns] += _moved_by(change, phase, lag)
-    return Fit(a=spatial.a, b=b, source_mean=spatial.source_mean)
+        a[:, columns] = 1.0
+        b[:, columns] = change_by_own_motion(source, np.asarray(affected)[:, columns], target)
+    return Fit(a=a, b=b, source_mean=spatial.source_mean)
+
+
+def change_by_own_motion(healthy: np.ndarray, affected: np.ndarray, target: np.ndarray,
+                         /) -> np.ndarray:
+    """The change (frames_B, k) that B's own motion ``target`` (frames_B, k) gets where each
+    DOF changes with its own motion as in A: ``affected - healthy`` (A' and A at the same
+    frames, (frames, k)) fitted per DOF by least squares as a constant, a scale of A's curve
+    about its mean and a scale of its rate of change per frame (a lead), and those three
+    played on B's curve.
+
+    A change that follows the dog's own limb angles (a hip's range cut about its neutral, a
+    swing shortened or played ahead) is then sized and timed by B's own swing, stride by
+    stride, where b(t) as it is carries A's swing, larger at a faster walk, and A's strides'
+    differences. The rate of change is per frame of B's, to which A's curves are aligned, so
+    a lead of a share of A's stride becomes the same share of B's.
+    """
+    change = np.empty(np.shape(target))
+    for k in range(change.shape[1]):
+        def design(curve):
+            return np.column_stack([np.ones_like(curve), curve - curve.mean(),
+                                    np.gradient(curve)])
+        coefficients = np.linalg.lstsq(design(healthy[:, k]), affected[:, k] - healthy[:, k],
+                                       rcond=None)[0]
+        change[:, k] = design(target[:, k]) @ coefficients
+    return change
 
 
 # strides: a limb's lag moved; the pose alignment and B's phase put limbs within 0.035 of a

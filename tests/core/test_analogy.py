@@ -112,35 +112,52 @@ def test_the_trunks_roll_with_the_stride_moves_to_bs_phase(labrador):
         np.testing.assert_array_equal(moved.b[:, others], b[:, others])
 
 
-def test_a_limbs_change_moves_to_where_bs_limb_swings_as_as_did(labrador):
-    """A's hind limb, at B's frames through a pose alignment of two unlike walks, swings a
-    fifth of a stride ahead of B's (B's own limbs keep other lags); the condition stiffens
-    that limb's knee by 8 degrees at mid-swing of A. The change comes at B's mid-swing
-    (within 0.1 degree RMS; where it stayed, 6.6 degrees RMS off). A forelimb only 0.03 of a
-    stride off keeps its change as it is, as do the DOFs of no limb."""
+def test_a_limbs_change_is_made_by_bs_own_swing(labrador):
+    """A's hind limb, at B's frames through a pose alignment of two unlike walks, swings
+    30 degrees a fifth of a stride ahead of B's 20 (B's own limbs keep other lags); the
+    condition cuts that limb's range to 0.7, plays it 0.05 of a stride ahead and flexes it
+    2 degrees more. B' gets B's own swing cut to 0.7, 0.05 of B's stride ahead and 2 degrees
+    more (within 0.1 degree RMS; A's change as it is 8.6 degrees RMS off, moved to B's phase
+    as before but sized for A's swing 2.8). A forelimb only
+    0.03 of a stride off keeps its change as it is, as do the DOFs of no limb."""
     frames = np.arange(labrador.frames, dtype=np.float64)
-    phase = frames / 50.0 + 0.3
+    phase = 3 * frames / labrador.frames + 0.3  # three strides
     hind, fore = ("thigh_L", "shin_L"), ("scapula_L",)
     values = labrador.values.copy()
-    healthy = values.copy()
-    b = np.random.default_rng(7).normal(size=values.shape)
+    healthy, affected = values.copy(), values.copy()
+
+    def swing(size, lead, k):
+        return size * np.sin(2 * np.pi * (phase + lead) + k)
+
     for limb, lag in ((hind, 0.2), (fore, 0.03)):
         for k, dof in enumerate(f"{joint}.rot_{axis}" for joint in limb for axis in "xyz"):
             column = labrador.index(dof)
-            values[:, column] = 30 * np.sin(2 * np.pi * phase + k) + 5 * np.cos(4 * np.pi * phase)
-            healthy[:, column] = 30 * np.sin(2 * np.pi * (phase + lag) + k) \
-                + 5 * np.cos(4 * np.pi * (phase + lag))
-    knee = labrador.index("shin_L.rot_y")
-    b[:, knee] = 8 * np.cos(2 * np.pi * (phase + 0.2 - 0.5)) + 0.5 * phase
-    spatial = analogy.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
-    moved = analogy.limbs_at_their_phase(spatial, labrador.with_values(values), healthy, phase,
-                                         (hind, fore))
-    at_b = 8 * np.cos(2 * np.pi * (phase - 0.5)) + 0.5 * phase
-    assert np.sqrt(np.mean((moved.b[:, knee] - at_b) ** 2)) < 0.1
-    assert np.sqrt(np.mean((b[:, knee] - at_b) ** 2)) > 6
+            values[:, column] = swing(20, 0, k)
+            healthy[:, column] = swing(30, lag, k)
+            affected[:, column] = 0.7 * swing(30, lag + 0.05, k) + 2
+    b = np.random.default_rng(7).normal(size=values.shape)
     hind_columns = [labrador.index(f"{j}.rot_{x}") for j in hind for x in "xyz"]
+    b[:, hind_columns] = (affected - healthy)[:, hind_columns]
+    spatial = analogy.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
+    made = analogy.limbs_at_their_phase(spatial, labrador.with_values(values), healthy,
+                                        affected, phase, (hind, fore))
+    knee = labrador.index("shin_L.rot_y")
+    at_b = 0.7 * swing(20, 0.05, 4) + 2 - values[:, knee]
+    assert np.sqrt(np.mean((made.b[:, knee] - at_b) ** 2)) < 0.1
+    assert np.all(made.a[:, hind_columns] == 1.0)
+    assert np.sqrt(np.mean((b[:, knee] - at_b) ** 2)) > 8
     others = np.setdiff1d(np.arange(b.shape[1]), hind_columns)
-    np.testing.assert_array_equal(moved.b[:, others], b[:, others])
+    np.testing.assert_array_equal(made.b[:, others], b[:, others])
+
+
+def test_a_still_dof_gets_the_constant_change(labrador):
+    """A DOF that A does not move, offset by 3 degrees in A': B gets the 3 degrees, whatever
+    B's own curve does (no scale or lead is found in a curve that does not move)."""
+    frames = np.arange(100, dtype=np.float64)
+    healthy = np.full((100, 1), 4.0)
+    target = 10 * np.sin(frames / 8)[:, None]
+    change = analogy.change_by_own_motion(healthy, healthy + 3, target)
+    np.testing.assert_allclose(change, 3.0, atol=1e-9)
 
 
 def test_the_change_keeps_what_repeats_in_every_stride_not_the_skin_movement(labrador):

@@ -44,8 +44,10 @@ def test_lame_b_prime_from_uncut_sessions_is_near_the_truth(tmp_path):
     # (2.21 cm); with frames to spare, where the poses meet: 0.26 (1.68 cm); with the
     # root's change moved to B's phase of the stride: 0.44 (1.28 cm); with each limb's
     # change moved to where B's limb swings as A's did: 0.47 (1.19 cm); each stride's
-    # condition made about that stride's own posture (tools/conditions.py): 0.46 (1.22 cm)
-    assert error_cm < 1.23 and recovered > 0.455, (recovered, error_cm)
+    # condition made about that stride's own posture (tools/conditions.py): 0.46 (1.22 cm);
+    # the hind limbs' change made by B's own swing (analogy.change_by_own_motion): 0.52
+    # (1.09 cm)
+    assert error_cm < 1.12 and recovered > 0.50, (recovered, error_cm)
     assert abs(duration) < 3
 
 
@@ -64,5 +66,6 @@ def test_the_trunks_roll_with_the_stride_comes_at_bs_phase(tmp_path):
     recovered, error_cm, _ = v.score(case, result, 1.0, True, stretch)
     # 0.40 (1.60 cm); with each limb's change moved to where B's limb swings as A's did
     # (the hind limbs a fifth of a stride): 0.46 (1.44 cm); each stride's condition made
-    # about that stride's own posture (tools/conditions.py): 0.50 (1.36 cm)
-    assert recovered > 0.43, (recovered, error_cm)
+    # about that stride's own posture (tools/conditions.py): 0.50 (1.36 cm); the hind
+    # limbs' change made by B's own swing (analogy.change_by_own_motion): 0.52 (1.29 cm)
+    assert recovered > 0.51, (recovered, error_cm)
