@@ -73,7 +73,7 @@ def stride_phase_and_limbs(motion, name):
             for label, point in gait.paws.items()}
     chains = pw.limb_chains(skeleton.parents, paws)
     limbs = tuple(tuple(skeleton.joints[j] for j in chains[label]) for label in pw.PAW_LABELS)
-    return strides.mean_stride_phase(gait.footfalls), limbs
+    return strides.stretch_phase(gait.footfalls, *gait.used), limbs
 
 
 def measure(function, repeat=3):

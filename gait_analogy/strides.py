@@ -270,6 +270,43 @@ def mean_stride_phase(footfalls: Footfalls) -> np.ndarray:
     return np.mean(phases, axis=0)
 
 
+def stretch_phase(footfalls: Footfalls, start: int, stop: int) -> np.ndarray:
+    """The stride phase of every frame (frames,) as the footfalls of frames ``start`` to
+    ``stop - 1`` (and half a stride either side) give it: a steady count, a least-squares
+    line through every paw's touchdowns, each paw at a lead of its own on the left hind's
+    (0, 1, 2 ... at its touchdowns, as :func:`stride_phase` counts them).
+
+    Each paw's lead is that of the stretch alone, so whole strides that a paw's count slips
+    elsewhere in a session (a touchdown missed, a stop) do not move it, and a paw whose
+    touchdowns keep another lag from stride to stride moves the line, not the course inside
+    a stride. Where the left hind paw touches down fewer than twice there, the phase of the
+    whole motion (:func:`mean_stride_phase`).
+    """
+    reference = stride_phase(footfalls)
+    span = reference[stop - 1] - reference[start]
+    period = (stop - 1 - start) / span if span > 0 else 0.0
+    low, high = start - _MARGIN * period, stop - 1 + _MARGIN * period
+    columns, counts, frames = [], [], []
+    for k, paw in enumerate(PAW_LABELS):
+        times = footfalls.touchdowns(paw).astype(np.float64)
+        times = times[(times >= low) & (times <= high)]
+        if k == 0 and times.size < 2:
+            return mean_stride_phase(footfalls)
+        at = np.interp(times, np.arange(footfalls.frames), reference)
+        lead = np.angle(np.mean(np.exp(2j * np.pi * at))) / (2 * np.pi) if k else 0.0
+        counts.append(np.round(at - lead))
+        frames.append(times)
+        columns.append(np.full(times.size, k))
+    counts, frames, paw = map(np.concatenate, (counts, frames, columns))
+    design = np.column_stack([(frames - start) / period, np.ones_like(frames)] +
+                             [paw == k for k in range(1, len(PAW_LABELS)) if np.any(paw == k)])
+    slope, offset = np.linalg.lstsq(design, counts, rcond=None)[0][:2]
+    return offset + slope * (np.arange(footfalls.frames, dtype=np.float64) - start) / period
+
+
+_MARGIN = 0.5  # strides either side of a stretch whose touchdowns give its phase
+
+
 def match_ranges(
     target_phase: np.ndarray,
     source_phases: dict,

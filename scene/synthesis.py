@@ -138,21 +138,23 @@ class _Input:
     def used_motion(self):
         return self.motion.crop(*self.used)
 
-    @functools.cached_property
-    def phase(self):
-        """The stride phase of ``motion``'s frames (:func:`strides.mean_stride_phase`), or None
-        where the strides were not found; found once. Of chosen frames, their session's
-        phase where it is known: inside a capture the footfalls before and after a chosen
-        range tell its first and last strides' course, which the range alone cannot."""
+    def phase_over(self, start, stop):
+        """The stride phase of ``motion``'s frames (frames,) as the footfalls of its frames
+        ``start`` to ``stop - 1`` give it (:func:`strides.stretch_phase`), or None where the
+        strides were not found. Of chosen frames, their session's footfalls where they are
+        known: inside a capture the footfalls before and after a chosen range tell its first
+        and last strides' course, which the range alone cannot."""
         if self.gait is None:
             return None
         if self.explicit and self.session is not None:
             whole, offset = self.session
-            return strides.mean_stride_phase(whole.footfalls)[offset:offset + self.motion.frames]
-        return strides.mean_stride_phase(self.gait.footfalls)
+            return strides.stretch_phase(whole.footfalls, offset + start,
+                                         offset + stop)[offset:offset + self.motion.frames]
+        return strides.stretch_phase(self.gait.footfalls, start, stop)
 
     def used_phase(self):
-        return None if self.gait is None else self.phase[slice(*self.used)]
+        return None if self.gait is None else \
+            self.phase_over(*self.used)[slice(*self.used)]
 
     def like(self):
         """(strides, trunk length m, None, None, None) of the frames used, for sources to
@@ -175,10 +177,11 @@ class _Input:
 
 def _matched(source, target, notes, like):
     """(armature, the source's motion cut to the gait phases where the target's frames start
-    and end, the cut's stride phase (:attr:`_Input.phase`) or None, what a source of the same
-    dog is to be like or None, (the cut's frames to spare at its start and end, the action's
-    frame of its first frame or None where it has none to spare), whether its strides are
-    repeated at joins of its own, not at those of the same dog's motion cut before).
+    and end, the cut's stride phase (:meth:`_Input.phase_over` its frames) or None, what a
+    source of the same dog is to be like or None, (the cut's frames to spare at its start
+    and end, the action's frame of its first frame or None where it has none to spare),
+    whether its strides are repeated at joins of its own, not at those of the same dog's
+    motion cut before).
 
     Refuses a source whose gait is not the target's. Frames the user chose, or motions whose
     strides cannot be found, are taken as they are; otherwise the source is cut from the
@@ -207,9 +210,9 @@ def _matched(source, target, notes, like):
                      target.obj.name)
     notes.append(source.used_note())
     if source.explicit:
-        return source.obj, source.motion, source.phase, _like(source, source.gait.strides,
-                                                [(0, source.motion.frames)], source.gait.phase), \
-            (0, 0, None), False
+        whole = [(0, source.motion.frames)]
+        return source.obj, source.motion, source.phase_over(*whole[0]), \
+            _like(source, source.gait.strides, whole, source.gait.phase), (0, 0, None), False
     name = source.obj.name
     phase = target.gait.phase[slice(*target.used)]
     if like is not None and like[4] is not None:
@@ -258,13 +261,14 @@ def _matched(source, target, notes, like):
         (start, end), free = _spared(source, start, end)
         cut = cut_ends.cut_between(source.motion, start, end)
         cut_phase = np.interp(np.linspace(start, end, cut.frames), np.arange(source.motion.frames),
-                              source.phase)
+                              source.phase_over(int(start), int(np.ceil(end)) + 1))
         return source.obj, cut, cut_phase, _like(source, chosen, [(first, stop)], None), \
             (*free, source.first + start), False
     if len(pieces) == 1:
         (first, last), free = _spared(source, pieces[0][0], pieces[0][1] - 1)
         first, stop = int(first), int(last) + 1
-        return source.obj, source.motion.crop(first, stop), source.phase[first:stop], \
+        return source.obj, source.motion.crop(first, stop), \
+            source.phase_over(first, stop)[first:stop], \
             _like(source, chosen, [(first, stop)], None), (*free, source.first + first), False
     # strides repeated to cover B, joined at whole frames, the stride phase counting on
     # across each join; frames to spare before the first piece and after the last
@@ -272,7 +276,9 @@ def _matched(source, target, notes, like):
     joined = [(int(first), pieces[0][1]), *pieces[1:-1], (pieces[-1][0], int(last) + 1)]
     own_joins = like is not None and like[3] is not None and same is None
     return source.obj, strides.take(source.motion, joined), \
-        strides.joined_phase(source.phase, joined), _like(source, chosen, pieces, None), \
+        strides.joined_phase(source.phase_over(min(a for a, _ in joined),
+                                               max(b for _, b in joined)), joined), \
+        _like(source, chosen, pieces, None), \
         (*free, None), own_joins
 
 

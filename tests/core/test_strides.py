@@ -288,6 +288,27 @@ def test_the_stride_phase_from_every_paw_is_steadier_than_from_one():
     assert one > 0.03 and every < 0.5 * one
 
 
+def test_the_phase_of_a_stretch_keeps_its_count_where_a_paw_is_missed_elsewhere():
+    """A left fore swing missed early in a session (the paw taken as down from its lift-off to
+    its next touchdown) slips that paw's stride count by one for the rest of the session:
+    each paw's lead taken over the whole session then puts a later stretch's left hind
+    touchdowns 0.09 of a stride off whole numbers; taken over the stretch, on them."""
+    fps = 60.0
+    footfalls = ff.find_footfalls(tips(LAB, strides=6.0, fps=fps, phase=0.3), fps)
+    contact = footfalls.contact.copy()
+    lifted = footfalls.liftoffs("LF")[1]
+    contact[lifted:footfalls.touchdowns("LF")[footfalls.touchdowns("LF") > lifted][0], 1] = True
+    missed = ff.Footfalls(contact, fps)
+    left_hind = missed.touchdowns("LH")
+    start, stop = int(left_hind[2]), int(left_hind[4]) + 1
+    inside = left_hind[2:5]
+    whole_session = st.mean_stride_phase(missed)[inside]
+    stretch = st.stretch_phase(missed, start, stop)
+    assert np.abs(fpat.circular(whole_session)).min() > 0.05
+    np.testing.assert_allclose(stretch[inside], [2, 3, 4], atol=0.01)
+    assert np.all(np.diff(stretch) > 0)
+
+
 def phase_of(dog, **walk):
     motion = sy.walk(dog, **walk)
     skeleton = sk.canine(dog.proportions)

@@ -43,8 +43,10 @@ def test_lame_b_prime_from_uncut_sessions_is_near_the_truth(tmp_path):
     # A' cut at A's strides to the whole frame, its ends forced onto A's, recovered 0.03
     # (2.21 cm); with frames to spare, where the poses meet: 0.26 (1.68 cm); with the
     # root's change moved to B's phase of the stride: 0.44 (1.28 cm); with each limb's
-    # change moved to where B's limb swings as A's did: 0.47 (1.19 cm)
-    assert error_cm < 1.23 and recovered > 0.455, (recovered, error_cm)
+    # change moved to where B's limb swings as A's did: 0.47 (1.19 cm); with the stride
+    # phases of A's cut and B's stretch from their own footfalls (B''s timing 0.93 frames
+    # RMS off the condition's time map, up to 2.3, became 0.52, up to 1.2): 0.52 (1.09 cm)
+    assert error_cm < 1.13 and recovered > 0.50, (recovered, error_cm)
     assert abs(duration) < 3
 
 
@@ -62,5 +64,6 @@ def test_the_trunks_roll_with_the_stride_comes_at_bs_phase(tmp_path):
     assert off < 1.6, off
     recovered, error_cm, _ = v.score(case, result, 1.0, True, stretch)
     # 0.40 (1.60 cm); with each limb's change moved to where B's limb swings as A's did
-    # (the hind limbs a fifth of a stride): 0.46 (1.44 cm)
-    assert recovered > 0.43, (recovered, error_cm)
+    # (the hind limbs a fifth of a stride): 0.46 (1.44 cm); with the stride phases of A's
+    # cut and B's stretch from their own footfalls: 0.48 (1.39 cm)
+    assert recovered > 0.47, (recovered, error_cm)
