@@ -272,35 +272,40 @@ def mean_stride_phase(footfalls: Footfalls) -> np.ndarray:
 
 def stretch_phase(footfalls: Footfalls, start: int, stop: int) -> np.ndarray:
     """The stride phase of every frame (frames,) as the footfalls of frames ``start`` to
-    ``stop - 1`` (and half a stride either side) give it: a steady count, a least-squares
-    line through every paw's touchdowns, each paw at a lead of its own on the left hind's
-    (0, 1, 2 ... at its touchdowns, as :func:`stride_phase` counts them).
+    ``stop - 1`` (and half a stride either side) give it: a steady count, a weighted
+    least-squares line through every paw's touchdowns, each paw at a lead of its own on the
+    left hind's (0, 1, 2 ... at its touchdowns, as :func:`stride_phase` counts them).
 
     Each paw's lead is that of the stretch alone, so whole strides that a paw's count slips
-    elsewhere in a session (a touchdown missed, a stop) do not move it, and a paw whose
-    touchdowns keep another lag from stride to stride moves the line, not the course inside
-    a stride. Where the left hind paw touches down fewer than twice there, the phase of the
-    whole motion (:func:`mean_stride_phase`).
+    elsewhere in a session (a touchdown missed, a stop) do not move it. Each paw weighs by
+    how steadily it keeps its stride there (1 over the spread of its stride durations, in
+    frames, and a frame for the touchdowns' own precision): a paw whose strides last 50 and
+    87 frames where the left hind's last 68 and 65 bends the count little. Where the left
+    hind paw touches down fewer than twice there, the phase of the whole motion
+    (:func:`mean_stride_phase`).
     """
     reference = stride_phase(footfalls)
     span = reference[stop - 1] - reference[start]
     period = (stop - 1 - start) / span if span > 0 else 0.0
     low, high = start - _MARGIN * period, stop - 1 + _MARGIN * period
-    columns, counts, frames = [], [], []
+    columns, counts, frames, weights = [], [], [], []
     for k, paw in enumerate(PAW_LABELS):
         times = footfalls.touchdowns(paw).astype(np.float64)
         times = times[(times >= low) & (times <= high)]
-        if k == 0 and times.size < 2:
+        if k == 0 and (times.size < 2 or period <= 0):
             return mean_stride_phase(footfalls)
         at = np.interp(times, np.arange(footfalls.frames), reference)
         lead = np.angle(np.mean(np.exp(2j * np.pi * at))) / (2 * np.pi) if k else 0.0
         counts.append(np.round(at - lead))
         frames.append(times)
         columns.append(np.full(times.size, k))
-    counts, frames, paw = map(np.concatenate, (counts, frames, columns))
+        spread = np.var(np.diff(times)) if times.size > 2 else 0.0
+        weights.append(np.full(times.size, 1.0 / np.sqrt(spread + 1.0)))
+    counts, frames, paw, weights = map(np.concatenate, (counts, frames, columns, weights))
     design = np.column_stack([(frames - start) / period, np.ones_like(frames)] +
                              [paw == k for k in range(1, len(PAW_LABELS)) if np.any(paw == k)])
-    slope, offset = np.linalg.lstsq(design, counts, rcond=None)[0][:2]
+    slope, offset = np.linalg.lstsq(design * weights[:, None], counts * weights,
+                                    rcond=None)[0][:2]
     return offset + slope * (np.arange(footfalls.frames, dtype=np.float64) - start) / period
 
 

@@ -45,8 +45,8 @@ def test_lame_b_prime_from_uncut_sessions_is_near_the_truth(tmp_path):
     # root's change moved to B's phase of the stride: 0.44 (1.28 cm); with each limb's
     # change moved to where B's limb swings as A's did: 0.47 (1.19 cm); with the stride
     # phases of A's cut and B's stretch from their own footfalls (B''s timing 0.93 frames
-    # RMS off the condition's time map, up to 2.3, became 0.52, up to 1.2): 0.52 (1.09 cm)
-    assert error_cm < 1.13 and recovered > 0.50, (recovered, error_cm)
+    # RMS off the condition's time map, up to 2.3, became 0.45, up to 1.1): 0.55 (1.02 cm)
+    assert error_cm < 1.06 and recovered > 0.53, (recovered, error_cm)
     assert abs(duration) < 3
 
 
@@ -65,5 +65,5 @@ def test_the_trunks_roll_with_the_stride_comes_at_bs_phase(tmp_path):
     recovered, error_cm, _ = v.score(case, result, 1.0, True, stretch)
     # 0.40 (1.60 cm); with each limb's change moved to where B's limb swings as A's did
     # (the hind limbs a fifth of a stride): 0.46 (1.44 cm); with the stride phases of A's
-    # cut and B's stretch from their own footfalls: 0.48 (1.39 cm)
-    assert recovered > 0.47, (recovered, error_cm)
+    # cut and B's stretch from their own footfalls: 0.49 (1.37 cm)
+    assert recovered > 0.475, (recovered, error_cm)
