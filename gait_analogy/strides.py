@@ -272,41 +272,59 @@ def mean_stride_phase(footfalls: Footfalls) -> np.ndarray:
 
 def stretch_phase(footfalls: Footfalls, start: int, stop: int) -> np.ndarray:
     """The stride phase of every frame (frames,) as the footfalls of frames ``start`` to
-    ``stop - 1`` (and half a stride either side) give it: a steady count, a weighted
-    least-squares line through every paw's touchdowns, each paw at a lead of its own on the
-    left hind's (0, 1, 2 ... at its touchdowns, as :func:`stride_phase` counts them).
+    ``stop - 1`` (and half a stride either side) give it: a count linear between the left
+    hind touchdowns there (about 0, 1, 2 ... at them, as :func:`stride_phase` counts), its
+    value at each of them fitted by weighted least squares to every paw's touchdowns, each
+    paw at a lead of its own on the left hind's; beyond the first and last of them, at the
+    pace of the stride next to it.
 
     Each paw's lead is that of the stretch alone, so whole strides that a paw's count slips
     elsewhere in a session (a touchdown missed, a stop) do not move it. Each paw weighs by
     how steadily it keeps its stride there (1 over the spread of its stride durations, in
     frames, and a frame for the touchdowns' own precision): a paw whose strides last 50 and
-    87 frames where the left hind's last 68 and 65 bends the count little. Where the left
-    hind paw touches down fewer than twice there, the phase of the whole motion
+    87 frames where the left hind's last 68 and 65 bends the count little, and a touchdown
+    found a frame off where the paws keep steady strides moves it by a part of that. Where
+    the left hind paw touches down fewer than twice there, the phase of the whole motion
     (:func:`mean_stride_phase`).
     """
     reference = stride_phase(footfalls)
     span = reference[stop - 1] - reference[start]
     period = (stop - 1 - start) / span if span > 0 else 0.0
     low, high = start - _MARGIN * period, stop - 1 + _MARGIN * period
-    columns, counts, frames, weights = [], [], [], []
-    for k, paw in enumerate(PAW_LABELS):
-        times = footfalls.touchdowns(paw).astype(np.float64)
-        times = times[(times >= low) & (times <= high)]
-        if k == 0 and (times.size < 2 or period <= 0):
-            return mean_stride_phase(footfalls)
+    touchdowns = [footfalls.touchdowns(paw).astype(np.float64) for paw in PAW_LABELS]
+    touchdowns = [times[(times >= low) & (times <= high)] for times in touchdowns]
+    knots = touchdowns[0]
+    if knots.size < 2 or period <= 0:
+        return mean_stride_phase(footfalls)
+    rows, counts, weights = [], [], []
+    for k, times in enumerate(touchdowns):
+        if not times.size:
+            continue
         at = np.interp(times, np.arange(footfalls.frames), reference)
         lead = np.angle(np.mean(np.exp(2j * np.pi * at))) / (2 * np.pi) if k else 0.0
+        own = np.zeros((times.size, len(PAW_LABELS) - 1))
+        if k:
+            own[:, k - 1] = 1.0
+        rows.append(np.hstack([_between(knots, times), own]))
         counts.append(np.round(at - lead))
-        frames.append(times)
-        columns.append(np.full(times.size, k))
         spread = np.var(np.diff(times)) if times.size > 2 else 0.0
         weights.append(np.full(times.size, 1.0 / np.sqrt(spread + 1.0)))
-    counts, frames, paw, weights = map(np.concatenate, (counts, frames, columns, weights))
-    design = np.column_stack([(frames - start) / period, np.ones_like(frames)] +
-                             [paw == k for k in range(1, len(PAW_LABELS)) if np.any(paw == k)])
-    slope, offset = np.linalg.lstsq(design * weights[:, None], counts * weights,
-                                    rcond=None)[0][:2]
-    return offset + slope * (np.arange(footfalls.frames, dtype=np.float64) - start) / period
+    design, counts, weights = (np.concatenate(x) for x in (rows, counts, weights))
+    values = np.linalg.lstsq(design * weights[:, None], counts * weights,
+                             rcond=None)[0][:knots.size]
+    return _between(knots, np.arange(footfalls.frames, dtype=np.float64)) @ values
+
+
+def _between(knots, at):
+    """(len(at), len(knots)) weights that interpolate values at ``knots`` linearly to ``at``,
+    and extrapolate them along the first and last interval beyond the ends."""
+    segment = np.clip(np.searchsorted(knots, at) - 1, 0, knots.size - 2)
+    share = (at - knots[segment]) / (knots[segment + 1] - knots[segment])
+    weights = np.zeros((at.size, knots.size))
+    rows = np.arange(at.size)
+    weights[rows, segment] = 1.0 - share
+    weights[rows, segment + 1] = share
+    return weights
 
 
 _MARGIN = 0.5  # strides either side of a stretch whose touchdowns give its phase

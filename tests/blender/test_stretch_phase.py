@@ -23,7 +23,7 @@ def test_the_phase_of_bs_stretch_counts_from_its_own_left_hind_touchdowns(scene)
     forward-most reach (``tools/conditions.py``'s, measured independently); B''s timing was
     up to 2.9 frames off the condition's time map there. Taken over the stretch, each paw
     weighed by how steadily it keeps its stride: on the touchdowns within 0.05, its course
-    0.017 RMS off the reach's (B''s timing up to 1.1 frames off)."""
+    0.011 RMS off the reach's (B''s timing up to 1.0 frames off)."""
     path = capture(TARGET)
     target = synthesis._Input(import_centimetre_bvh(path), (0, 0),
                               parse_paws(",".join(f"{k}={v}" for k, v in FEET.items())))
@@ -38,4 +38,4 @@ def test_the_phase_of_bs_stretch_counts_from_its_own_left_hind_touchdowns(scene)
     reach = co.Capture(ba.read(path), co.BVH_DOG_PAWS).phase["LH"][start:stop]
     lead = np.angle(np.mean(np.exp(2j * np.pi * (phase - reach)))) / (2 * np.pi)
     course = np.angle(np.exp(2j * np.pi * (phase - reach - lead))) / (2 * np.pi)
-    assert np.sqrt(np.mean(course ** 2)) < 0.025, np.sqrt(np.mean(course ** 2))
+    assert np.sqrt(np.mean(course ** 2)) < 0.02, np.sqrt(np.mean(course ** 2))

@@ -311,9 +311,9 @@ def test_the_phase_of_a_stretch_keeps_its_count_where_a_paw_is_missed_elsewhere(
 
 def test_a_paw_that_keeps_no_steady_stride_bends_the_phase_of_a_stretch_little():
     """Both right paws' second touchdowns found 12 frames late (strides of 72 and 48 frames
-    where the left hind's last 60): weighed like the left hind's, they put its touchdowns
-    up to 0.6 frames off whole strides; weighed by how steadily each paw keeps its stride,
-    within 0.1 frames."""
+    where the left hind's last 60): weighed like the left hind's, they put the count 4.5
+    frames off whole strides at its touchdowns; weighed by how steadily each paw keeps its
+    stride, within 0.15 frames."""
     fps = 60.0
     footfalls = ff.find_footfalls(tips(LAB, strides=4.0, fps=fps, phase=0.3), fps)
     contact = footfalls.contact.copy()
@@ -324,7 +324,7 @@ def test_a_paw_that_keeps_no_steady_stride_bends_the_phase_of_a_stretch_little()
     left_hind = uneven.touchdowns("LH")
     phase = st.stretch_phase(uneven, int(left_hind[0]), int(left_hind[-1]) + 1)
     frames_per_stride = fps / LAB.stride_frequency
-    assert np.abs(phase[left_hind] - np.arange(left_hind.size)).max() * frames_per_stride < 0.1
+    assert np.abs(phase[left_hind] - np.arange(left_hind.size)).max() * frames_per_stride < 0.15
 
 
 def phase_of(dog, **walk):

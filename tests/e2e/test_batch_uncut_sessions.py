@@ -45,8 +45,8 @@ def test_lame_b_prime_from_uncut_sessions_is_near_the_truth(tmp_path):
     # root's change moved to B's phase of the stride: 0.44 (1.28 cm); with each limb's
     # change moved to where B's limb swings as A's did: 0.47 (1.19 cm); with the stride
     # phases of A's cut and B's stretch from their own footfalls (B''s timing 0.93 frames
-    # RMS off the condition's time map, up to 2.3, became 0.45, up to 1.1): 0.55 (1.02 cm)
-    assert error_cm < 1.06 and recovered > 0.53, (recovered, error_cm)
+    # RMS off the condition's time map, up to 2.3, became 0.46, up to 0.9): 0.57 (0.97 cm)
+    assert error_cm < 1.02 and recovered > 0.55, (recovered, error_cm)
     assert abs(duration) < 3
 
 
