@@ -429,39 +429,39 @@ PHASE_PRECISION = 0.05  # strides: footfall phases and a pose alignment agree to
 
 def limbs_at_their_phase(spatial: Fit, motion: Motion, healthy: np.ndarray,
                          affected: np.ndarray, phase: np.ndarray, limbs, /) -> Fit:
-    """``spatial`` with the change of each limb that the pose alignment put off B's in its
-    swing made by B's own motion of that limb (:func:`change_by_own_motion`).
+    """``spatial`` with the change of every limb made by B's own motion of that limb
+    (:func:`change_by_own_motion`) where the pose alignment put a limb off B's in its swing.
 
     b(t) is on B's frames through the pose alignment of A onto B, which matches whole poses:
     two unlike walks keep other lags between their limbs (on the shared real dog a slow,
     straight walk with each paw down three quarters of the stride, against a faster, turning
-    one: the alignment put A's hind limbs a fifth of a stride ahead of B's in their swing,
-    the forelimbs 0.07), and a change of a limb's swing came at another moment of B's.
-    ``healthy`` and ``affected`` (frames_B, dofs) are A and A' at B's frames (the pose
-    alignment), ``phase`` (frames_B,) B's stride phase, ``limbs`` the joint names of each
-    limb. Per limb, its rotations in A and in B, each DOF over its spread, are taken as a
-    linear trend and the first four harmonics of B's phase (least squares); the lag is the
-    share of a stride, within half a stride, by which B's cycle best matches A's (least
-    squares over a stride, to 1/200 of a stride). Where it exceeds :data:`LIMB_LAG`, the
-    limb's DOFs get a = 1 and b(t) the change as A's own motion of each DOF makes it, played
-    on B's; the other limbs stay. With less than a whole stride of B, ``spatial`` is
-    returned as it is.
+    one: the alignment put A's limbs 0.1 to 0.2 of a stride off B's in their swing), and a
+    change of a limb's swing came at another moment of B's. ``healthy`` and ``affected``
+    (frames_B, dofs) are A and A' at B's frames (the pose alignment), ``phase`` (frames_B,)
+    B's stride phase, ``limbs`` the joint names of each limb. Per limb, its rotations in A
+    and in B, each DOF over its spread, are taken as a linear trend and the first four
+    harmonics of B's phase (least squares); the lag is the share of a stride, within half a
+    stride, by which B's cycle best matches A's (least squares over a stride, to 1/200 of a
+    stride). Where a limb's lag exceeds :data:`LIMB_LAG`, the alignment does not match the
+    two walks' limbs, and every limb's DOFs get a = 1 and b(t) the change as A's own motion
+    of each DOF makes it, played on B's. With less than a whole stride of B, or every lag
+    within :data:`LIMB_LAG`, ``spatial`` is returned as it is.
     """
     phase = np.asarray(phase, dtype=np.float64)
     if phase[-1] - phase[0] < 1:
         return spatial
+    columns = [[motion.index(f"{joint}.rot_{axis}") for joint in limb for axis in "xyz"
+                if f"{joint}.rot_{axis}" in motion.dof_names] for limb in limbs]
+    columns = [limb for limb in columns if limb]
+    source, target = np.asarray(healthy), motion.values
+    if not any(abs(_cycle_lag(source[:, limb], target[:, limb], phase)) > LIMB_LAG
+               for limb in columns):
+        return spatial
     a, b = spatial.a.copy(), spatial.b.copy()
-    for limb in limbs:
-        columns = [motion.index(f"{joint}.rot_{axis}") for joint in limb for axis in "xyz"
-                   if f"{joint}.rot_{axis}" in motion.dof_names]
-        if not columns:
-            continue
-        target = motion.values[:, columns]
-        source = np.asarray(healthy)[:, columns]
-        if abs(_cycle_lag(source, target, phase)) <= LIMB_LAG:
-            continue
-        a[:, columns] = 1.0
-        b[:, columns] = change_by_own_motion(source, np.asarray(affected)[:, columns], target)
+    for limb in columns:
+        a[:, limb] = 1.0
+        b[:, limb] = change_by_own_motion(source[:, limb], np.asarray(affected)[:, limb],
+                                          target[:, limb])
     return Fit(a=a, b=b, source_mean=spatial.source_mean)
 
 

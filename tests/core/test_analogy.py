@@ -114,40 +114,52 @@ def test_the_trunks_roll_with_the_stride_moves_to_bs_phase(labrador):
 
 def test_a_limbs_change_is_made_by_bs_own_swing(labrador):
     """A's hind limb, at B's frames through a pose alignment of two unlike walks, swings
-    30 degrees a fifth of a stride ahead of B's 20 (B's own limbs keep other lags); the
-    condition cuts that limb's range to 0.7, plays it 0.05 of a stride ahead and flexes it
-    2 degrees more. B' gets B's own swing cut to 0.7, 0.05 of B's stride ahead and 2 degrees
-    more (within 0.1 degree RMS; A's change as it is 8.6 degrees RMS off, moved to B's phase
-    as before but sized for A's swing 2.8). A forelimb only
-    0.03 of a stride off keeps its change as it is, as do the DOFs of no limb."""
+    30 degrees a fifth of a stride ahead of B's 20 (B's own limbs keep other lags), a
+    forelimb 0.03 of a stride; the condition cuts each limb's range to 0.7, plays it 0.05 of
+    a stride ahead and flexes it 2 degrees more. B' gets B's own swing cut to 0.7, 0.05 of
+    B's stride ahead and 2 degrees more in both limbs (within 0.1 degree RMS; A's change as
+    it is 8.6 degrees RMS off at the knee, moved to B's phase but sized for A's swing 2.8).
+    The DOFs of no limb keep their change, and where every limb is within 0.035 of a stride
+    of B's (walks the alignment matches) nothing changes."""
     frames = np.arange(labrador.frames, dtype=np.float64)
     phase = 3 * frames / labrador.frames + 0.3  # three strides
     hind, fore = ("thigh_L", "shin_L"), ("scapula_L",)
-    values = labrador.values.copy()
-    healthy, affected = values.copy(), values.copy()
+    dofs = {limb: [f"{joint}.rot_{axis}" for joint in limb for axis in "xyz"]
+            for limb in (hind, fore)}
 
     def swing(size, lead, k):
         return size * np.sin(2 * np.pi * (phase + lead) + k)
 
-    for limb, lag in ((hind, 0.2), (fore, 0.03)):
-        for k, dof in enumerate(f"{joint}.rot_{axis}" for joint in limb for axis in "xyz"):
+    def made(lags):
+        values = labrador.values.copy()
+        healthy, affected = values.copy(), values.copy()
+        for limb, lag in zip((hind, fore), lags, strict=True):
+            for k, dof in enumerate(dofs[limb]):
+                column = labrador.index(dof)
+                values[:, column] = swing(20, 0, k)
+                healthy[:, column] = swing(30, lag, k)
+                affected[:, column] = 0.7 * swing(30, lag + 0.05, k) + 2
+        b = np.random.default_rng(7).normal(size=values.shape)
+        spatial = analogy.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
+        return b, values, analogy.limbs_at_their_phase(
+            spatial, labrador.with_values(values), healthy, affected, phase, (hind, fore))
+
+    b, values, result = made((0.2, 0.03))
+    limb_columns = [labrador.index(dof) for limb in (hind, fore) for dof in dofs[limb]]
+    for limb in (hind, fore):
+        for k, dof in enumerate(dofs[limb]):
             column = labrador.index(dof)
-            values[:, column] = swing(20, 0, k)
-            healthy[:, column] = swing(30, lag, k)
-            affected[:, column] = 0.7 * swing(30, lag + 0.05, k) + 2
-    b = np.random.default_rng(7).normal(size=values.shape)
-    hind_columns = [labrador.index(f"{j}.rot_{x}") for j in hind for x in "xyz"]
-    b[:, hind_columns] = (affected - healthy)[:, hind_columns]
-    spatial = analogy.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
-    made = analogy.limbs_at_their_phase(spatial, labrador.with_values(values), healthy,
-                                        affected, phase, (hind, fore))
+            at_b = 0.7 * swing(20, 0.05, k) + 2 - values[:, column]
+            assert np.sqrt(np.mean((result.b[:, column] - at_b) ** 2)) < 0.1, dof
+    assert np.all(result.a[:, limb_columns] == 1.0)
     knee = labrador.index("shin_L.rot_y")
-    at_b = 0.7 * swing(20, 0.05, 4) + 2 - values[:, knee]
-    assert np.sqrt(np.mean((made.b[:, knee] - at_b) ** 2)) < 0.1
-    assert np.all(made.a[:, hind_columns] == 1.0)
-    assert np.sqrt(np.mean((b[:, knee] - at_b) ** 2)) > 8
-    others = np.setdiff1d(np.arange(b.shape[1]), hind_columns)
-    np.testing.assert_array_equal(made.b[:, others], b[:, others])
+    as_it_is = 0.7 * swing(30, 0.25, 4) - swing(30, 0.2, 4) + 2
+    assert np.sqrt(np.mean((as_it_is - (0.7 * swing(20, 0.05, 4) + 2 - values[:, knee])) ** 2)) > 8
+    others = np.setdiff1d(np.arange(b.shape[1]), limb_columns)
+    np.testing.assert_array_equal(result.b[:, others], b[:, others])
+    b, _, result = made((0.035, 0.03))
+    np.testing.assert_array_equal(result.b, b)
+    np.testing.assert_array_equal(result.a, 1.0)
 
 
 def test_a_still_dof_gets_the_constant_change(labrador):

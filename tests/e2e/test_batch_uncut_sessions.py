@@ -47,9 +47,9 @@ def test_lame_b_prime_from_uncut_sessions_is_near_the_truth(tmp_path):
     # phases of A's cut and B's stretch from their own footfalls (B''s timing 0.93 frames
     # RMS off the condition's time map, up to 2.3, became 0.46, up to 0.9): 0.57 (0.97 cm);
     # each stride's condition made about that stride's own posture (tools/conditions.py)
-    # and the hind limbs' change made by B's own swing (analogy.change_by_own_motion): 0.64
-    # (0.81 cm)
-    assert error_cm < 0.85 and recovered > 0.62, (recovered, error_cm)
+    # and the limbs' change made by B's own swing (analogy.change_by_own_motion): 0.65
+    # (0.80 cm)
+    assert error_cm < 0.83 and recovered > 0.63, (recovered, error_cm)
     assert abs(duration) < 3
 
 
@@ -69,6 +69,6 @@ def test_the_trunks_roll_with_the_stride_comes_at_bs_phase(tmp_path):
     # 0.40 (1.60 cm); with each limb's change moved to where B's limb swings as A's did
     # (the hind limbs a fifth of a stride): 0.46 (1.44 cm); with the stride phases of A's
     # cut and B's stretch from their own footfalls: 0.49 (1.37 cm); each stride's condition
-    # made about that stride's own posture (tools/conditions.py) and the hind limbs' change
-    # made by B's own swing (analogy.change_by_own_motion): 0.59 (1.12 cm)
-    assert recovered > 0.56, (recovered, error_cm)
+    # made about that stride's own posture (tools/conditions.py) and the limbs' change
+    # made by B's own swing (analogy.change_by_own_motion): 0.62 (1.04 cm)
+    assert recovered > 0.60, (recovered, error_cm)
