@@ -14,7 +14,6 @@ Exit status 0 on success; on bad input one line on stderr and a non-zero status.
 import argparse
 import importlib.util
 import os
-import shutil
 import sys
 from pathlib import Path
 
@@ -65,6 +64,8 @@ def end_process(status):
     """
     if bpy.app.binary_path:
         sys.exit(status)
+    import shutil  # here: 2 ms of imports (bz2, lzma) that the work before needs none of
+
     shutil.rmtree(bpy.app.tempdir, ignore_errors=True)
     sys.stdout.flush()
     sys.stderr.flush()

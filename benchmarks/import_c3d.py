@@ -101,7 +101,11 @@ def mark_bpy_imported(mark):
 
 
 def run_batch(mark, arguments):
-    """Run ``batch.py`` with ``arguments`` in this process after :func:`mark_bpy_imported`."""
+    """Run ``batch.py`` with ``arguments`` in this process after :func:`mark_bpy_imported`, as
+    ``python batch.py`` would: what ``runpy`` itself imports to run a file is imported before
+    the span starts."""
+    import pkgutil  # noqa: F401  (runpy.run_path's own import; python batch.py makes none)
+
     mark_bpy_imported(mark)
     sys.argv = [str(ROOT / "batch.py"), *arguments]
     runpy.run_path(sys.argv[0], run_name="__main__")

@@ -3,9 +3,9 @@
 Reading happens in a child process (``c3d_child.py``, run with the host's own Python), so that
 a corrupted file that makes a C++ reader die with a signal gives a :class:`GaitAnalogyError`
 here instead of taking Blender down. The child's own parser of the header and parameter section
-(standard library only, so the child starts in about 0.02 s) reads first and says where the
-points are; they are decoded here with numpy (:mod:`c3d_points`). It reads any length, MIPS
-files and float ``ANALOG:OFFSET``, which ezc3d 1.7.2 refuses; ezc3d reads what it refuses (it
+(standard library only, so the child takes about 9 ms of processor time) reads first and says
+where the points are; they are decoded here with numpy (:mod:`c3d_points`). It reads any length,
+MIPS files and float ``ANALOG:OFFSET``, which ezc3d 1.7.2 refuses; ezc3d reads what it refuses (it
 insists that header and parameters agree). Both give the same :class:`MarkerCapture` for the
 same file.
 
@@ -20,8 +20,8 @@ import re
 import signal
 import subprocess
 import sys
-from dataclasses import dataclass, field
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -29,6 +29,11 @@ from .c3d_points import all_finite, decode_points
 from .errors import GaitAnalogyError
 
 CHILD = Path(__file__).with_name("c3d_child.py")
+# What the child runs: CHILD imported by name (from its bytecode cache, where running it by path
+# would compile it each time: 2.3 ms of the child's 12), its folder on sys.path only meanwhile,
+# then its main(BACKEND, SOURCE). Arguments: CHILD's folder, its module name, BACKEND, SOURCE.
+CHILD_START = ("import sys; sys.path.append(sys.argv[1]); child = __import__(sys.argv[2]); "
+               "sys.path.pop(); sys.exit(child.main(sys.argv[3:]))")
 EXIT_UNREADABLE = 3
 UNITS_TO_METRES = {"mm": 1e-3, "cm": 1e-2, "dm": 1e-1, "m": 1.0, "in": 0.0254, "ft": 0.3048}
 # The subject measurements (mm) the skeleton needs, as snake_case keys.
@@ -47,11 +52,12 @@ MEASUREMENTS = (
 MEASUREMENT_GROUPS = ("PROCESSING", "SUBJECT", "SUBJECTS")
 
 
-@dataclass(frozen=True)
-class Event:
+class Event(NamedTuple):
     """A C3D event: ``label`` ("Foot Strike"), ``context`` ("Left", "" if none), ``time`` in s.
 
     Times are as stored in the file: capture frame ``n`` is at ``(n - 1) / rate`` seconds.
+    (Named tuples, not dataclasses, here: making a frozen dataclass takes 0.5 to 1 ms of the
+    import's start.)
     """
 
     label: str
@@ -59,8 +65,7 @@ class Event:
     time: float
 
 
-@dataclass(frozen=True)
-class MarkerCapture:
+class MarkerCapture(NamedTuple):
     """The markers of one C3D file.
 
     Attributes
@@ -72,8 +77,8 @@ class MarkerCapture:
     rate : frames per second (POINT:RATE).
     first_frame : the capture's own number of the first frame (1-based, as in the header).
     units : POINT:UNITS as found in the file ("" when missing).
-    events : the file's events, in time order.
     measurements : subject measurements in mm found in the parameters (keys of MEASUREMENTS).
+    events : the file's events, in time order.
     screen : (POINT:X_SCREEN, POINT:Y_SCREEN), e.g. ("+X", "+Z"); "" where missing.
     warnings : sentences about what the file holds that a user should know.
     source : the file read; reader : "python" or "ezc3d" (the backend that read it).
@@ -85,8 +90,8 @@ class MarkerCapture:
     rate: float
     first_frame: int
     units: str
+    measurements: dict
     events: tuple = ()
-    measurements: dict = field(default_factory=dict)
     screen: tuple = ("", "")
     warnings: tuple = ()
     source: str = ""
@@ -138,15 +143,24 @@ def up_axis_rotation(up):
     raise GaitAnalogyError(f"Up axis {up!r} is not one of +X, -X, +Y, -Y, +Z, -Z.")
 
 
+def _bytecode_options():
+    """The interpreter options that give the child this process's bytecode cache settings."""
+    options = ["-B"] if sys.dont_write_bytecode else []
+    if sys.pycache_prefix:
+        options += ["-X", f"pycache_prefix={sys.pycache_prefix}"]
+    return options
+
+
 def _run_child(path, backend, timeout):
     """Run the reader child on ``path``; returns (points, meta) or raises GaitAnalogyError
     (also when the child is killed by a signal or runs past ``timeout`` seconds).
 
     The child runs isolated and without ``site`` (``-I -S``), its imports found in the standard
     library at once; the host's ``sys.path`` (``GAIT_C3D_SYS_PATH``) gives it ezc3d, from the
-    extension's wheels, for the files its own parser refuses. Its answer comes back on its
-    stdout through :mod:`marshal`, written by the same Python and read only when the child
-    succeeded: no temporary file."""
+    extension's wheels, for the files its own parser refuses. It keeps its bytecode where the
+    host keeps its own (``-I`` ignores the environment that says where: ``-X pycache_prefix``,
+    ``-B``). Its answer comes back on its stdout through :mod:`marshal`, written by the same
+    Python and read only when the child succeeded: no temporary file."""
     env = dict(os.environ)
     env["GAIT_C3D_SYS_PATH"] = os.pathsep.join(p for p in sys.path if p)
     # the child does no linear algebra: one BLAS thread keeps its address space (capped by the
@@ -154,7 +168,8 @@ def _run_child(path, backend, timeout):
     env["OPENBLAS_NUM_THREADS"] = env["OMP_NUM_THREADS"] = "1"
     try:
         done = subprocess.run(
-            [sys.executable, "-I", "-S", str(CHILD), backend, str(path)],
+            [sys.executable, "-I", "-S", *_bytecode_options(), "-c", CHILD_START,
+             str(CHILD.parent), CHILD.stem, backend, str(path)],
             capture_output=True,
             timeout=timeout,
             env=env,

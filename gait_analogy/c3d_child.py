@@ -1,19 +1,22 @@
 """The C3D readers, run in a child process so that a file that kills a reader cannot kill Blender.
 
-Run by path, ``python -I -S c3d_child.py BACKEND SOURCE`` (isolated, without ``site``: the
-standard library only; the host hands its own ``sys.path`` over in ``GAIT_C3D_SYS_PATH``, which
-is added to this one only for ezc3d): reads the C3D file SOURCE and writes to stdout, with
-:func:`marshal.dump` (``json`` alone would take longer to import than the rest of the start),
-a dict: ``header`` (the raw header: processor, frame numbers, rate, header events, frames the
-data section has room for), ``parameters`` (the groups the importer uses,
-``{GROUP: {NAME: [values in file order]}}``), ``reader`` (the backend that read it) and one of
+Run as ``python -I -S c3d_child.py BACKEND SOURCE`` (isolated, without ``site``: the standard
+library only; the host hands its own ``sys.path`` over in ``GAIT_C3D_SYS_PATH``, which is added
+to this one only for ezc3d), or imported by name and its :func:`main` called, as the importer
+does so that the child runs from its bytecode cache instead of compiling this file. It reads
+the C3D file SOURCE and writes to stdout, with :func:`marshal.dump` (``json`` alone would take
+longer to import than the rest of the start), a dict: ``header`` (the raw header: processor,
+frame numbers, rate, header events, frames the data section has room for), ``parameters`` (the
+groups the importer uses, ``{GROUP: {NAME: [values in file order]}}``), ``reader`` (the backend
+that read it) and one of
 
 - ``data`` (backend ``python``): where the points are in SOURCE, checked against the file's
   size: ``offset`` (bytes), ``frames``, ``markers``, ``frame_words`` (words a frame takes,
   analog samples included), ``word`` (2 for integer storage, 4 for float), ``scale``
   (POINT:SCALE) and the ``processor``. The importer decodes them with numpy in one pass
-  (:mod:`gait_analogy.c3d_points`): this process imports no more than ``math``, ``struct``
-  and ``marshal``, so it starts in about 0.01 s where numpy alone took 0.1 s;
+  (:mod:`gait_analogy.c3d_points`): this process imports no more than ``math``, ``struct``,
+  ``marshal`` and the operating system's builtin module behind ``os`` (``os`` itself takes
+  0.8 ms to import), so it takes about 9 ms where numpy alone took 0.1 s;
 - ``points`` (backend ``ezc3d``): ``(shape, bytes)`` of a (frames, markers, 3) float32 array
   in this machine's byte order, coordinates in the file's units, NaN at gaps.
 
@@ -28,9 +31,13 @@ happens, so that the parent can tell what was tried if ezc3d then dies. Nothing 
 
 import marshal
 import math
-import os
 import struct
 import sys
+
+try:  # the builtin module behind os, imported at start where os is not
+    import posix as _system
+except ImportError:  # Windows
+    import nt as _system
 
 EXIT_UNREADABLE = 3
 EZC3D_MAX_FRAMES = 65535
@@ -246,6 +253,8 @@ def _limit_memory(size):
 def read_ezc3d(path):
     """Read ``path`` with ezc3d: returns its points as ``(shape, bytes)`` (see the module
     docstring) and the parameters of GROUPS."""
+    import os
+
     sys.path.extend(p for p in os.environ.get("GAIT_C3D_SYS_PATH", "").split(os.pathsep) if p)
     import ezc3d
     import numpy as np
@@ -307,10 +316,10 @@ def main(argv):
     backend, source = argv
     # the answer goes to the stdout this process was given; whatever a reader library prints
     # goes to stderr with the rest
-    answer = os.fdopen(os.dup(1), "wb")
-    os.dup2(2, 1)
+    answer = open(_system.dup(1), "wb")
+    _system.dup2(2, 1)
     try:
-        _limit_memory(os.stat(source).st_size)
+        _limit_memory(_system.stat(source).st_size)
         meta = read(source, backend)
     except (Unreadable, OSError, MemoryError) as error:
         print(str(error).replace("\n", " "), file=sys.stderr)

@@ -8,7 +8,7 @@ says so; inches cannot be told from centimetres by size, so a file in inches nee
 given.
 """
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from .errors import GaitAnalogyError
 
@@ -17,11 +17,12 @@ UNIT_NAMES = {"m": "metres", "cm": "centimetres", "mm": "millimetres", "in": "in
 PLAUSIBLE_REACH_M = (0.2, 3.0)
 
 
-@dataclass(frozen=True)
-class BvhHierarchy:
+class BvhHierarchy(NamedTuple):
     """A BVH file's HIERARCHY section: joint names, parent indices (root -1), rest offsets
     (joints, 3) in the file's units, each joint's channel names, end-site offsets by joint, and
-    the index of the ``MOTION`` token in the file's whitespace-split tokens."""
+    the index of the ``MOTION`` token in the file's whitespace-split tokens. (A named tuple:
+    registering the extension imports this module for UNIT_NAMES, and a frozen dataclass
+    would take 0.5 ms of it.)"""
 
     joints: tuple
     parents: tuple

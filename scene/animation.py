@@ -64,6 +64,58 @@ def fcurves(action, id_owner):
     return bag.fcurves if bag is not None else ()
 
 
+def _curves_and_groups(action, id_owner):
+    """The F-curves and groups that animate ``id_owner`` in ``action``, made where missing."""
+    if _LAYERED:
+        bag = _channelbag(action, id_owner, create=True)
+        return bag.fcurves, bag.groups
+    return action.fcurves, action.groups
+
+
+def _emptied_curve(curves, data_path, index, group):
+    """The F-curve ``data_path[index]`` of ``curves``, made where missing and put in ``group``
+    (an action group, or None), without keys."""
+    fcurve = curves.find(data_path, index=index)
+    if fcurve is not None and len(fcurve.sampled_points):  # points that clear() leaves
+        curves.remove(fcurve)
+        fcurve = None
+    if fcurve is None:
+        fcurve = curves.new(data_path, index=index)
+    else:
+        fcurve.keyframe_points.clear()
+    if group is not None and fcurve.group != group:
+        fcurve.group = group
+    return fcurve
+
+
+def _group(groups, name):
+    """The group named ``name`` in ``groups``, made where missing; None for None."""
+    return None if name is None else groups.get(name) or groups.new(name)
+
+
+def write_samples(action, id_owner, data_path, first, values, *, group=None):
+    """Write the F-curves ``data_path[0]`` to ``data_path[k - 1]`` as sampled points: column
+    ``i`` of ``values`` (n, k) at the whole frames ``first`` to ``first + n - 1`` (16 bytes a
+    point against about 72 for a key; played back, drawn and read like keys, not editable as
+    keys). Returns the F-curves."""
+    curves, groups = _curves_and_groups(action, id_owner)
+    group = _group(groups, group)
+    points = np.empty((len(values), 2), dtype=np.float32)
+    points[:, 0] = np.arange(first, first + len(values))
+    written = []
+    for index in range(values.shape[1]):
+        fcurve = _emptied_curve(curves, data_path, index, group)
+        # one key makes the curve; converting it to samples makes a point per whole frame,
+        # which then take the values (a flat curve is the quickest for Blender to sample:
+        # 3.0 ms for 200,000 points against 4.4 ms between two keys)
+        fcurve.keyframe_points.add(1)
+        fcurve.convert_to_samples(first, first + len(values))
+        points[:, 1] = values[:, index]
+        fcurve.sampled_points.foreach_set("co", points.ravel())
+        written.append(fcurve)
+    return written
+
+
 def write_curve(action, id_owner, data_path, index, frames, values, *, group=None,
                 interpolation="LINEAR"):
     """Write one F-curve in bulk: a keyframe at each of ``frames`` with ``values``.
@@ -76,15 +128,8 @@ def write_curve(action, id_owner, data_path, index, frames, values, *, group=Non
     frames = np.asarray(frames, dtype=np.float64)
     values = np.asarray(values, dtype=np.float64)
     keep = np.isfinite(values)
-    if _LAYERED:
-        bag = _channelbag(action, id_owner, create=True)
-        curves, groups = bag.fcurves, bag.groups
-    else:
-        curves, groups = action.fcurves, action.groups
-    fcurve = curves.find(data_path, index=index) or curves.new(data_path, index=index)
-    if group is not None and (fcurve.group is None or fcurve.group.name != group):
-        fcurve.group = groups.get(group) or groups.new(group)
-    fcurve.keyframe_points.clear()
+    curves, groups = _curves_and_groups(action, id_owner)
+    fcurve = _emptied_curve(curves, data_path, index, _group(groups, group))
     count = int(keep.sum())
     fcurve.keyframe_points.add(count)
     # float32 is what keyframes store, and foreach_set copies it without a per-item conversion

@@ -100,20 +100,10 @@ def _write_location(action, empty, label, frames, grid, positions, keys):
         return
     span = slice(seen[0], seen[-1] + 1)
     frames, positions, seen = frames[span], positions[span], seen - seen[0]
-    samples = np.empty((len(frames), 2), dtype=np.float32)
-    samples[:, 0] = frames
-    for axis in range(3):
-        # one key makes the curve; converting it to samples makes one point per whole frame
-        # (a flat curve is the quickest for Blender to sample: 3.0 ms for 200,000 points
-        # against 4.4 ms between two keys), which then take the marker's values (across a gap:
-        # a line between its ends)
-        fcurve = animation.write_curve(action, empty, "location", axis, frames[:1],
-                                       np.zeros(1), group=label)
-        fcurve.convert_to_samples(int(frames[0]), int(frames[-1]) + 1)
-        samples[:, 1] = positions[:, axis]
-        if len(seen) < len(frames):
-            samples[:, 1] = np.interp(frames, frames[seen], positions[seen, axis])
-        fcurve.sampled_points.foreach_set("co", samples.ravel())
+    if len(seen) < len(frames):  # across a gap: a line between its ends
+        positions = np.stack([np.interp(frames, frames[seen], positions[seen, axis])
+                              for axis in range(3)], axis=1)
+    animation.write_samples(action, empty, "location", int(frames[0]), positions, group=label)
 
 
 def build_markers(scene, capture, name, *, frames, rotation=None, scale=1.0, keys="CAPTURE",

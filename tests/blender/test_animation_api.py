@@ -65,3 +65,24 @@ def test_handles_of_keys_in_order_sit_on_the_keys(dog, interpolation):
     np.testing.assert_array_equal(left, co)
     np.testing.assert_array_equal(right, co)
     assert {k.interpolation for k in fcurve.keyframe_points} == {interpolation}
+
+
+def test_sampled_points_play_back_at_whole_frames(dog):
+    action = animation.new_action(dog, "Walk")
+    frames = np.arange(40.0, 240.0)
+    values = np.column_stack([0.5 * np.sin(frames / 9.0), np.cos(frames / 7.0),
+                              0.3 + 0.01 * frames]).astype(np.float32)  # metres
+    curves = animation.write_samples(action, dog, "location", 40, values, group="Dog")
+
+    assert [(c.data_path, c.array_index) for c in animation.fcurves(action, dog)] == [
+        ("location", 0), ("location", 1), ("location", 2)]
+    assert {c.group.name for c in curves} == {"Dog"}
+    for fcurve in curves:
+        assert len(fcurve.keyframe_points) == 0 and len(fcurve.sampled_points) == 200
+        assert tuple(fcurve.range()) == (40.0, 239.0)
+    bpy.context.scene.frame_set(123)
+    np.testing.assert_allclose(tuple(dog.location), values[123 - 40], atol=1e-6)
+    # written again, shorter: the curves are replaced, not added to
+    again = animation.write_samples(action, dog, "location", 10, values[:5], group="Dog")
+    assert len(list(animation.fcurves(action, dog))) == 3
+    assert [len(c.sampled_points) for c in again] == [5, 5, 5]

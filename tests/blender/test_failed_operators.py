@@ -74,8 +74,9 @@ def dogs(scene):
 def test_a_c3d_import_failing_half_way_leaves_no_empty_and_keeps_the_frame_rate(
         scene, dogs, monkeypatch):
     before = file_state(scene)
-    # The 40th F-curve: some of the 63 markers' empties are already made and keyed.
-    calls = fail_on_call(monkeypatch, animation, "write_curve", 40,
+    # The 40th F-curve of sampled points (the default): some of the 63 markers' empties are
+    # already made and keyed.
+    calls = fail_on_call(monkeypatch, animation, "write_samples", 40,
                          RuntimeError("the animation API refused a keyframe"))
     with pytest.raises(RuntimeError, match="refused a keyframe"):
         bpy.ops.gait.import_c3d(filepath=str(SAMPLES / "labrador_healthy.c3d"),

@@ -326,3 +326,21 @@ def test_the_core_does_not_import_bpy():
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "False"
+
+
+@pytest.mark.parametrize("dont_write", [False, True])
+def test_the_reader_child_keeps_its_bytecode_where_the_host_does(tmp_path, dont_write):
+    # the child runs isolated (-I), which ignores the environment: it is told the host's
+    # cache settings, and runs from its bytecode there instead of compiling itself each time
+    path = tmp_path / "walk.c3d"
+    write_c3d(path, ["A"], np.zeros((3, 1, 3)), 100.0)
+    cache = tmp_path / "cache"
+    env = {"PATH": "/usr/bin:/bin", "PYTHONPYCACHEPREFIX": str(cache)}
+    if dont_write:
+        env["PYTHONDONTWRITEBYTECODE"] = "1"
+    code = f"from gait_analogy.c3d import read_c3d; print(read_c3d({str(path)!r}).frame_count)"
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
+                         env=env, check=True)
+    assert out.stdout.strip() == "3"
+    children = [p.name for p in cache.rglob("c3d_child*.pyc")]
+    assert children == ([] if dont_write else [f"c3d_child.{sys.implementation.cache_tag}.pyc"])
