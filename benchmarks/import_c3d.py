@@ -1,7 +1,8 @@
-"""C3D import figures: 63 markers at 200 Hz for 10 s, 100 s and 1,000 s of capture.
+"""C3D import figures: 63 markers at 200 Hz, 300, 1,000, 3,000 and 10,000 frames of capture.
 
-For each length, a file is written with ``gait_analogy.c3d.write_c3d`` in a temporary folder,
-then each measurement runs in a fresh process (so peak memory is its own):
+For each length (``--frames``, or ``--seconds`` for long captures: 1,000 s is 200,000 frames),
+a file is written with ``gait_analogy.c3d.write_c3d`` in a temporary folder, then each
+measurement runs in a fresh process (so peak memory is its own):
 
 - ezc3d alone: ``ezc3d.c3d(path)`` in-process, as a plain script would;
 - read: ``read_c3d`` (child reader process, transfer, conversion to metres);
@@ -29,7 +30,8 @@ io_anim_c3d is not part of this project: clone it beside the project (the defaul
 ``git clone https://github.com/MattiasFredriksson/io_anim_c3d ../io_anim_c3d``
 
 Peak memory is the largest resident set of the measuring process and of its children.
-Usage: ``python benchmarks/import_c3d.py [--seconds 10 100 1000] [--repeat 3]``.
+Usage: ``python benchmarks/import_c3d.py [--frames 300 1000 3000 10000 | --seconds 1000]
+[--repeat 3]``.
 """
 
 import argparse
@@ -55,12 +57,11 @@ def peak_mb():
     return max(own, child) / 1024.0
 
 
-def write_file(path, seconds):
+def write_file(path, frames):
     import numpy as np
 
     from gait_analogy.c3d import write_c3d
 
-    frames = int(seconds * RATE)
     rng = np.random.default_rng(0)
     t = np.arange(frames)[:, None] / RATE
     base = rng.uniform(-0.5, 0.5, (MARKERS, 3))
@@ -147,20 +148,18 @@ def start_to_saved(command):
                 "peak_mb": peak_mb(), "blend_mb": out.stat().st_size / 1e6}
 
 
-STAGES = ("extension", "factory scene", "read", "reader child", "empties and curves",
-          "depsgraph", "save")
+STAGES = ("batch.py", "extension", "factory scene", "read", "reader child",
+          "empties and curves", "depsgraph", "save")
 
 
 def stages(path, keys):
     """Processor seconds of each stage of ``batch.py import --frame-rate SET --keys KEYS`` on
-    ``path``, done as it does them, in this process after ``import bpy``: loading the extension
-    (module imports, registration), the factory scene, reading (``read_c3d``: the reader child,
-    of which its own processor time is "reader child", the transfer, decoding, conversion to
-    metres), the empties and their curves, the scene's evaluation that ``bpy.ops`` runs after
-    an operator, and the save."""
+    ``path``, done as it does them, in this process after ``import bpy``: batch.py's own
+    imports, loading the extension (module imports, registration), the factory scene, reading
+    (``read_c3d``: the reader child, of which its own processor time is "reader child", the
+    transfer, decoding, conversion to metres), the empties and their curves, the scene's
+    evaluation that ``bpy.ops`` runs after an operator, and the save."""
     import bpy
-
-    import batch
 
     everything = (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)
     figures, last = {}, cpu_seconds(*everything)
@@ -170,6 +169,9 @@ def stages(path, keys):
         now = cpu_seconds(*everything)
         figures[stage], last = now - last, now
 
+    import batch
+
+    done("batch.py")
     batch.load_extension()
     done("extension")
     batch.empty_scene()
@@ -263,7 +265,7 @@ def run(kind, path, repeat, io_anim_c3d=None):
 
 def timed(figures, span=""):
     """Wall (processor) seconds of the whole process (``span`` "") or the import ("import_")."""
-    return f"{figures[span + 'seconds']:.2f} ({figures[span + 'cpu_seconds']:.2f})"
+    return f"{figures[span + 'seconds']:.3f} ({figures[span + 'cpu_seconds']:.3f})"
 
 
 def ratio(ours, theirs, span=""):
@@ -280,7 +282,11 @@ def main():
         run_io_anim_c3d(*sys.argv[2:6])
         return
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seconds", type=float, nargs="+", default=[10, 100, 1000])
+    sizes = parser.add_mutually_exclusive_group()
+    sizes.add_argument("--frames", type=int, nargs="+", default=[300, 1000, 3000, 10000],
+                       help="capture lengths in frames at 200 Hz (default 300 1000 3000 10000)")
+    sizes.add_argument("--seconds", type=float, nargs="+",
+                       help="capture lengths in seconds instead (e.g. 1000: 200,000 frames)")
     parser.add_argument("--repeat", type=int, default=1,
                         help="runs of each measurement; the smallest figures are printed")
     parser.add_argument("--io-anim-c3d", type=Path, default=IO_ANIM_C3D, metavar="FOLDER",
@@ -292,7 +298,7 @@ def main():
     parser.add_argument("--write", nargs=2, metavar=("SECONDS", "PATH"), help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.write:
-        write_file(Path(args.write[1]), float(args.write[0]))
+        write_file(Path(args.write[1]), int(args.write[0]))
         return
     if args.measure:
         print(json.dumps(measure(args.measure[0], Path(args.measure[1]), args.io_anim_c3d)))
@@ -312,10 +318,12 @@ def main():
         os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
         os.environ["PYTHONPYCACHEPREFIX"] = str(Path(folder) / "pycache")
         print(" | ".join(header))
-        for number, seconds in enumerate(args.seconds):
-            path = Path(folder) / f"capture_{seconds:g}s.c3d"
+        lengths = [round(s * RATE) for s in args.seconds] if args.seconds else args.frames
+        for number, frames in enumerate(lengths):
+            seconds, size = frames / RATE, f"{frames:,} ({frames / RATE:g} s)"
+            path = Path(folder) / f"capture_{frames}.c3d"
             # written in a child: a process's peak memory passes on to the processes it starts
-            subprocess.run([sys.executable, __file__, "--write", f"{seconds}", str(path)],
+            subprocess.run([sys.executable, __file__, "--write", f"{frames}", str(path)],
                            check=True)
             has_io_here = has_io and seconds <= args.io_anim_c3d_up_to
             if number == 0:  # fills the bytecode cache
@@ -325,7 +333,7 @@ def main():
             ezc3d_alone, read, scene, operator, keys, samples = (
                 run(kind, path, args.repeat) for kind in (
                     "ezc3d", "read", "scene", "operator", "batch-CAPTURE", "batch-SAMPLES"))
-            row = (f"{seconds:g} s", f"{read['frames']}", f"{path.stat().st_size / 1e6:.0f}",
+            row = (size, f"{read['frames']}", f"{path.stat().st_size / 1e6:.1f}",
                    f"{ezc3d_alone['seconds']:.2f} ({ezc3d_alone['frames']} frames)",
                    f"{ezc3d_alone['peak_mb']:.0f}", f"{read['seconds']:.2f}", read["reader"],
                    f"{read['peak_mb']:.0f}", f"{scene['build_seconds']:.2f}",
@@ -335,10 +343,10 @@ def main():
             io = run("io_anim_c3d", path, args.repeat, args.io_anim_c3d) if has_io_here else None
             for keys_kind in ("SAMPLES", "CAPTURE"):
                 staged = run(f"stages-{keys_kind}", path, args.repeat)
-                stage_rows.append([f"{seconds:g} s", keys_kind.lower()] + [
+                stage_rows.append([size, keys_kind.lower()] + [
                     f"{staged[stage]:.3f}" for stage in (*STAGES, "total")])
             for span, title in (("", "process"), ("import_", "import")):
-                saved = [f"{seconds:g} s", title, timed(keys, span), f"{keys['peak_mb']:.0f}",
+                saved = [size, title, timed(keys, span), f"{keys['peak_mb']:.0f}",
                          timed(samples, span), f"{samples['peak_mb']:.0f}"]
                 if io is not None:
                     saved += [timed(io, span), f"{io['peak_mb']:.0f}", ratio(keys, io, span),

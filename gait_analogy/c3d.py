@@ -31,9 +31,9 @@ from .errors import GaitAnalogyError
 CHILD = Path(__file__).with_name("c3d_child.py")
 # What the child runs: CHILD imported by name (from its bytecode cache, where running it by path
 # would compile it each time: 2.3 ms of the child's 12), its folder on sys.path only meanwhile,
-# then its main(BACKEND, SOURCE). Arguments: CHILD's folder, its module name, BACKEND, SOURCE.
+# then its run(BACKEND, SOURCE). Arguments: CHILD's folder, its module name, BACKEND, SOURCE.
 CHILD_START = ("import sys; sys.path.append(sys.argv[1]); child = __import__(sys.argv[2]); "
-               "sys.path.pop(); sys.exit(child.main(sys.argv[3:]))")
+               "sys.path.pop(); child.run(sys.argv[3:])")
 EXIT_UNREADABLE = 3
 UNITS_TO_METRES = {"mm": 1e-3, "cm": 1e-2, "dm": 1e-1, "m": 1.0, "in": 0.0254, "ft": 0.3048}
 # The subject measurements (mm) the skeleton needs, as snake_case keys.

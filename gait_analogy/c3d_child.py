@@ -2,7 +2,7 @@
 
 Run as ``python -I -S c3d_child.py BACKEND SOURCE`` (isolated, without ``site``: the standard
 library only; the host hands its own ``sys.path`` over in ``GAIT_C3D_SYS_PATH``, which is added
-to this one only for ezc3d), or imported by name and its :func:`main` called, as the importer
+to this one only for ezc3d), or imported by name and its :func:`run` called, as the importer
 does so that the child runs from its bytecode cache instead of compiling this file. It reads
 the C3D file SOURCE and writes to stdout, with :func:`marshal.dump` (``json`` alone would take
 longer to import than the rest of the start), a dict: ``header`` (the raw header: processor,
@@ -329,5 +329,17 @@ def main(argv):
     return 0
 
 
+def run(argv):
+    """:func:`main`, then the end of this process: at once unless ezc3d was loaded, as the
+    interpreter's teardown (1.3 ms of the child's 8) has nothing left to flush or close; a C++
+    library's buffered output is written by a normal exit."""
+    status = main(argv)
+    if "ezc3d" in sys.modules:
+        sys.exit(status)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    _system._exit(status)
+
+
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    run(sys.argv[1:])
