@@ -9,17 +9,17 @@ measurement runs in a fresh process (so peak memory is its own):
 - scene: ``read_c3d`` then the scene build (one empty per marker, bulk keyframes) with bpy;
 - operator: ``bpy.ops.gait.import_c3d`` end to end, with its defaults (sampled points);
 - stages: the processor seconds of each stage of ``batch.py import``, sampled points and keys
-  (extension load, factory scene, reading with the reader child's own share, empties and
-  curves, the scene's evaluation, save);
+  (batch.py's imports, extension load, factory scene, reading with the reader child's own
+  share, empties and curves, the scene's evaluation, save);
 - start to saved file, as a user runs it: ``batch.py import FILE --out FILE.blend
   --frame-rate SET`` with ``--keys CAPTURE`` (a key per frame) and ``--keys SAMPLES``
   (sampled points), beside the io_anim_c3d add-on (Mattias Fredriksson's, its own defaults:
-  an armature with a bone per marker, Bezier keys) run the same way in the same Python. Two
-  spans of the same processes: the whole process, from its start to its end (Blender's own
-  start, 0.45 s of processor time, is in both), and the import, from just after ``import bpy``
-  (Blender up, no add-on or extension loaded yet) to the saved .blend: what a user waits for
-  in Blender, where Blender is already running. The span ends in Blender's ``save_post``
-  handler for both.
+  an armature with a bone per marker, Bezier keys) run the same way in the same Python, the
+  three taking turns. Two spans of the same processes: the whole process, from its start to
+  its end (Blender's own start, 0.45 s of processor time, is in both), and the import, from
+  just after ``import bpy`` (Blender up, no add-on or extension loaded yet) to the saved
+  .blend: what a user waits for in Blender, where Blender is already running. The span ends
+  in Blender's ``save_post`` handler for both.
 
 The processes write Python's bytecode cache as a user's Blender does (in a temporary folder,
 ``PYTHONPYCACHEPREFIX``, whatever ``PYTHONDONTWRITEBYTECODE`` says): one run of each importer
@@ -253,14 +253,23 @@ def measure(kind, path, io_anim_c3d=None):
 def run(kind, path, repeat, io_anim_c3d=None):
     """The measurement in ``repeat`` fresh processes; per figure the smallest (on a shared
     machine the least disturbed run)."""
-    runs = []
+    return run_in_turns([kind], path, repeat, io_anim_c3d)[kind]
+
+
+def run_in_turns(kinds, path, repeat, io_anim_c3d=None):
+    """Each measurement of ``kinds`` in ``repeat`` fresh processes, the kinds taking turns (so
+    that other work on the machine falls on all of them alike); per kind and figure the
+    smallest."""
+    runs = {kind: [] for kind in kinds}
+    extra = ["--io-anim-c3d", str(io_anim_c3d)] if io_anim_c3d else []
     for _ in range(repeat):
-        extra = ["--io-anim-c3d", str(io_anim_c3d)] if io_anim_c3d else []
-        done = subprocess.run([sys.executable, __file__, "--measure", kind, str(path), *extra],
-                              capture_output=True, text=True, check=True)
-        runs.append(json.loads(done.stdout.strip().splitlines()[-1]))
-    return {key: min(r[key] for r in runs) if isinstance(runs[0][key], float) else runs[0][key]
-            for key in runs[0]}
+        for kind in kinds:
+            done = subprocess.run(
+                [sys.executable, __file__, "--measure", kind, str(path), *extra],
+                capture_output=True, text=True, check=True)
+            runs[kind].append(json.loads(done.stdout.strip().splitlines()[-1]))
+    return {kind: {key: min(r[key] for r in made) if isinstance(made[0][key], float)
+                   else made[0][key] for key in made[0]} for kind, made in runs.items()}
 
 
 def timed(figures, span=""):
@@ -330,9 +339,13 @@ def main():
                 run("batch-CAPTURE", path, 1)
                 if has_io_here:
                     run("io_anim_c3d", path, 1, args.io_anim_c3d)
-            ezc3d_alone, read, scene, operator, keys, samples = (
-                run(kind, path, args.repeat) for kind in (
-                    "ezc3d", "read", "scene", "operator", "batch-CAPTURE", "batch-SAMPLES"))
+            ezc3d_alone, read, scene, operator = (
+                run(kind, path, args.repeat) for kind in ("ezc3d", "read", "scene", "operator"))
+            # the spans of batch.py and of io_anim_c3d, taking turns
+            importers = ["batch-CAPTURE", "batch-SAMPLES", *(["io_anim_c3d"] * has_io_here)]
+            spans = run_in_turns(importers, path, args.repeat, args.io_anim_c3d)
+            keys, samples = spans["batch-CAPTURE"], spans["batch-SAMPLES"]
+            io = spans.get("io_anim_c3d")
             row = (size, f"{read['frames']}", f"{path.stat().st_size / 1e6:.1f}",
                    f"{ezc3d_alone['seconds']:.2f} ({ezc3d_alone['frames']} frames)",
                    f"{ezc3d_alone['peak_mb']:.0f}", f"{read['seconds']:.2f}", read["reader"],
@@ -340,7 +353,6 @@ def main():
                    f"{scene['keys']}", f"{scene['peak_mb']:.0f}",
                    f"{operator['seconds']:.2f}", f"{operator['peak_mb']:.0f}")
             print(" | ".join(row), flush=True)
-            io = run("io_anim_c3d", path, args.repeat, args.io_anim_c3d) if has_io_here else None
             for keys_kind in ("SAMPLES", "CAPTURE"):
                 staged = run(f"stages-{keys_kind}", path, args.repeat)
                 stage_rows.append([size, keys_kind.lower()] + [
