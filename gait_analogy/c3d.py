@@ -3,7 +3,7 @@
 Reading happens in a child process (``c3d_child.py``, run with the host's own Python), so that
 a corrupted file that makes a C++ reader die with a signal gives a :class:`GaitAnalogyError`
 here instead of taking Blender down. The child's own parser of the header and parameter section
-(standard library only, so the child takes about 9 ms of processor time) reads first and says
+(standard library only, so the child takes 7 to 8 ms of processor time) reads first and says
 where the points are; they are decoded here with numpy (:mod:`c3d_points`). It reads any length,
 MIPS files and float ``ANALOG:OFFSET``, which ezc3d 1.7.2 refuses; ezc3d reads what it refuses (it
 insists that header and parameters agree). Both give the same :class:`MarkerCapture` for the

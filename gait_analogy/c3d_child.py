@@ -16,7 +16,7 @@ that read it) and one of
   (POINT:SCALE) and the ``processor``. The importer decodes them with numpy in one pass
   (:mod:`gait_analogy.c3d_points`): this process imports no more than ``math``, ``struct``,
   ``marshal`` and the operating system's builtin module behind ``os`` (``os`` itself takes
-  0.8 ms to import), so it takes about 9 ms where numpy alone took 0.1 s;
+  0.8 ms to import), so it takes 7 to 8 ms where numpy alone took 0.1 s;
 - ``points`` (backend ``ezc3d``): ``(shape, bytes)`` of a (frames, markers, 3) float32 array
   in this machine's byte order, coordinates in the file's units, NaN at gaps.
 
