@@ -4,8 +4,9 @@ Pipeline (:func:`rebuild`): protocol markers -> 12 Hz low-pass -> short gaps fil
 measurements (capture, JSON, or estimated) -> joint centres (``joint_centres``) -> the frames
 where every joint has a position -> bone lengths as medians over those frames -> a
 ``skeleton.canine`` of those lengths, whose world-aligned rest pose (limbs straight down,
-spine along +X) defines zero rotation -> segment frames -> per-joint Euler angles (the
-skeleton's order, continuous) and the root's (pelvis, mid-hip) translation.
+spine along +X) defines zero rotation -> segment frames -> the whole skeleton fitted to all
+markers at once (``kinematic_fit``) -> per-joint Euler angles (the skeleton's order,
+continuous) and the root's (pelvis, mid-hip) translation.
 
 The rebuilt Motion has exactly the DOFs of ``Skeleton.dof_names()`` (72: 3 root translations
 and 3 rotations for each of the 23 joints), so it compares degree for degree with the
@@ -17,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from . import c3d
+from . import c3d, kinematic_fit
 from . import gaps as gp
 from . import joint_centres as jc
 from . import markers as mk
@@ -121,7 +122,9 @@ def rebuild(labels, positions: np.ndarray, rate: float, *, measurements=None,
     centres = jc.joint_centres(markers, values, rotations)
     rotations = _frames(centres, markers, canonical, radius)
     skeleton = _measured_skeleton(canonical, centres, rotations)
-    motion = _motion(skeleton, centres, rotations, rate)
+    rotations, root = kinematic_fit.fit_pose(skeleton, rotations, centres[skeleton.root],
+                                             markers, mk.segment_of())
+    motion = _motion(skeleton, root, rotations, rate)
     return Reconstruction(skeleton, motion, centres, first, values, tuple(warnings))
 
 
@@ -248,8 +251,10 @@ def _measured_skeleton(canonical, centres, rotations) -> sk.Skeleton:
     return sk.Skeleton(canonical.joints, canonical.parents, offsets, end_sites)
 
 
-def _motion(skeleton, centres, rotations, rate) -> Motion:
-    columns = [centres[skeleton.root]]
+def _motion(skeleton, root, rotations, rate) -> Motion:
+    """The Motion of ``skeleton`` with the root at ``root`` (frames, 3) m and the segments'
+    world ``rotations`` ({joint: (frames, 3, 3)})."""
+    columns = [root]
     for j, joint in enumerate(skeleton.joints):
         parent = skeleton.parents[j]
         local = rotations[joint]
