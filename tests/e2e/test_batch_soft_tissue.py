@@ -14,6 +14,7 @@ from gait_analogy_extension.gait_analogy import skeleton, synthetic
 from gait_analogy_extension.gait_analogy import synthetic_markers as sm
 from gait_analogy_extension.gait_analogy.timewarp import resample
 
+from benchmarks import validity as va
 from tools import bvh_arrays as ba
 from tools import conditions as co
 
@@ -83,3 +84,29 @@ def test_the_same_dog_captured_again_leaves_b_as_it_is(run_batch, tmp_path):
     true = ba.world(truth)[0]
     rms_cm = 100 * np.sqrt(np.mean(np.sum((made.reshape(true.shape) - true) ** 2, -1)))
     assert rms_cm < 1.9, f"B' is {rms_cm:.2f} cm RMS from B"
+
+
+def test_the_lame_hind_limb_of_b_prime_follows_the_lame_shepherd(run_batch, tmp_path):
+    """The one-limb lameness carried from the Labrador's captures onto the Shepherd's: B''s
+    lame left hind limb (stifle, hock and the joint above the toes) within 1.7 cm RMS of the
+    truly lame Shepherd's, frame by frame at the same times (at the best shift within a
+    frame, as ``benchmarks/validity.py`` scores). With each segment oriented by its own
+    markers it was 2.20 cm (the rebuilt Shepherd's own joints there 1.2 cm off); with the
+    skeleton fitted to all markers at once 1.52 cm (0.45 cm)."""
+    cond = co.CONDITIONS["hind_lameness_LH"]
+    lab, gsd = walk("labrador"), walk("german_shepherd")
+    truth = co.apply(gsd[2], cond, co.CANINE_PAWS, up=2)
+    affected = ba.to_motion(co.apply(lab[2], cond, co.CANINE_PAWS, up=2), lab[1])
+    files = [sm.write_capture(tmp_path / f"{role}.c3d", dog, motion, seed=seed,
+                              wobble_mm=10.0, noise_mm=2.0, gaps=8)
+             for seed, (role, dog, motion) in enumerate(
+                 (("A", lab[0], lab[1]), ("A2", lab[0], affected), ("B", gsd[0], gsd[1])))]
+    out = tmp_path / "b_prime.bvh"
+    done = run_batch("synthesize", "--healthy", files[0], "--affected", files[1],
+                     "--target", files[2], "--export-bvh", out, "--no-cleanup")
+    assert done.returncode == 0, done.stderr
+    limb = ("shin_L", "hock_L", "rear_paw_L")
+    result = ba.read(out)
+    true = ba.world(truth)[0][:, [truth.index(j) for j in limb]]
+    rms_cm = va.timed_error_cm(joints_z_up(result, limb), result.fps, true, truth.fps)
+    assert rms_cm < 1.7, f"B''s lame hind limb is {rms_cm:.2f} cm RMS from the truth's"
