@@ -21,9 +21,12 @@ from . import skeleton as sk
 
 ITERATIONS = 4  # Gauss-Newton steps: from the segment-by-segment frames 3 settle it to 0.1 mm
 HINGES = ("shin", "hock", "rear_paw", "forearm", "metacarpus", "front_paw")
+# m^2 per radian^2 of a hinge's abduction and twist from its segment frames' (a degree weighs
+# as 0.55 mm of marker distance): the markers turn a hinge off its flexion axis only where
+# they agree on it, never by following the skin of one of them
 HINGE_PRIOR = 1e-3
+DAMPING = 1e-6  # m^2 per radian^2 (m^2 per m^2 for the root): of any other turn or move
 CHUNK = 256  # frames fitted together (the arrays of one step: about 25 MB)
-DAMPING = 1e-6  # m^2 per radian^2: keeps a joint that the markers hardly turn where it was
 
 
 def fit_pose(skeleton: sk.Skeleton, rotations: dict, root: np.ndarray, markers: dict,
@@ -33,11 +36,14 @@ def fit_pose(skeleton: sk.Skeleton, rotations: dict, root: np.ndarray, markers: 
     the joints ``owners`` ({label: joint}), starting from ``rotations`` and ``root``.
 
     Each marker's place in its segment's frame is its median over the frames, from the
-    starting pose; every frame is then fitted on its own (damped Gauss-Newton on the root's
-    position and every joint's rotation), the markers it does not see left out.
+    starting pose; every frame is then fitted on its own (Gauss-Newton on the root's
+    position and every joint's rotation, each joint's turn from its start weighed by
+    :func:`_prior`), the markers it does not see left out. Joints come before their
+    children in ``skeleton``.
     """
     joints = skeleton.joints
-    labels = [label for label in markers if owners.get(label) in joints]
+    labels = [label for label in markers if owners.get(label) in joints
+              and np.isfinite(markers[label]).all(axis=1).any()]
     carrier = np.array([skeleton.index(owners[label]) for label in labels])
     seen = np.stack([np.isfinite(markers[label]).all(axis=1) for label in labels], axis=1)
     observed = np.nan_to_num(np.stack([markers[label] for label in labels], axis=1))
@@ -64,7 +70,7 @@ def _fitted(skeleton, local, root, observed, seen, carrier, offsets, below, prio
     Gauss-Newton steps on the markers ``observed`` (frames, markers, 3) where ``seen``,
     each carried by the joint ``carrier`` (markers,) at ``offsets`` (markers, 3) in its
     frame; ``below`` the markers each joint turns; ``prior`` (3 * joints,) the weights of
-    each joint's turn from where it started."""
+    each joint's turn from where it started (the sum of its steps' rotation vectors)."""
     frames, count = root.shape[0], len(skeleton.joints)
     turned = np.zeros((frames, 3 * count))
     for _ in range(ITERATIONS):
@@ -128,7 +134,6 @@ def _subtrees(skeleton):
         if parent >= 0:
             below[parent] += below[j]
     return [np.array(b) for b in below]
-
 
 
 def _prior(skeleton):

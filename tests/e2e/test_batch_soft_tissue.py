@@ -63,10 +63,11 @@ def test_the_same_dog_captured_again_leaves_b_as_it_is(run_batch, tmp_path):
     """A' the healthy Labrador captured again: the same dog's soft-tissue movement driven by
     the same walk, other markers' re-placement (a few millimetres), other ringing, other free
     movement and noise. What differs from A is no condition, B' should be B: it stays within
-    1.9 cm RMS of the true Shepherd, every joint frame by frame over B's duration (1.31 cm;
-    the Shepherd rebuilt from its capture is 1.1 cm from it; with each segment's twist resting
-    on one marker, A' scaled by its own rebuilt size and aligned to A with its posture as it
-    is, B' was 2.19 cm from it)."""
+    1.1 cm RMS of the true Shepherd, every joint frame by frame over B's duration (0.84 cm;
+    the Shepherd rebuilt from its capture is 0.64 cm from it; with each segment oriented by
+    its own markers 1.31 and 1.1 cm; with each segment's twist resting on one marker, A'
+    scaled by its own rebuilt size and aligned to A with its posture as it is, B' was 2.19 cm
+    from it)."""
     lab, gsd = walk("labrador"), walk("german_shepherd")
     files = [sm.write_capture(tmp_path / f"{role}.c3d", dog, motion, seed=seed,
                               wobble_mm=10.0, noise_mm=2.0, gaps=8)
@@ -83,7 +84,7 @@ def test_the_same_dog_captured_again_leaves_b_as_it_is(run_batch, tmp_path):
     made = resample(joints_z_up(result, truth.joints).reshape(result.frames, -1), frames)
     true = ba.world(truth)[0]
     rms_cm = 100 * np.sqrt(np.mean(np.sum((made.reshape(true.shape) - true) ** 2, -1)))
-    assert rms_cm < 1.9, f"B' is {rms_cm:.2f} cm RMS from B"
+    assert rms_cm < 1.1, f"B' is {rms_cm:.2f} cm RMS from B"
 
 
 def test_the_lame_hind_limb_of_b_prime_follows_the_lame_shepherd(run_batch, tmp_path):
