@@ -288,6 +288,45 @@ def test_the_stride_phase_from_every_paw_is_steadier_than_from_one():
     assert one > 0.03 and every < 0.5 * one
 
 
+def test_the_phase_of_a_stretch_keeps_its_count_where_a_paw_is_missed_elsewhere():
+    """A left fore swing missed early in a session (the paw taken as down from its lift-off to
+    its next touchdown) slips that paw's stride count by one for the rest of the session:
+    each paw's lead taken over the whole session then puts a later stretch's left hind
+    touchdowns 0.09 of a stride off whole numbers; taken over the stretch, on them."""
+    fps = 60.0
+    footfalls = ff.find_footfalls(tips(LAB, strides=6.0, fps=fps, phase=0.3), fps)
+    contact = footfalls.contact.copy()
+    lifted = footfalls.liftoffs("LF")[1]
+    contact[lifted:footfalls.touchdowns("LF")[footfalls.touchdowns("LF") > lifted][0], 1] = True
+    missed = ff.Footfalls(contact, fps)
+    left_hind = missed.touchdowns("LH")
+    start, stop = int(left_hind[2]), int(left_hind[4]) + 1
+    inside = left_hind[2:5]
+    whole_session = st.mean_stride_phase(missed)[inside]
+    stretch = st.stretch_phase(missed, start, stop)
+    assert np.abs(fpat.circular(whole_session)).min() > 0.05
+    np.testing.assert_allclose(stretch[inside], [2, 3, 4], atol=0.01)
+    assert np.all(np.diff(stretch) > 0)
+
+
+def test_a_paw_that_keeps_no_steady_stride_bends_the_phase_of_a_stretch_little():
+    """Both right paws' second touchdowns found 12 frames late (strides of 72 and 48 frames
+    where the left hind's last 60): weighed like the left hind's, they put the count 4.5
+    frames off whole strides at its touchdowns; weighed by how steadily each paw keeps its
+    stride, within 0.15 frames."""
+    fps = 60.0
+    footfalls = ff.find_footfalls(tips(LAB, strides=4.0, fps=fps, phase=0.3), fps)
+    contact = footfalls.contact.copy()
+    for column, paw in ((2, "RH"), (3, "RF")):
+        late = footfalls.touchdowns(paw)[1]
+        contact[late:late + 12, column] = False
+    uneven = ff.Footfalls(contact, fps)
+    left_hind = uneven.touchdowns("LH")
+    phase = st.stretch_phase(uneven, int(left_hind[0]), int(left_hind[-1]) + 1)
+    frames_per_stride = fps / LAB.stride_frequency
+    assert np.abs(phase[left_hind] - np.arange(left_hind.size)).max() * frames_per_stride < 0.15
+
+
 def phase_of(dog, **walk):
     motion = sy.walk(dog, **walk)
     skeleton = sk.canine(dog.proportions)
