@@ -28,6 +28,19 @@ def walk(breed_name):
     return dog, motion, ba.from_motion(skeleton.canine(dog.proportions), motion)
 
 
+def synthesized_from_captures(run_batch, folder, lab, gsd, affected):
+    """``batch.py synthesize`` on soft-tissue C3D captures of A (the Labrador's walk), A'
+    (the Labrador moving as ``affected``) and B (the Shepherd): (finished process, B' path)."""
+    files = [sm.write_capture(folder / f"{role}.c3d", dog, motion, seed=seed,
+                              wobble_mm=10.0, noise_mm=2.0, gaps=8)
+             for seed, (role, dog, motion) in enumerate(
+                 (("A", lab[0], lab[1]), ("A2", lab[0], affected), ("B", gsd[0], gsd[1])))]
+    out = folder / "b_prime.bvh"
+    done = run_batch("synthesize", "--healthy", files[0], "--affected", files[1],
+                     "--target", files[2], "--export-bvh", out, "--no-cleanup")
+    return done, out
+
+
 @pytest.mark.parametrize("condition", ["hip_dysplasia_like", "hind_lameness_LH"])
 def test_b_prime_from_soft_tissue_captures_lasts_as_long_as_the_affected_dog(
         run_batch, tmp_path, condition):
@@ -35,13 +48,7 @@ def test_b_prime_from_soft_tissue_captures_lasts_as_long_as_the_affected_dog(
     lab, gsd = walk("labrador"), walk("german_shepherd")
     truth = co.apply(gsd[2], cond, co.CANINE_PAWS, up=2)
     affected = ba.to_motion(co.apply(lab[2], cond, co.CANINE_PAWS, up=2), lab[1])
-    files = [sm.write_capture(tmp_path / f"{role}.c3d", dog, motion, seed=seed,
-                              wobble_mm=10.0, noise_mm=2.0, gaps=8)
-             for seed, (role, dog, motion) in enumerate(
-                 (("A", lab[0], lab[1]), ("A2", lab[0], affected), ("B", gsd[0], gsd[1])))]
-    out = tmp_path / "b_prime.bvh"
-    done = run_batch("synthesize", "--healthy", files[0], "--affected", files[1],
-                     "--target", files[2], "--export-bvh", out, "--no-cleanup")
+    done, _ = synthesized_from_captures(run_batch, tmp_path, lab, gsd, affected)
     assert done.returncode == 0, done.stderr
     notes = done.stdout + done.stderr
     # every capture walks throughout: each is used whole, A' cut like A
@@ -69,13 +76,7 @@ def test_the_same_dog_captured_again_leaves_b_as_it_is(run_batch, tmp_path):
     scaled by its own rebuilt size and aligned to A with its posture as it is, B' was 2.19 cm
     from it)."""
     lab, gsd = walk("labrador"), walk("german_shepherd")
-    files = [sm.write_capture(tmp_path / f"{role}.c3d", dog, motion, seed=seed,
-                              wobble_mm=10.0, noise_mm=2.0, gaps=8)
-             for seed, (role, dog, motion) in enumerate(
-                 (("A", lab[0], lab[1]), ("A2", lab[0], lab[1]), ("B", gsd[0], gsd[1])))]
-    out = tmp_path / "b_prime.bvh"
-    done = run_batch("synthesize", "--healthy", files[0], "--affected", files[1],
-                     "--target", files[2], "--export-bvh", out, "--no-cleanup")
+    done, out = synthesized_from_captures(run_batch, tmp_path, lab, gsd, lab[1])
     assert done.returncode == 0, done.stderr
     result, truth = ba.read(out), gsd[2]
     assert abs(result.frames / truth.frames - 1) < 0.01, \
@@ -98,13 +99,7 @@ def test_the_lame_hind_limb_of_b_prime_follows_the_lame_shepherd(run_batch, tmp_
     lab, gsd = walk("labrador"), walk("german_shepherd")
     truth = co.apply(gsd[2], cond, co.CANINE_PAWS, up=2)
     affected = ba.to_motion(co.apply(lab[2], cond, co.CANINE_PAWS, up=2), lab[1])
-    files = [sm.write_capture(tmp_path / f"{role}.c3d", dog, motion, seed=seed,
-                              wobble_mm=10.0, noise_mm=2.0, gaps=8)
-             for seed, (role, dog, motion) in enumerate(
-                 (("A", lab[0], lab[1]), ("A2", lab[0], affected), ("B", gsd[0], gsd[1])))]
-    out = tmp_path / "b_prime.bvh"
-    done = run_batch("synthesize", "--healthy", files[0], "--affected", files[1],
-                     "--target", files[2], "--export-bvh", out, "--no-cleanup")
+    done, out = synthesized_from_captures(run_batch, tmp_path, lab, gsd, affected)
     assert done.returncode == 0, done.stderr
     limb = ("shin_L", "hock_L", "rear_paw_L")
     result = ba.read(out)
