@@ -14,6 +14,7 @@ Exit status 0 on success; on bad input one line on stderr and a non-zero status.
 import argparse
 import importlib.util
 import os
+import re
 import sys
 from pathlib import Path
 
@@ -59,17 +60,31 @@ def end_process(status):
     Everything it writes is written and closed by then. With the bpy module the process ends at
     once: Blender's teardown, which frees every datablock of the scene one by one (0.08 s of
     processor time after importing 100 s of 63 markers, more for larger scenes), is skipped, and
-    Blender's session temporary folder is removed as the teardown would. In a Blender binary,
-    Blender ends as usual.
+    Blender's session temporary folder is removed as the teardown would (see
+    :func:`session_folder`). In a Blender binary, Blender ends as usual.
     """
     if bpy.app.binary_path:
         sys.exit(status)
-    import shutil  # here: 2 ms of imports (bz2, lzma) that the work before needs none of
+    folder = session_folder(bpy.app.tempdir)
+    if folder is not None:
+        import shutil  # here: 2 ms of imports (bz2, lzma) that the work before needs none of
 
-    shutil.rmtree(bpy.app.tempdir, ignore_errors=True)
+        shutil.rmtree(folder, ignore_errors=True)
     sys.stdout.flush()
     sys.stderr.flush()
     os._exit(status)
+
+
+def session_folder(tempdir):
+    """``tempdir`` (``bpy.app.tempdir``) as a Path where it is the folder Blender made for this
+    session ("blender_" and six characters, inside the temporary folder), else None.
+
+    Where Blender cannot make one (a temporary folder that is full, read-only or too deep for
+    Blender's 1,024-character paths) ``bpy.app.tempdir`` is the shared temporary folder itself,
+    which holds other programs' files and other runs' inputs: it is never removed.
+    """
+    folder = Path(tempdir)
+    return folder if re.fullmatch(r"blender_\w{6}", folder.name) else None
 
 
 class BadInput(Exception):
@@ -81,12 +96,26 @@ def run_operator(operator, **options):
     try:
         result = operator(**options)
     except RuntimeError as error:
-        message = str(error).strip()
-        message = message.removeprefix("Error:").strip().splitlines()[0]
-        raise BadInput(message) from None
+        raise BadInput(operator_error(operator.idname_py(), str(error))) from None
     if "FINISHED" not in result:
         raise BadInput(f"{operator.idname_py()} did not finish: {sorted(result)}")
     return result
+
+
+def operator_error(idname, message):
+    """The one line that says why operator ``idname`` failed, from its RuntimeError ``message``.
+
+    An error the operator reports is its first line. Where the operator stopped on an exception
+    Blender's message is its traceback ("Python: Traceback ..."): the line naming the exception
+    is given, with the operator, instead of the traceback's first line, which says nothing.
+    """
+    lines = message.strip().removeprefix("Error:").strip().splitlines() or ["failed"]
+    if not lines[0].startswith("Python: Traceback"):
+        return lines[0]
+    raised = [line for line in lines[1:] if line.strip() and not line[0].isspace()
+              and not line.startswith("Location:")]
+    cause = raised[-1] if raised else "an exception"
+    return f"{idname} stopped on {cause} (a defect of Gait Analogy: its traceback is above)"
 
 
 def save_blend(path):
