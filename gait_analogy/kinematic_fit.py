@@ -14,7 +14,6 @@ where the segment is posed as at rest.
 """
 
 import numpy as np
-from scipy.linalg import cho_factor, cho_solve
 from scipy.spatial.transform import Rotation
 
 from . import skeleton as sk
@@ -26,7 +25,7 @@ HINGES = ("shin", "hock", "rear_paw", "forearm", "metacarpus", "front_paw")
 # they agree on it, never by following the skin of one of them
 HINGE_PRIOR = 1e-3
 DAMPING = 1e-6  # m^2 per radian^2 (m^2 per m^2 for the root): of any other turn or move
-CHUNK = 256  # frames fitted together (the arrays of one step: about 25 MB)
+CHUNK = 1024  # frames fitted together
 
 
 def fit_pose(skeleton: sk.Skeleton, rotations: dict, root: np.ndarray, markers: dict,
@@ -54,51 +53,151 @@ def fit_pose(skeleton: sk.Skeleton, rotations: dict, root: np.ndarray, markers: 
         worlds[:, carrier].transpose(0, 1, 3, 2),
         np.where(seen[..., None], observed - positions[:, carrier], np.nan)[..., None])[..., 0],
         axis=0)
-    below = [np.flatnonzero(np.isin(carrier, joints_below)) for joints_below in
-             _subtrees(skeleton)]
+    subtrees = _subtrees(skeleton)
+    below = np.stack([np.isin(carrier, joints_below) for joints_below in subtrees]).astype(float)
+    pairs = _ancestor_pairs(skeleton)
     prior = _prior(skeleton)
     for start in range(0, root.shape[0], CHUNK):
         part = slice(start, start + CHUNK)
         local[part], root[part] = _fitted(skeleton, local[part], root[part], observed[part],
-                                          seen[part], carrier, offsets, below, prior)
+                                          seen[part], carrier, offsets, below, pairs,
+                                          prior)
     worlds = _forward(skeleton, local, root)[1]
     return {joint: worlds[:, j] for j, joint in enumerate(joints)}, root
 
 
-def _fitted(skeleton, local, root, observed, seen, carrier, offsets, below, prior):
+def _fitted(skeleton, local, root, observed, seen, carrier, offsets, below, pairs, prior):
     """(local rotations (frames, joints, 3, 3), root (frames, 3)) after :data:`ITERATIONS`
     Gauss-Newton steps on the markers ``observed`` (frames, markers, 3) where ``seen``,
     each carried by the joint ``carrier`` (markers,) at ``offsets`` (markers, 3) in its
-    frame; ``below`` the markers each joint turns; ``prior`` (3 * joints,) the weights of
-    each joint's turn from where it started (the sum of its steps' rotation vectors)."""
+    frame; ``below`` (joints, markers) 1 where the joint turns the marker; ``pairs`` the
+    joints (ancestor, descendant or itself) of :func:`_ancestor_pairs`; ``prior``
+    (3 * joints,) the weights of each joint's turn from where it started (the sum of its
+    steps' rotation vectors). All frames' steps are solved at once, their normal equations
+    made from sums over each joint's markers (:func:`_normal_equations`)."""
     frames, count = root.shape[0], len(skeleton.joints)
     turned = np.zeros((frames, 3 * count))
+    weight = seen.astype(float)
+    prior_blocks = prior.reshape(count, 3)[:, :, None] * np.eye(3)
+    chains = _chains(skeleton)
     for _ in range(ITERATIONS):
         positions, worlds = _forward(skeleton, local, root)
         placed = positions[:, carrier] + np.matmul(worlds[:, carrier],
                                                    offsets[..., None])[..., 0]
         residual = np.where(seen[..., None], placed - observed, 0.0)  # (frames, markers, 3)
-        jacobian = np.zeros((frames, len(carrier), 3, 3 + 3 * count))
-        jacobian[..., :3] = np.where(seen[..., None, None], np.eye(3), 0.0)
-        for j, moved in enumerate(below):
-            lever = placed[:, moved] - positions[:, j, None]  # (frames, k, 3)
-            for axis in range(3):
-                column = jacobian[..., 3 + 3 * j + axis]  # a view (frames, markers, 3)
-                column[:, moved] = np.where(seen[:, moved, None],
-                                            np.cross(worlds[:, j, None, :, axis], lever), 0.0)
-        flat = jacobian.reshape(frames, -1, 3 + 3 * count)
-        normal = np.matmul(flat.transpose(0, 2, 1), flat)
-        normal[:, 3:, 3:] += np.diag(prior)
-        normal[:, :3, :3] += DAMPING * np.eye(3)
-        gradient = np.matmul(flat.transpose(0, 2, 1), residual.reshape(frames, -1, 1))[..., 0]
-        gradient[:, 3:] += prior * turned
-        step = -np.stack([cho_solve(cho_factor(n), g)
-                          for n, g in zip(normal, gradient, strict=True)])
+        blocks, gradient = _normal_equations(positions, worlds, placed, residual, weight,
+                                             below, pairs)
+        blocks[:, 1:, 1:][:, np.arange(count), np.arange(count)] += prior_blocks
+        blocks[:, 0, 0] += DAMPING * np.eye(3)
+        gradient[:, 1:] += prior.reshape(count, 3) * turned.reshape(frames, count, 3)
+        step = -_tree_solve(blocks, gradient, chains).reshape(frames, -1)
         root = root + step[:, :3]
         turned += step[:, 3:]
         turns = Rotation.from_rotvec(step[:, 3:].reshape(-1, 3)).as_matrix()
         local = np.matmul(local, turns.reshape(frames, count, 3, 3))
     return local, root
+
+
+def _normal_equations(positions, worlds, placed, residual, weight, below, pairs):
+    """(J^T J (frames, 3 + 3 * joints, 3 + 3 * joints), J^T r (frames, 3 + 3 * joints)) of
+    the markers ``placed`` (frames, markers, 3) with ``residual`` (frames, markers, 3) and
+    ``weight`` (frames, markers) 1 where seen, over the root's position and each joint's
+    turn about its world axes (``worlds`` (frames, joints, 3, 3), at ``positions``
+    (frames, joints, 3)).
+
+    A turn of joint j about its axis a moves a marker m below it by w_a x (p_m - P_j): the
+    blocks of J^T J are W_j^T [(l_j . l_k) I - l_k l_j^T] W_k summed over the markers below
+    both joints (those of the lower one k, l = p_m - P), so they come from the sums over each
+    joint's markers of 1, p, p p^T, r and p x r, not from the Jacobian itself.
+    """
+    frames, count = positions.shape[:2]
+    features = np.concatenate([
+        weight[..., None], placed * weight[..., None],
+        (placed[..., :, None] * placed[..., None, :]).reshape(frames, -1, 9) * weight[..., None],
+        residual, np.cross(placed, residual)], axis=2)
+    sums = np.matmul(below, features)  # (frames, joints, 19)
+    seen, point, square = sums[..., 0], sums[..., 1:4], sums[..., 4:13].reshape(frames, count, 3, 3)
+    pulled, turning = sums[..., 13:16], sums[..., 16:19]
+    upper, lower = pairs
+    # sum over the lower joint's markers of l_k l_j^T, l_k = p - P_k, l_j = p - P_j
+    outer = (square[:, lower] - point[:, lower, :, None] * positions[:, upper, None, :]
+             - positions[:, lower, :, None] * point[:, lower, None, :]
+             + seen[:, lower, None, None] * positions[:, lower, :, None]
+             * positions[:, upper, None, :])
+    levers = np.trace(outer, axis1=2, axis2=3)[..., None, None] * np.eye(3) - outer
+    coupled = np.matmul(worlds[:, upper].transpose(0, 1, 3, 2), np.matmul(levers,
+                                                                           worlds[:, lower]))
+    blocks = np.zeros((frames, count + 1, count + 1, 3, 3))
+    blocks[:, 1 + lower, 1 + upper] = coupled.transpose(0, 1, 3, 2)
+    blocks[:, 1 + upper, 1 + lower] = coupled
+    moved = point - seen[..., None] * positions  # sum of l_j over each joint's markers
+    across = -np.matmul(_cross_matrices(moved), worlds)  # (frames, joints, 3, 3)
+    blocks[:, 0, 1:] = across
+    blocks[:, 1:, 0] = across.transpose(0, 1, 3, 2)
+    blocks[:, 0, 0] = seen[:, 0, None, None] * np.eye(3)
+    torque = turning - np.cross(positions, pulled)
+    gradient = np.concatenate(
+        [pulled[:, :1], np.matmul(worlds.transpose(0, 1, 3, 2), torque[..., None])[..., 0]],
+        axis=1)
+    return blocks, gradient
+
+
+def _tree_solve(blocks, gradient, chains):
+    """x (frames, nodes, 3) with sum_k blocks[:, i, k] x[:, k] = gradient[:, i] for the
+    symmetric positive definite ``blocks`` (frames, nodes, nodes, 3, 3), whose block (i, k)
+    is zero unless one of i, k is above the other in the tree whose ``chains`` list each
+    node's ancestors (node 0 the root's position, above all). Nodes are eliminated from the
+    leaves up, which fills in no other block (a node's ancestors are already all coupled),
+    then solved from the root down."""
+    blocks, gradient = blocks.copy(), gradient.copy()
+    for node in reversed(range(1, blocks.shape[1])):
+        above = chains[node]
+        coupling = blocks[:, above, node]  # (frames, ancestors, 3, 3)
+        inverse = np.linalg.inv(blocks[:, node, node])
+        carried = np.matmul(coupling, inverse[:, None])
+        blocks[:, above[:, None], above] -= np.matmul(
+            carried[:, :, None], blocks[:, node, above][:, None])
+        gradient[:, above] -= np.matmul(carried, gradient[:, node, None, :, None])[..., 0]
+        blocks[:, node, node] = inverse
+    solved = np.empty_like(gradient)
+    solved[:, 0] = np.linalg.solve(blocks[:, 0, 0], gradient[:, 0, :, None])[..., 0]
+    for node in range(1, blocks.shape[1]):
+        above = chains[node]
+        rest = gradient[:, node] - np.einsum("faij,faj->fi", blocks[:, node, above],
+                                             solved[:, above])
+        solved[:, node] = np.matmul(blocks[:, node, node], rest[..., None])[..., 0]
+    return solved
+
+
+def _chains(skeleton):
+    """Per node (0 the root's position, 1 + j joint j) the indices (array) of the nodes
+    above it, nearest first."""
+    chains = [np.array([], dtype=int)]
+    for parent in skeleton.parents:
+        chains.append(np.concatenate([[1 + parent], chains[1 + parent]]) if parent >= 0
+                      else np.array([0]))
+    return chains
+
+
+def _cross_matrices(vectors):
+    """The matrices (..., 3, 3) of the cross product with each of ``vectors`` (..., 3)."""
+    x, y, z = np.moveaxis(vectors, -1, 0)
+    zero = np.zeros_like(x)
+    return np.stack([np.stack([zero, -z, y], -1), np.stack([z, zero, -x], -1),
+                     np.stack([-y, x, zero], -1)], -2)
+
+
+def _ancestor_pairs(skeleton):
+    """(upper, lower) joint indices (pairs,): every joint with itself and each of its
+    ancestors, the pairs whose turns move some of the same markers."""
+    upper, lower = [], []
+    for k in range(len(skeleton.joints)):
+        j = k
+        while j >= 0:
+            upper.append(j)
+            lower.append(k)
+            j = skeleton.parents[j]
+    return np.array(upper), np.array(lower)
 
 
 def _local_rotations(skeleton, rotations):
