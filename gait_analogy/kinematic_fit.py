@@ -55,136 +55,152 @@ def fit_pose(skeleton: sk.Skeleton, rotations: dict, root: np.ndarray, markers: 
         axis=0)
     subtrees = _subtrees(skeleton)
     below = np.stack([np.isin(carrier, joints_below) for joints_below in subtrees]).astype(float)
-    pairs = _ancestor_pairs(skeleton)
+    pairs, plan = _ancestor_pairs(skeleton), _elimination(skeleton)
     prior = _prior(skeleton)
     for start in range(0, root.shape[0], CHUNK):
         part = slice(start, start + CHUNK)
         local[part], root[part] = _fitted(skeleton, local[part], root[part], observed[part],
                                           seen[part], carrier, offsets, below, pairs,
-                                          prior)
+                                          plan, prior)
     worlds = _forward(skeleton, local, root)[1]
     return {joint: worlds[:, j] for j, joint in enumerate(joints)}, root
 
 
-def _fitted(skeleton, local, root, observed, seen, carrier, offsets, below, pairs, prior):
+def _fitted(skeleton, local, root, observed, seen, carrier, offsets, below, pairs, plan,
+            prior):
     """(local rotations (frames, joints, 3, 3), root (frames, 3)) after :data:`ITERATIONS`
     Gauss-Newton steps on the markers ``observed`` (frames, markers, 3) where ``seen``,
     each carried by the joint ``carrier`` (markers,) at ``offsets`` (markers, 3) in its
     frame; ``below`` (joints, markers) 1 where the joint turns the marker; ``pairs`` the
-    joints (ancestor, descendant or itself) of :func:`_ancestor_pairs`; ``prior``
+    joints (ancestor, descendant or itself) of :func:`_ancestor_pairs`, ``plan`` the
+    solve's of :func:`_elimination`; ``prior``
     (3 * joints,) the weights of each joint's turn from where it started (the sum of its
     steps' rotation vectors). All frames' steps are solved at once, their normal equations
     made from sums over each joint's markers (:func:`_normal_equations`)."""
     frames, count = root.shape[0], len(skeleton.joints)
-    turned = np.zeros((frames, 3 * count))
+    weights = prior.reshape(count, 3)
+    turned = np.zeros((frames, count, 3))
     weight = seen.astype(float)
-    prior_blocks = prior.reshape(count, 3)[:, :, None] * np.eye(3)
-    chains = _chains(skeleton)
+    diagonal = 1 + count + np.flatnonzero(pairs[0] == pairs[1])  # each joint's own block
     for _ in range(ITERATIONS):
         positions, worlds = _forward(skeleton, local, root)
-        placed = positions[:, carrier] + np.matmul(worlds[:, carrier],
-                                                   offsets[..., None])[..., 0]
+        placed = positions[:, carrier] + _times(worlds[:, carrier], offsets)
         residual = np.where(seen[..., None], placed - observed, 0.0)  # (frames, markers, 3)
-        blocks, gradient = _normal_equations(positions, worlds, placed, residual, weight,
-                                             below, pairs)
-        blocks[:, 1:, 1:][:, np.arange(count), np.arange(count)] += prior_blocks
-        blocks[:, 0, 0] += DAMPING * np.eye(3)
-        gradient[:, 1:] += prior.reshape(count, 3) * turned.reshape(frames, count, 3)
-        step = -_tree_solve(blocks, gradient, chains).reshape(frames, -1)
-        root = root + step[:, :3]
-        turned += step[:, 3:]
-        turns = Rotation.from_rotvec(step[:, 3:].reshape(-1, 3)).as_matrix()
-        local = np.matmul(local, turns.reshape(frames, count, 3, 3))
+        blocks, gradient = _normal_equations(positions, placed, residual, weight, below, pairs)
+        # the prior is on each joint's turn about its own axes: in world axes W diag(w) W^T
+        axes = worlds.transpose(1, 2, 3, 0)  # (joints, 3, 3, frames)
+        blocks[diagonal] += np.einsum("jikf,jk,jlkf->jilf", axes, weights, axes)
+        blocks[0] += DAMPING * np.eye(3)[..., None]
+        gradient[1:] += np.einsum("jikf,jkf->jif", axes,
+                                  (weights * turned).transpose(1, 2, 0))
+        step = -_tree_solve(blocks, gradient, plan)
+        root = root + step[:, 0]
+        own = np.einsum("fjki,fjk->fji", worlds, step[:, 1:])  # each turn in its joint's axes
+        turned += own
+        turns = Rotation.from_rotvec(own.reshape(-1, 3)).as_matrix()
+        local = np.einsum("fjik,fjkl->fjil", local, turns.reshape(frames, count, 3, 3))
     return local, root
 
 
-def _normal_equations(positions, worlds, placed, residual, weight, below, pairs):
-    """(J^T J (frames, 3 + 3 * joints, 3 + 3 * joints), J^T r (frames, 3 + 3 * joints)) of
-    the markers ``placed`` (frames, markers, 3) with ``residual`` (frames, markers, 3) and
-    ``weight`` (frames, markers) 1 where seen, over the root's position and each joint's
-    turn about its world axes (``worlds`` (frames, joints, 3, 3), at ``positions``
-    (frames, joints, 3)).
+def _normal_equations(positions, placed, residual, weight, below, pairs):
+    """(J^T J's blocks (1 + joints + pairs, 3, 3, frames) in the order of
+    :func:`_elimination`, J^T r (1 + joints, 3, frames)) of the markers ``placed`` (frames,
+    markers, 3) with ``residual`` (frames, markers, 3) and ``weight`` (frames, markers) 1
+    where seen, over the root's position (node 0) and each joint's turn about the world axes
+    at its ``positions`` (frames, joints, 3).
 
-    A turn of joint j about its axis a moves a marker m below it by w_a x (p_m - P_j): the
-    blocks of J^T J are W_j^T [(l_j . l_k) I - l_k l_j^T] W_k summed over the markers below
-    both joints (those of the lower one k, l = p_m - P), so they come from the sums over each
-    joint's markers of 1, p, p p^T, r and p x r, not from the Jacobian itself.
+    A turn of joint j about the axis a moves a marker m below it by a x (p_m - P_j): the
+    blocks of J^T J are (l_j . l_k) I - l_k l_j^T summed over the markers below both joints
+    (those of the lower one k, l = p_m - P), so they come from the sums over each joint's
+    markers of 1, p, p p^T, r and p x r, not from the Jacobian itself.
     """
     frames, count = positions.shape[:2]
+    # frames last, along which numpy's products of 3 x 3 matrices are fastest
+    at, placed, residual = (np.ascontiguousarray(a.transpose(2, 1, 0))
+                            for a in (positions, placed, residual))  # (3, joints or markers,
+    weight = np.ascontiguousarray(weight.T)  # frames)
     features = np.concatenate([
-        weight[..., None], placed * weight[..., None],
-        (placed[..., :, None] * placed[..., None, :]).reshape(frames, -1, 9) * weight[..., None],
-        residual, np.cross(placed, residual)], axis=2)
-    sums = np.matmul(below, features)  # (frames, joints, 19)
-    seen, point, square = sums[..., 0], sums[..., 1:4], sums[..., 4:13].reshape(frames, count, 3, 3)
-    pulled, turning = sums[..., 13:16], sums[..., 16:19]
+        weight[None], placed * weight, (placed[:, None] * placed[None]).reshape(9, -1, frames)
+        * weight, residual, np.cross(placed, residual, axis=0)])  # (19, markers, frames)
+    sums = np.matmul(below, features)  # (19, joints, frames)
+    seen, point, square = sums[0], sums[1:4], sums[4:13].reshape(3, 3, count, frames)
+    pulled, turning = sums[13:16], sums[16:19]
+    moved = point - seen * at  # sum of l_j = p - P_j over each joint's markers
+    centred = (square - point[:, None] * at[None] - at[:, None] * point[None]
+               + seen * at[:, None] * at[None])  # sum of l_j l_j^T
     upper, lower = pairs
-    # sum over the lower joint's markers of l_k l_j^T, l_k = p - P_k, l_j = p - P_j
-    outer = (square[:, lower] - point[:, lower, :, None] * positions[:, upper, None, :]
-             - positions[:, lower, :, None] * point[:, lower, None, :]
-             + seen[:, lower, None, None] * positions[:, lower, :, None]
-             * positions[:, upper, None, :])
-    levers = np.trace(outer, axis1=2, axis2=3)[..., None, None] * np.eye(3) - outer
-    coupled = np.matmul(worlds[:, upper].transpose(0, 1, 3, 2), np.matmul(levers,
-                                                                           worlds[:, lower]))
-    blocks = np.zeros((frames, count + 1, count + 1, 3, 3))
-    blocks[:, 1 + lower, 1 + upper] = coupled.transpose(0, 1, 3, 2)
-    blocks[:, 1 + upper, 1 + lower] = coupled
-    moved = point - seen[..., None] * positions  # sum of l_j over each joint's markers
-    across = -np.matmul(_cross_matrices(moved), worlds)  # (frames, joints, 3, 3)
-    blocks[:, 0, 1:] = across
-    blocks[:, 1:, 0] = across.transpose(0, 1, 3, 2)
-    blocks[:, 0, 0] = seen[:, 0, None, None] * np.eye(3)
-    torque = turning - np.cross(positions, pulled)
-    gradient = np.concatenate(
-        [pulled[:, :1], np.matmul(worlds.transpose(0, 1, 3, 2), torque[..., None])[..., 0]],
-        axis=1)
-    return blocks, gradient
-
-
-def _tree_solve(blocks, gradient, chains):
-    """x (frames, nodes, 3) with sum_k blocks[:, i, k] x[:, k] = gradient[:, i] for the
-    symmetric positive definite ``blocks`` (frames, nodes, nodes, 3, 3), whose block (i, k)
-    is zero unless one of i, k is above the other in the tree whose ``chains`` list each
-    node's ancestors (node 0 the root's position, above all). Nodes are eliminated from the
-    leaves up, which fills in no other block (a node's ancestors are already all coupled),
-    then solved from the root down."""
-    blocks, gradient = blocks.copy(), gradient.copy()
-    for node in reversed(range(1, blocks.shape[1])):
-        above = chains[node]
-        coupling = blocks[:, above, node]  # (frames, ancestors, 3, 3)
-        inverse = np.linalg.inv(blocks[:, node, node])
-        carried = np.matmul(coupling, inverse[:, None])
-        blocks[:, above[:, None], above] -= np.matmul(
-            carried[:, :, None], blocks[:, node, above][:, None])
-        gradient[:, above] -= np.matmul(carried, gradient[:, node, None, :, None])[..., 0]
-        blocks[:, node, node] = inverse
-    solved = np.empty_like(gradient)
-    solved[:, 0] = np.linalg.solve(blocks[:, 0, 0], gradient[:, 0, :, None])[..., 0]
-    for node in range(1, blocks.shape[1]):
-        above = chains[node]
-        rest = gradient[:, node] - np.einsum("faij,faj->fi", blocks[:, node, above],
-                                             solved[:, above])
-        solved[:, node] = np.matmul(blocks[:, node, node], rest[..., None])[..., 0]
-    return solved
-
-
-def _chains(skeleton):
-    """Per node (0 the root's position, 1 + j joint j) the indices (array) of the nodes
-    above it, nearest first."""
-    chains = [np.array([], dtype=int)]
-    for parent in skeleton.parents:
-        chains.append(np.concatenate([[1 + parent], chains[1 + parent]]) if parent >= 0
-                      else np.array([0]))
-    return chains
-
-
-def _cross_matrices(vectors):
-    """The matrices (..., 3, 3) of the cross product with each of ``vectors`` (..., 3)."""
-    x, y, z = np.moveaxis(vectors, -1, 0)
+    # sum over the lower joint's markers of l_k l_j^T = l_k l_k^T + l_k (P_k - P_j)^T
+    outer = centred[:, :, lower] + moved[:, None, lower] * (at[None, :, lower]
+                                                            - at[None, :, upper])
+    coupled = -outer
+    coupled[[0, 1, 2], [0, 1, 2]] += outer[0, 0] + outer[1, 1] + outer[2, 2]
+    x, y, z = moved
     zero = np.zeros_like(x)
-    return np.stack([np.stack([zero, -z, y], -1), np.stack([z, zero, -x], -1),
-                     np.stack([-y, x, zero], -1)], -2)
+    across = np.stack([np.stack([zero, z, -y]), np.stack([-z, zero, x]),
+                       np.stack([y, -x, zero])])  # -[moved]x
+    own = seen[0] * np.eye(3)[..., None]
+    blocks = np.concatenate([own[:, :, None], across, coupled], axis=2)
+    torque = turning - np.cross(at, pulled, axis=0)
+    gradient = np.concatenate([pulled[:, :1], torque], axis=1)
+    return (np.ascontiguousarray(blocks.transpose(2, 0, 1, 3)),
+            np.ascontiguousarray(gradient.transpose(1, 0, 2)))
+
+
+def _tree_solve(blocks, gradient, plan):
+    """x (frames, nodes, 3) of J^T J x = J^T r, from ``blocks`` (blocks, 3, 3, frames) of
+    J^T J (symmetric positive definite) and ``gradient`` (nodes, 3, frames) J^T r, both
+    overwritten, in the order of :func:`_elimination` ``plan``: nodes eliminated from the
+    leaves up, which fills in no block (a node's ancestors are already all coupled), then
+    solved from the root down."""
+    steps, top = plan
+    for node, above, column, own, higher, nearer, updated in steps:
+        coupling = blocks[column]  # (ancestors, 3, 3, frames): blocks (ancestor, node)
+        inverse = np.linalg.inv(blocks[own].transpose(2, 0, 1)).transpose(1, 2, 0)
+        carried = np.einsum("aijf,jkf->aikf", coupling, inverse)
+        blocks[updated] -= np.einsum("pijf,pkjf->pikf", carried[higher], coupling[nearer])
+        gradient[above] -= np.einsum("aijf,jf->aif", carried, gradient[node])
+        blocks[own] = inverse
+    solved = np.empty_like(gradient)
+    solved[0] = np.linalg.solve(blocks[top].transpose(2, 0, 1),
+                                gradient[0].T[..., None])[..., 0].T
+    for node, above, column, own, *_ in reversed(steps):
+        rest = gradient[node] - np.einsum("ajif,ajf->if", blocks[column], solved[above])
+        solved[node] = np.einsum("ijf,jf->if", blocks[own], rest)
+    return solved.transpose(2, 0, 1)
+
+
+def _elimination(skeleton):
+    """(steps, index of the root position's own block): per joint, from the last up to the
+    root, its node, the nodes above it (0 the root's position, 1 + j joint j; nearest first), the
+    indices of their blocks with it, of its own block, and of the pairs of them (higher,
+    nearer: positions among the nodes above) with the indices of their blocks, for
+    :func:`_tree_solve`. Blocks are ordered as :func:`_normal_equations` makes them: the
+    root position's own, its blocks with each joint, then the joints'
+    :func:`_ancestor_pairs`."""
+    count = len(skeleton.joints)
+    upper, lower = _ancestor_pairs(skeleton)
+    index = {pair: i for i, pair in enumerate(
+        [(0, 0)] + [(0, 1 + j) for j in range(count)]
+        + list(zip((1 + upper).tolist(), (1 + lower).tolist(), strict=True)))}
+    chains = []
+    for parent in skeleton.parents:
+        chains.append(np.concatenate([[1 + parent], chains[parent]]) if parent >= 0
+                      else np.array([0]))
+    steps = []
+    for node in reversed(range(1, count + 1)):
+        above = chains[node - 1]
+        higher, nearer = np.tril_indices(len(above))
+        steps.append((node, above, np.array([index[a, node] for a in above.tolist()]),
+                      index[node, node], higher, nearer,
+                      np.array([index[pair] for pair in zip(above[higher].tolist(),
+                                                            above[nearer].tolist(),
+                                                            strict=True)])))
+    return steps, index[0, 0]
+
+
+def _times(matrices, vectors):
+    """Each of ``matrices`` (..., 3, 3) times its vector of ``vectors`` (..., 3)."""
+    return np.einsum("...ij,...j->...i", matrices, vectors)
 
 
 def _ancestor_pairs(skeleton):
