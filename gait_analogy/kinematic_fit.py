@@ -25,7 +25,7 @@ HINGES = ("shin", "hock", "rear_paw", "forearm", "metacarpus", "front_paw")
 # they agree on it, never by following the skin of one of them
 HINGE_PRIOR = 1e-3
 DAMPING = 1e-6  # m^2 per radian^2 (m^2 per m^2 for the root): of any other turn or move
-CHUNK = 1024  # frames fitted together
+CHUNK = 256  # frames fitted together (their arrays stay in the processor's caches)
 
 
 def fit_pose(skeleton: sk.Skeleton, rotations: dict, root: np.ndarray, markers: dict,
@@ -155,18 +155,26 @@ def _tree_solve(blocks, gradient, plan):
     steps, top = plan
     for node, above, column, own, higher, nearer, updated in steps:
         coupling = blocks[column]  # (ancestors, 3, 3, frames): blocks (ancestor, node)
-        inverse = np.linalg.inv(blocks[own].transpose(2, 0, 1)).transpose(1, 2, 0)
+        inverse = _inverse(blocks[own])
         carried = np.einsum("aijf,jkf->aikf", coupling, inverse)
         blocks[updated] -= np.einsum("pijf,pkjf->pikf", carried[higher], coupling[nearer])
         gradient[above] -= np.einsum("aijf,jf->aif", carried, gradient[node])
         blocks[own] = inverse
     solved = np.empty_like(gradient)
-    solved[0] = np.linalg.solve(blocks[top].transpose(2, 0, 1),
-                                gradient[0].T[..., None])[..., 0].T
+    solved[0] = np.einsum("ijf,jf->if", _inverse(blocks[top]), gradient[0])
     for node, above, column, own, *_ in reversed(steps):
         rest = gradient[node] - np.einsum("ajif,ajf->if", blocks[column], solved[above])
         solved[node] = np.einsum("ijf,jf->if", blocks[own], rest)
     return solved.transpose(2, 0, 1)
+
+
+def _inverse(matrices):
+    """The inverses (3, 3, frames) of ``matrices`` (3, 3, frames), by their cofactors."""
+    (a, b, c), (d, e, f), (g, h, i) = matrices
+    cofactors = np.array([[e * i - f * h, c * h - b * i, b * f - c * e],
+                          [f * g - d * i, a * i - c * g, c * d - a * f],
+                          [d * h - e * g, b * g - a * h, a * e - b * d]])
+    return cofactors / (a * cofactors[0, 0] + b * cofactors[1, 0] + c * cofactors[2, 0])
 
 
 def _elimination(skeleton):
