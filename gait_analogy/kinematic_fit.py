@@ -73,10 +73,10 @@ def _fitted(skeleton, local, root, observed, seen, carrier, offsets, below, pair
     each carried by the joint ``carrier`` (markers,) at ``offsets`` (markers, 3) in its
     frame; ``below`` (joints, markers) 1 where the joint turns the marker; ``pairs`` the
     joints (ancestor, descendant or itself) of :func:`_ancestor_pairs`, ``plan`` the
-    solve's of :func:`_elimination`; ``prior``
-    (3 * joints,) the weights of each joint's turn from where it started (the sum of its
-    steps' rotation vectors). All frames' steps are solved at once, their normal equations
-    made from sums over each joint's markers (:func:`_normal_equations`)."""
+    solve's of :func:`_elimination`; ``prior`` (3 * joints,) the weights of each joint's
+    turn about its own axes from where it started (the sum of its steps' rotation vectors).
+    All frames' steps are solved at once, about the world axes, their normal equations made
+    from sums over each joint's markers (:func:`_normal_equations`)."""
     frames, count = root.shape[0], len(skeleton.joints)
     weights = prior.reshape(count, 3)
     turned = np.zeros((frames, count, 3))
