@@ -481,13 +481,16 @@ def change_by_own_motion(healthy: np.ndarray, affected: np.ndarray, target: np.n
     """
     change = np.empty(np.shape(target))
     for k in range(change.shape[1]):
-        def design(curve):
-            return np.column_stack([np.ones_like(curve), curve - curve.mean(),
-                                    np.gradient(curve)])
-        coefficients = np.linalg.lstsq(design(healthy[:, k]), affected[:, k] - healthy[:, k],
-                                       rcond=None)[0]
-        change[:, k] = design(target[:, k]) @ coefficients
+        coefficients = np.linalg.lstsq(_own_motion(healthy[:, k]),
+                                       affected[:, k] - healthy[:, k], rcond=None)[0]
+        change[:, k] = _own_motion(target[:, k]) @ coefficients
     return change
+
+
+def _own_motion(curve):
+    """(frames, 3) columns of one DOF's curve (frames,): a constant, the curve about its mean
+    and its rate of change per frame."""
+    return np.column_stack([np.ones_like(curve), curve - curve.mean(), np.gradient(curve)])
 
 
 # strides: a limb's lag moved; the pose alignment and B's phase put limbs within 0.035 of a
