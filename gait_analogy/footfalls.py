@@ -195,18 +195,23 @@ def find_footfalls(
 def _wobble(stance, height, core=0.5):
     """How far (m) a planted paw's tip strays up and down on its plant (soft-tissue movement,
     not a slide, which keeps it on the floor): the 90th percentile of its height's distance
-    from a straight line over the middle ``core`` share of each ``stance`` (frames,) bool
-    run; ``height`` (frames,) m."""
-    distances = []
-    for start, stop in _runs(stance):
-        margin = int((stop - start) * (1 - core) / 2)
-        a, b = start + margin, stop - margin
-        if b - a < 3:
-            continue
-        frames = np.arange(a, b, dtype=np.float64)
-        line = np.polynomial.polynomial.Polynomial.fit(frames, height[a:b], 1)
-        distances.append(np.abs(height[a:b] - line(frames)))
-    return float(np.percentile(np.concatenate(distances), 90)) if distances else 0.0
+    from a straight line (least squares) over the middle ``core`` share of each ``stance``
+    (frames,) bool run; ``height`` (frames,) m. All runs at once."""
+    runs = np.array(_runs(stance), dtype=np.int64).reshape(-1, 2)
+    margins = ((runs[:, 1] - runs[:, 0]) * (1 - core) / 2).astype(np.int64)
+    starts, stops = runs[:, 0] + margins, runs[:, 1] - margins
+    keep = stops - starts >= 3
+    starts, stops = starts[keep], stops[keep]
+    if not starts.size:
+        return 0.0
+    lengths = stops - starts
+    run = np.repeat(np.arange(starts.size), lengths)
+    frames = np.arange(lengths.sum()) - np.repeat(np.cumsum(lengths) - lengths, lengths)
+    values = height[np.repeat(starts, lengths) + frames]
+    x = frames - np.repeat((lengths - 1) / 2.0, lengths)  # centred on each run's middle
+    y_mean = np.bincount(run, values) / lengths
+    slope = np.bincount(run, x * values) / np.bincount(run, x * x)
+    return float(np.percentile(np.abs(values - y_mean[run] - slope[run] * x), 90))
 
 
 def _while_low(stance, low):

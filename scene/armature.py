@@ -132,12 +132,14 @@ def frame_rate(obj):
     return float(obj.get(FPS_KEY, render.fps / render.fps_base))
 
 
-def read_motion(obj, frame_start=None, frame_end=None):
+def read_motion(obj, frame_start=None, frame_end=None, *, sampled=None):
     """The armature's action as a core Motion, one sample per frame.
 
     DOFs: the top bone's ``loc_x, loc_y, loc_z`` (armature space, the armature's units) and
     ``rot_x, rot_y, rot_z`` of every bone (degrees, rest frames aligned with the armature, the
     core's Euler order), with the bones' hierarchy and the armature's :func:`reach` as size.
+    ``sampled``: a dict shared with :func:`joint_positions` of the same armature and action,
+    so that its rotation curves are sampled once (:func:`pose_arrays.basis_quaternions`).
     """
     if obj is None or obj.type != "ARMATURE":
         raise GaitAnalogyError(f"{getattr(obj, 'name', obj)!r} is not an armature")
@@ -153,7 +155,8 @@ def read_motion(obj, frame_start=None, frame_end=None):
     columns = [np.array(root.head_local) + location @ rest_root.T]
     names = [f"{root.name}.loc_{axis}" for axis in "xyz"]
     for bone_name, frame in bone_rest_frames(obj).items():
-        basis = pose_arrays.basis_quaternions(obj.pose.bones[bone_name], curves, frames)
+        basis = pose_arrays.basis_quaternions(obj.pose.bones[bone_name], curves, frames,
+                                              sampled)
         rest = Rotation.from_matrix(frame).as_quat()
         turned = quaternions.change_of_frame(rest, basis)  # R_j = B_j basis_j B_j^-1
         columns.append(sk.euler_from_rotations(Rotation.from_quat(turned)))
@@ -205,15 +208,15 @@ def _continuous_quaternions(quat):
     return quat * signs[:, None]
 
 
-def bone_matrices(obj, frame_start, frame_end):
+def bone_matrices(obj, frame_start, frame_end, *, sampled=None):
     """World matrices of every pose bone per frame: ``(names, (frames, bones, 4, 4))``.
 
     From the action by forward kinematics on arrays where that is exact
-    (:func:`pose_arrays.pose_matrices`); otherwise (constraints such as live IK, drivers, NLA)
-    by stepping the scene, whose current frame is restored afterwards.
+    (:func:`pose_arrays.pose_matrices`, ``sampled`` as there); otherwise (constraints such as
+    live IK, drivers, NLA) by stepping the scene, whose current frame is restored afterwards.
     """
     frames = np.arange(frame_start, frame_end + 1, dtype=np.float64)
-    posed = pose_arrays.pose_matrices(obj, frames)
+    posed = pose_arrays.pose_matrices(obj, frames, sampled)
     if posed is not None:
         names, matrices = posed
         world = np.array(obj.matrix_world)
@@ -238,12 +241,13 @@ def scene_bone_matrices(obj, frame_start, frame_end):
     return names, matrices
 
 
-def joint_positions(obj, frame_start, frame_end):
+def joint_positions(obj, frame_start, frame_end, *, sampled=None):
     """World positions per frame of every bone's head and tail.
 
     Returns ``(names, heads, tails)`` with arrays of shape (frames, bones, 3) in metres.
+    ``sampled``: as :func:`read_motion`'s.
     """
-    names, matrices = bone_matrices(obj, frame_start, frame_end)
+    names, matrices = bone_matrices(obj, frame_start, frame_end, sampled=sampled)
     return (names, *heads_and_tails(obj, names, matrices))
 
 

@@ -8,14 +8,15 @@ from ..gait_analogy.errors import GaitAnalogyError
 from . import armature
 
 
-def analyse(obj, frame_start=None, frame_end=None, paws=None):
+def analyse(obj, frame_start=None, frame_end=None, paws=None, *, sampled=None):
     """The :class:`strides.Gait` of an armature's action over its frames (or the given ones).
 
     ``paws`` optionally names the paw bones (``{"LH": bone, ...}``); otherwise they are found
-    by structure and motion (:func:`paws.find_paws`).
+    by structure and motion (:func:`paws.find_paws`). ``sampled``: as
+    :func:`armature.read_motion`'s.
     """
     start, end = armature.frame_span(obj, frame_start, frame_end)
-    names, heads, tails = armature.joint_positions(obj, start, end)
+    names, heads, tails = armature.joint_positions(obj, start, end, sampled=sampled)
     return strides.analyse(names, bone_parents(obj, names), heads, tails, armature.frame_rate(obj),
                            override=paws)
 

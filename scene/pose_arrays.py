@@ -28,9 +28,23 @@ def channel(curves, path, size, default, frames):
     return out
 
 
-def basis_quaternions(pose_bone, curves, frames):
+def basis_quaternions(pose_bone, curves, frames, sampled=None):
     """The pose bone's animated rotation relative to rest at ``frames``, whatever its rotation
-    mode, as unit quaternions (frames, 4) in scipy's (x, y, z, w) order."""
+    mode, as unit quaternions (frames, 4) in scipy's (x, y, z, w) order.
+
+    ``sampled``: optionally a dict kept for one armature and action, in which the result is
+    kept and found again for the same bone and frames (the motion and the joint positions of
+    an armature read its rotation curves once)."""
+    key = (pose_bone.name, float(frames[0]), float(frames[-1]), len(frames))
+    if sampled is not None and key in sampled:
+        return sampled[key]
+    quat = _basis_quaternions(pose_bone, curves, frames)
+    if sampled is not None:
+        sampled[key] = quat
+    return quat
+
+
+def _basis_quaternions(pose_bone, curves, frames):
     base = pose_bone.path_from_id() + "."  # names escaped as the curves have them
     mode = pose_bone.rotation_mode
     if mode == "QUATERNION":
@@ -92,11 +106,12 @@ def _bone_curves(obj, action):
     return curves
 
 
-def pose_matrices(obj, frames):
+def pose_matrices(obj, frames, sampled=None):
     """Every pose bone's matrix in armature space at ``frames`` (shape (n,)), by forward
     kinematics on the action: ``(names, (n, bones, 4, 4))``, or None when the armature has
     something this does not reproduce (enabled constraints, drivers, NLA, a moving object, a
-    parent, bones with other inheritance, the rest position shown)."""
+    parent, bones with other inheritance, the rest position shown). ``sampled``: see
+    :func:`basis_quaternions`."""
     action = _action_alone(obj)
     if (action is None or obj.parent is not None or len(obj.constraints)
             or obj.data.pose_position != "POSE"
@@ -119,7 +134,8 @@ def pose_matrices(obj, frames):
         base = pose_bone.path_from_id() + "."  # names escaped as the curves have them
         basis = np.zeros((len(frames), 4, 4))
         scale = channel(curves, base + "scale", 3, pose_bone.scale, frames)
-        rotation = quaternions.matrices(basis_quaternions(pose_bone, curves, frames))
+        rotation = quaternions.matrices(basis_quaternions(pose_bone, curves, frames,
+                                                             sampled))
         basis[:, :3, :3] = rotation * scale[:, None]
         if not bone.use_connect:  # a connected bone's head stays on its parent's tail
             basis[:, :3, 3] = channel(curves, base + "location", 3, pose_bone.location, frames)

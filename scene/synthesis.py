@@ -108,10 +108,11 @@ class _Input:
         self.explicit = tuple(frame_range) != (0, 0)
         start, end = frame_range if self.explicit else (None, None)
         self.first = armature.frame_span(obj, start, end)[0]
-        self.motion = armature.read_motion(obj, start, end)
+        sampled = {}  # the action's rotation curves, sampled once for the motion and the gait
+        self.motion = armature.read_motion(obj, start, end, sampled=sampled)
         self.paws = paws
         try:
-            self.gait = gaits.analyse(obj, start, end, paws)
+            self.gait = gaits.analyse(obj, start, end, paws, sampled=sampled)
         except GaitAnalogyError as error:
             self.gait, self.gait_error = None, str(error)
 

@@ -88,6 +88,24 @@ def test_rotation_modes_scale_and_object_transform_match_blender(scene):
     assert worst_gap_m(obj, -5, 50) < 1e-5  # beyond the keys too
 
 
+def test_motion_and_joints_sampled_once_are_those_read_apart(scene):
+    """The motion and the joint positions of one armature sharing their sampled rotations
+    (as the synthesis reads its inputs) are those each reads alone, on any frames; a range
+    of other frames is sampled again, not taken from the first."""
+    obj = chain(scene)
+    sampled = {}
+    motion = armature.read_motion(obj, 1, 40, sampled=sampled)
+    names, heads, tails = armature.joint_positions(obj, 1, 40, sampled=sampled)
+    assert len(sampled) == len(NAMES)
+    assert np.array_equal(motion.values, armature.read_motion(obj, 1, 40).values)
+    alone = armature.joint_positions(obj, 1, 40)
+    assert names == alone[0]
+    assert np.array_equal(heads, alone[1]) and np.array_equal(tails, alone[2])
+    _, later, _ = armature.joint_positions(obj, 5, 30, sampled=sampled)
+    assert np.array_equal(later, armature.joint_positions(obj, 5, 30)[1])
+    assert len(sampled) == 2 * len(NAMES)
+
+
 def test_live_constraints_are_evaluated_by_blender(scene):
     obj = chain(scene)
     target = bpy.data.objects.new("Target", None)

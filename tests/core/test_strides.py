@@ -459,3 +459,18 @@ def test_soft_tissue_movement_noise_and_gaps_leave_a_walk_a_walk():
     for label in pw.PAW_LABELS[1:]:
         assert fpat.circular(found.lags[label] - truth.lags[label]) < 0.04, label
     assert found.stride_period == pytest.approx(truth.stride_period, rel=0.03)
+
+
+def test_a_planted_tips_wobble_is_measured_off_each_plants_own_line():
+    """Tips on sloping plants (a ramp, a sinking pad) that wobble 2 mm up and down: the wobble
+    is 2 mm whatever each plant's height and slope; plants too short to fit are left out."""
+    stance = np.zeros(400, dtype=bool)
+    height = np.zeros(400)
+    for k, (start, slope) in enumerate(((10, 0.001), (90, -0.002), (200, 0.0), (300, 0.004))):
+        frames = np.arange(start, start + 60)
+        stance[frames] = True
+        height[frames] = 0.01 * k + slope * (frames - start) + 0.002 * (-1.0) ** frames
+    stance[380:383] = True  # too short: its middle holds fewer than 3 frames
+    height[380:383] = (0.5, -0.5, 0.5)
+    assert ff._wobble(stance, height) == pytest.approx(0.002, abs=3e-4)
+    assert ff._wobble(np.zeros(50, dtype=bool), np.zeros(50)) == 0.0
