@@ -9,10 +9,10 @@ indices; a range is ``(start, stop)`` like a slice (``stop`` excluded).
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.ndimage import gaussian_filter1d
 
 from . import skeleton as sk
 from .errors import GaitAnalogyError
+from .frame_curves import gaussian_smooth
 from .motion import Motion
 from .paws import PAW_LABELS, PAW_NAMES
 
@@ -253,7 +253,7 @@ def _checked_tips(paw_tips, fps):
 
 def _smooth(tips, sigma):
     """Gaussian smoothing over frames (sigma in frames; none under half a frame)."""
-    return gaussian_filter1d(tips, sigma, axis=0, mode="nearest") if sigma >= 0.5 else tips
+    return gaussian_smooth(tips, sigma) if sigma >= 0.5 else tips
 
 
 def _raw_noise(tips, smooth, sigma, slowest):
@@ -269,7 +269,7 @@ def _raw_noise(tips, smooth, sigma, slowest):
     if sigma < 0.5:
         return residual
     impulse = _impulse(sigma)
-    return residual / np.linalg.norm(impulse - gaussian_filter1d(impulse, sigma))
+    return residual / np.linalg.norm(impulse - gaussian_smooth(impulse, sigma))
 
 
 def _impulse(sigma):
@@ -280,7 +280,7 @@ def _impulse(sigma):
 
 def _gain(sigma):
     """By how much a Gaussian filter of ``sigma`` frames scales white noise's deviation."""
-    return float(np.linalg.norm(gaussian_filter1d(_impulse(sigma), sigma))) if sigma >= 0.5 else 1.0
+    return float(np.linalg.norm(gaussian_smooth(_impulse(sigma), sigma))) if sigma >= 0.5 else 1.0
 
 
 def _body_length(tips):

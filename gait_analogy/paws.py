@@ -14,9 +14,9 @@ points, 3) in any length unit.
 import re
 
 import numpy as np
-from scipy.ndimage import gaussian_filter1d
 
 from .errors import GaitAnalogyError
+from .frame_curves import gaussian_smooth
 
 PAW_LABELS = ("LH", "LF", "RH", "RF")
 PAW_NAMES = {"LH": "left hind", "LF": "left fore", "RH": "right hind", "RF": "right fore"}
@@ -181,7 +181,7 @@ class _View:
         if points.shape[0] < 2:
             return np.zeros_like(points)
         step = np.gradient(points, axis=0)
-        return gaussian_filter1d(step, _SMOOTH_FRAMES, axis=0, mode="nearest")
+        return gaussian_smooth(step, _SMOOTH_FRAMES)
 
     def distance(self, a, b):
         return float(np.median(np.linalg.norm(self.positions[:, a] - self.positions[:, b],

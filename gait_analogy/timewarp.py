@@ -33,9 +33,9 @@ Warping follows the thesis's three cases for each target frame:
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import make_interp_spline
 
 from .errors import GaitAnalogyError
+from .frame_curves import cubic_spline
 
 _BLOCK_ROWS = 256  # at most this many source frames' distances are computed at once
 _FULL_SEARCH_PAIRS = 1_000_000
@@ -450,8 +450,7 @@ def warp(values: np.ndarray, alignment: Alignment) -> np.ndarray:
         count = (hi[several] - lo[several] + 1)[:, None]
         out[several] = (cumulative[hi[several] + 1] - cumulative[lo[several]]) / count
     if not gathered.all():
-        spline = make_interp_spline(np.arange(values.shape[0]), values, k=3, axis=0)
-        out[~gathered] = spline(alignment.source_time[~gathered])
+        out[~gathered] = cubic_spline(values)(alignment.source_time[~gathered])
     return out
 
 
@@ -465,7 +464,7 @@ def sampler(values: np.ndarray):
     (k,), held within the curves' frames, to samples (k, d): for sampling the same curves
     more than once (:func:`resample` once)."""
     values = np.asarray(values, dtype=np.float64)
-    spline = make_interp_spline(np.arange(values.shape[0]), values, k=3, axis=0)
+    spline = cubic_spline(values)
     last = values.shape[0] - 1
 
     def sample(times):

@@ -1,0 +1,45 @@
+"""Gaussian smoothing and cubic splines over frames, against scipy's, which they replace."""
+
+import numpy as np
+import pytest
+from scipy.interpolate import make_interp_spline
+from scipy.ndimage import gaussian_filter1d
+
+from gait_analogy import frame_curves as fc
+
+
+@pytest.mark.parametrize("sigma", [0.5, 1.2, 2.0, 3.7])
+def test_smoothing_is_scipys_to_the_last_bit(sigma):
+    tips = np.random.default_rng(1).normal(size=(300, 4, 3)).cumsum(axis=0)
+    expected = gaussian_filter1d(tips, sigma, axis=0, mode="nearest")
+    assert np.array_equal(fc.gaussian_smooth(tips, sigma), expected)
+    short = tips[:3]  # fewer frames than the kernel: the end frames held beyond
+    assert np.array_equal(fc.gaussian_smooth(short, sigma),
+                          gaussian_filter1d(short, sigma, axis=0, mode="nearest"))
+
+
+def test_a_spline_through_a_cubic_is_that_cubic_everywhere():
+    """The not-a-knot spline through 50 frames of a cubic gives the cubic between frames and
+    half a frame beyond the ends; it passes through every frame."""
+    frames = np.arange(50.0)
+    curve = lambda t: np.stack([0.02 * t ** 3 - t ** 2 + 3 * t, -0.5 * t ** 2], axis=1)  # noqa: E731
+    spline = fc.cubic_spline(curve(frames))
+    times = np.linspace(-0.5, 49.5, 997)
+    assert np.abs(spline(times) - curve(times)).max() < 1e-8
+    assert np.abs(spline(frames) - curve(frames)).max() < 1e-9
+
+
+@pytest.mark.parametrize("frames", [4, 5, 9, 200])
+def test_a_spline_is_scipys_to_rounding(frames):
+    values = np.random.default_rng(frames).normal(size=(frames, 6)).cumsum(axis=0)
+    times = np.random.default_rng(0).uniform(0, frames - 1, 500)
+    expected = make_interp_spline(np.arange(frames), values, k=3, axis=0)(times)
+    assert np.abs(fc.cubic_spline(values)(times) - expected).max() < 1e-12 * np.abs(values).max()
+
+
+def test_splines_through_three_and_two_frames_are_a_parabola_and_a_line():
+    times = np.array([-0.5, 0.25, 1.5, 2.5])
+    parabola = fc.cubic_spline(np.array([[1.0], [0.0], [3.0]]))(times)[:, 0]
+    assert parabola == pytest.approx(2 * times ** 2 - 3 * times + 1)
+    line = fc.cubic_spline(np.array([[1.0], [3.0]]))(times)[:, 0]
+    assert line == pytest.approx(1 + 2 * times)
