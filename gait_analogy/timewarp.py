@@ -141,15 +141,18 @@ def align_all(pairs, /, *, max_slope: int = 2, search: str = "auto",
             f"{max_slope}; choose frame ranges that hold the same strides"
         )
     sources, targets = [s for s, _ in pairs], [t for _, t in pairs]
-    full = search == "full" or (search == "auto" and n * m <= _FULL_SEARCH_PAIRS)
+    full = (search == "full" or (search == "auto" and n * m <= _FULL_SEARCH_PAIRS)
+            or min(n, m) < 2 * _POOLED_FRAMES)
     free = tuple(int(np.clip(f, 0, n - 2)) for f in free_ends)
     left_out = np.zeros(len(pairs))  # each pair's charge of a source frame left out at an end
+    # the coarse paths do not depend on the charge: found once for every round
+    coarse = None if full else _coarse_paths(sources, targets, max_slope, guide, free)
     for _ in range(_ROUNDS if any(free) else 1):
-        if full or min(n, m) < 2 * _POOLED_FRAMES:
+        if full:
             band = (np.zeros(n, dtype=np.int64), m)
             paths = _search(sources, targets, [band] * len(pairs), max_slope, free, left_out)
         else:
-            paths = _banded_search(sources, targets, max_slope, guide, free, left_out)
+            paths = _banded_search(sources, targets, max_slope, coarse, free, left_out)
         if any(path is None for path in paths) or not any(free):
             break
         costs = np.array([_mean_cost(source, target, path) for source, target, path
@@ -183,15 +186,13 @@ def _steps(max_slope: int) -> list:
     ]
 
 
-def _banded_search(sources, targets, max_slope, guide, free, left_out):
-    """The best path of each pair within a band around the alignment of its pooled motions,
-    or of pair ``guide``'s for every pair; ``free`` and ``left_out`` as :func:`_search`'s.
+def _coarse_paths(sources, targets, max_slope, guide, free):
+    """Each pair's path through its motions pooled over ``_POOLED_FRAMES`` frames, or pair
+    ``guide``'s for every pair: the alignments whose bands :func:`_banded_search` searches.
 
     The coarse alignment takes one more frame per step than ``max_slope`` only where pooling
-    rounds the lengths beyond the limit. A pair's band is doubled until the path found keeps
-    ``max_slope`` frames clear of its inner edges; at the full width this is the full search.
+    rounds the lengths beyond the limit.
     """
-    n, m = sources[0].shape[0], targets[0].shape[0]
     pooled = [(_pool(source), _pool(target)) for source, target in
               (zip(sources, targets, strict=True) if guide is None else
                [(sources[guide], targets[guide])])]
@@ -200,8 +201,17 @@ def _banded_search(sources, targets, max_slope, guide, free, left_out):
     coarse = [alignment.path for alignment in
               align_all(pooled, max_slope=max_slope if within else max_slope + 1,
                         free_ends=tuple(f // _POOLED_FRAMES for f in free))]
-    if guide is not None:
-        coarse = coarse * len(sources)
+    return coarse * len(sources) if guide is not None else coarse
+
+
+def _banded_search(sources, targets, max_slope, coarse, free, left_out):
+    """The best path of each pair within a band around its ``coarse`` path
+    (:func:`_coarse_paths`); ``free`` and ``left_out`` as :func:`_search`'s.
+
+    A pair's band is doubled until the path found keeps ``max_slope`` frames clear of its
+    inner edges; at the full width this is the full search.
+    """
+    n, m = sources[0].shape[0], targets[0].shape[0]
     paths = [None] * len(sources)
     pending, radius = list(range(len(sources))), _BAND_RADIUS
     while pending:
