@@ -339,17 +339,29 @@ def _refine(coarse, position, speed, tolerance, min_frames, still):
         third = max(1, (stop - start) // 3)
         first = _slowest(position, speed, start, start + third, still)
         last = _slowest(position, speed, stop - third, stop, still)
-        drift = np.linalg.norm(position[last] - position[first]) / max(last - first, 1)
+        drift = _length(position[last] - position[first]) / max(last - first, 1)
         window = (position[floor:ceiling], np.arange(floor, ceiling), drift, speed[floor:ceiling])
         # The plant: the median over a few frames from the slowest one inwards (less noisy).
         stance, swing = min_frames
-        plant = np.median(position[first: min(first + stance, stop)], axis=0)
+        plant = _median_rows(position[first: min(first + stance, stop)])
         touchdown = first - _reach(window, plant, first, -1, swing, tolerance)
-        plant = np.median(position[max(last + 1 - stance, start): last + 1], axis=0)
+        plant = _median_rows(position[max(last + 1 - stance, start): last + 1])
         liftoff = last + 1 + _reach(window, plant, last, 1, swing, tolerance)
         refined[touchdown:liftoff] = True
         floor = liftoff
     return refined
+
+
+def _length(vectors):
+    """Euclidean length over the last axis, as ``np.linalg.norm`` gives it."""
+    return np.sqrt(np.add.reduce(vectors * vectors, axis=-1))
+
+
+def _median_rows(rows):
+    """``np.median(rows, axis=0)`` of a few rows (rows, 3), without its overhead."""
+    ordered = np.sort(rows, axis=0)
+    count = ordered.shape[0]
+    return (ordered[(count - 1) // 2] + ordered[count // 2]) / 2
 
 
 def _reach(window, plant, frame, direction, min_frames, tolerance):
@@ -363,19 +375,14 @@ def _reach(window, plant, frame, direction, min_frames, tolerance):
     speed passes it within a frame or so however the tip wobbles, a distance only as far off
     as the wobble takes the tip.
     """
-    def outwards(values):
-        i = frame - window[1][0]
-        return values[:i][::-1] if direction < 0 else values[i + 1:]
-
-    def frames_to(allowed):
-        away = outwards(_away(window, plant, frame, min_frames, allowed))
-        return int(np.argmax(away)) if away.any() else away.size
-
     base, wobble, brisk = tolerance
-    edge = frames_to(max(base, wobble))
+    i = frame - window[1][0]
+    edge = _frames_to_away(_away(window, plant, frame, max(base, wobble)), i, direction,
+                           min_frames)
     if wobble <= base:
         return edge
-    fast = outwards(window[3]) > brisk
+    speeds = window[3]
+    fast = (speeds[:i][::-1] if direction < 0 else speeds[i + 1:]) > brisk
     if edge < fast.size and fast[edge]:
         while edge > 0 and fast[edge - 1]:
             edge -= 1
@@ -385,6 +392,20 @@ def _reach(window, plant, frame, direction, min_frames, tolerance):
     return edge
 
 
+def _frames_to_away(away, i, direction, min_frames):
+    """Frames from frame ``i`` of a window outwards (``direction`` -1 or 1) before the first
+    frame of a run of ``away`` (frames,) bool as long as ``min_frames``, or touching an end of
+    the window; all the frames to that end if there is none."""
+    edges = np.flatnonzero(np.diff(np.concatenate(([False], away, [False])).view(np.int8)))
+    starts, stops = edges[::2], edges[1::2]
+    kept = (stops - starts >= min_frames) | (starts == 0) | (stops == away.size)
+    if direction > 0:
+        hits = np.flatnonzero(kept & (stops > i + 1))
+        return int(max(starts[hits[0]], i + 1) - (i + 1)) if hits.size else away.size - i - 1
+    hits = np.flatnonzero(kept & (starts < i))
+    return int(i - min(stops[hits[-1]], i)) if hits.size else i
+
+
 def _slowest(position, speed, begin, end, still):
     """The lowest frame of ``begin:end`` among those within ``still`` of its slowest speed."""
     window = speed[begin:end]
@@ -392,12 +413,11 @@ def _slowest(position, speed, begin, end, still):
     return begin + int(candidates[np.argmin(position[begin + candidates, 2])])
 
 
-def _away(window, plant, frame, min_frames, tolerance):
+def _away(window, plant, frame, tolerance):
     """Frames of ``window`` where the paw is off ``plant`` (placed at ``frame``) by more than
-    ``tolerance`` (m), (frames,)."""
+    ``tolerance`` (m), (frames,) bool."""
     positions, numbers, drift, _ = window
-    allowed = tolerance + drift * np.abs(numbers - frame)
-    return _drop_short(np.linalg.norm(positions - plant, axis=1) > allowed, min_frames)
+    return _length(positions - plant) > tolerance + drift * np.abs(numbers - frame)
 
 
 def _drop_short(mask, min_frames, *, ends=False):
