@@ -46,14 +46,22 @@ def cubic_spline(values):
 
     def sample(times):
         times = np.asarray(times, dtype=np.float64)
-        piece = np.clip(np.floor(times).astype(np.int64), 0, last - 1)
-        u = (times - piece)[:, None]
-        y0, y1, m0, m1 = values[piece], values[piece + 1], slopes[piece], slopes[piece + 1]
-        # Hermite form of the piece from frame ``piece`` to the next
-        return (y0 + u * (m0 + u * (3 * (y1 - y0) - 2 * m0 - m1
-                                    + u * (2 * (y0 - y1) + m0 + m1))))
+        out = np.empty((times.size, values.shape[1]))
+        for begin in range(0, times.size, _CHUNK):  # a few temporaries of a chunk each
+            at = times[begin:begin + _CHUNK]
+            piece = np.clip(np.floor(at).astype(np.int64), 0, last - 1)
+            u = (at - piece)[:, None]
+            y0, m0, m1 = values[piece], slopes[piece], slopes[piece + 1]
+            step = values[piece + 1] - y0
+            # Hermite form of the piece from frame ``piece`` to the next
+            out[begin:begin + _CHUNK] = y0 + u * (m0 + u * (3 * step - 2 * m0 - m1
+                                                            + u * (m0 + m1 - 2 * step)))
+        return out
 
     return sample
+
+
+_CHUNK = 2048  # times sampled at once
 
 
 def _slopes(values):

@@ -32,7 +32,7 @@ def test_a_spline_through_a_cubic_is_that_cubic_everywhere():
 @pytest.mark.parametrize("frames", [4, 5, 9, 200])
 def test_a_spline_is_scipys_to_rounding(frames):
     values = np.random.default_rng(frames).normal(size=(frames, 6)).cumsum(axis=0)
-    times = np.random.default_rng(0).uniform(0, frames - 1, 500)
+    times = np.random.default_rng(0).uniform(0, frames - 1, 5000)  # more than one chunk
     expected = make_interp_spline(np.arange(frames), values, k=3, axis=0)(times)
     assert np.abs(fc.cubic_spline(values)(times) - expected).max() < 1e-12 * np.abs(values).max()
 
