@@ -231,15 +231,16 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     """
     used = ((0, healthy.frames - 1), (0, affected.frames - 1))
     apart = (limbs or ()) if sessions_apart else None  # the limbs whose ends are left out
+    prepared_target = _prepared_target(target, apart)
     if any(free_ends[0]) or any(free_ends[1]):
         healthy, affected, phase, used = _trimmed(
-            healthy, affected, target, free_ends, max_slope,
+            healthy, affected, prepared_target, free_ends, max_slope,
             None if stride_phases is None else stride_phases[0], apart)
         if stride_phases is not None:
             stride_phases = (phase, stride_phases[1])
-    b_motion, travel, b_reference, a_motion, a2_motion, (a_shape, b_shape, a_features,
-                                                         a2_features) = _prepared(
-        healthy, affected, target, apart)
+    b_motion, travel, b_reference, _ = prepared_target
+    a_motion, a2_motion, (a_shape, b_shape, a_features, a2_features) = _prepared(
+        healthy, affected, prepared_target, apart)
     healthy_alignment = timewarp.align(a_shape, b_shape, max_slope=max_slope)
     if limbs:
         affected_alignment, limb_times = limb_rhythm.align_limbs(a2_features, a_features,
@@ -306,33 +307,42 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     )
 
 
-def _prepared(healthy, affected, target, apart=None):
-    """B in pose space, its travel and reference pose, A and A' in pose space (about A's
-    mean pose), and the features the alignments compare: A's and B's shapes
-    (:func:`pose_space.matched_spreads`), A's and A''s features as they are."""
-    (b_motion, travel), (a_motion, _), (a2_motion, _) = analysed_together(target, healthy,
-                                                                           affected)
+def _prepared_target(target, apart=None):
+    """B in pose space, its travel, its reference pose and its features (without the limbs'
+    end segments where ``apart``): found once for the alignments of both A and the A cut
+    from it (:func:`_trimmed`)."""
+    (b_motion, travel), = analysed_together(target)
     b_motion, b_reference = pose_space.to_own_pose_space(b_motion)
+    b_features = pose_space.features(b_motion)
+    if apart is not None:
+        b_features = without_limb_ends(b_features, b_motion, apart)
+    return b_motion, travel, b_reference, b_features
+
+
+def _prepared(healthy, affected, prepared_target, apart=None):
+    """A and A' in B's DOF order and pose space (about A's mean pose), and the features the
+    alignments compare: A's and B's shapes (:func:`pose_space.matched_spreads`), A's and A''s
+    features as they are; B as :func:`_prepared_target` gives it."""
+    b_motion, _, _, b_features = prepared_target
+    (a_motion, _), (a2_motion, _) = analysed_together(healthy, affected, like=b_motion)
     a_motion, a_reference = pose_space.to_own_pose_space(a_motion)
     a2_motion = pose_space.to_pose_space(a2_motion, a_reference)
-    b_features = pose_space.features(b_motion)
     a_features, a2_features = pose_space.features(a_motion), pose_space.features(a2_motion)
     if apart is not None:
         a_features, a2_features = session_features(a_features, a2_features, a_motion, apart)
-        b_features = without_limb_ends(b_features, b_motion, apart)
     shapes = pose_space.matched_spreads(a_features, b_features)
-    return b_motion, travel, b_reference, a_motion, a2_motion, \
-        (*shapes, a_features, a2_features)
+    return a_motion, a2_motion, (*shapes, a_features, a2_features)
 
 
-def _trimmed(healthy, affected, target, free_ends, max_slope, healthy_phase, apart=None):
+def _trimmed(healthy, affected, prepared_target, free_ends, max_slope, healthy_phase,
+             apart=None):
     """(A, A', A's stride phase or None, the frames of each used (see :class:`Synthesis`))
     without the frames to spare (``free_ends``, see
     :func:`synthesize`) that the alignments leave out: A from the frame where its alignment
     onto B starts to the one where it ends, A' between the (fractional) frames of its
     alignment onto A that show them (:func:`cut_ends.cut_between`)."""
-    *_, (a_shape, b_shape, a_features, a2_features) = _prepared(healthy, affected, target,
-                                                                 apart)
+    *_, (a_shape, b_shape, a_features, a2_features) = _prepared(healthy, affected,
+                                                                 prepared_target, apart)
     path = timewarp.align(a_shape, b_shape, max_slope=max_slope, free_ends=free_ends[0]).path
     first, last = int(path[0, 0]), int(path[-1, 0])
     on_healthy = timewarp.refine(a2_features, a_features, timewarp.align(

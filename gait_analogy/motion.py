@@ -254,10 +254,11 @@ def from_analysis_space(motion: Motion, travel: Travel) -> Motion:
     return motion.with_values(values)
 
 
-def analysed_together(*motions: Motion) -> list:
-    """Motions with the same DOFs, each in the first one's DOF order, unwrapped and in
-    analysis space: a list of ``(motion, travel)`` (see :func:`to_analysis_space`)."""
-    names = same_dofs(*motions)
+def analysed_together(*motions: Motion, like: Motion | None = None) -> list:
+    """Motions with the same DOFs, each in the first one's DOF order (or ``like``'s, whose
+    DOFs they must have), unwrapped and in analysis space: a list of ``(motion, travel)``
+    (see :func:`to_analysis_space`)."""
+    names = same_dofs(*(() if like is None else (like,)), *motions)
     return [to_analysis_space(unwrap_rotations(reorder(m, names))) for m in motions]
 
 
