@@ -29,9 +29,12 @@ def gaussian_smooth(values, sigma: float) -> np.ndarray:
     padded = np.concatenate([np.repeat(values[:1], radius, axis=0), values,
                              np.repeat(values[-1:], radius, axis=0)])
     out = values * kernel[radius]
+    pair = np.empty_like(out)
     for offset in range(radius, 0, -1):  # the outermost pair first, as scipy sums them
-        out += (padded[radius - offset:radius - offset + frames]
-                + padded[radius + offset:radius + offset + frames]) * kernel[radius - offset]
+        np.add(padded[radius - offset:radius - offset + frames],
+               padded[radius + offset:radius + offset + frames], out=pair)
+        pair *= kernel[radius - offset]
+        out += pair
     return out
 
 
