@@ -56,9 +56,10 @@ def write_report(path, roles, *, notes=(), paws=None):
     entries, curves, touchdowns, rates = [], {}, {}, {}
     joint_dofs = dofs = None
     for role, obj in roles.items():
-        motion = armature.read_motion(obj)
+        sampled = {}  # the action's rotation curves, sampled once for both
+        motion = armature.read_motion(obj, sampled=sampled)
         start, end = armature.frame_span(obj)
-        names, heads, tails = armature.joint_positions(obj, start, end)
+        names, heads, tails = armature.joint_positions(obj, start, end, sampled=sampled)
         points, parents, positions = pw.with_tails(names, bone_parents(obj, names), heads, tails)
         paw_points = pw.find_paws(points, parents, positions, override=paws)
         tips = positions[:, [paw_points[label] for label in pw.PAW_LABELS]]
