@@ -75,8 +75,13 @@ def steady_stretches(footfalls: Footfalls, body: np.ndarray, size: float) -> lis
     strides stay in one stretch while their durations and speeds differ by less than 30 %,
     their headings by less than 45 degrees and their mean duty factors by less than 0.15.
     """
+    return _stretches(moving_strides(footfalls, body, size))
+
+
+def _stretches(moving):
+    """:func:`steady_stretches` from the motion's moving strides (:func:`moving_strides`)."""
     runs, run = [], []
-    for stride in moving_strides(footfalls, body, size):
+    for stride in moving:
         if run and not _continues(run[-1], stride):
             runs.append(run)
             run = []
@@ -182,8 +187,8 @@ def analyse(names, parents, heads, tails, fps: float, *, override: dict | None =
     length = float(np.median(np.linalg.norm(points[:, trunk.thorax] - points[:, trunk.pelvis],
                                             axis=1)))
     pelvis = points[:, trunk.pelvis]
-    stretches = steady_stretches(footfalls, pelvis, length)
     moving = moving_strides(footfalls, pelvis, length)
+    stretches = _stretches(moving)
     used, why = _used(footfalls, stretches, moving, pelvis)
     pattern = footfall_pattern(footfalls, [used])
     return Gait(paws, marks, names, tips, footfalls, stretches, used, why, pattern,
