@@ -48,6 +48,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.linalg import solveh_banded
+from scipy.ndimage import gaussian_filter1d
 
 from . import cut_ends, limb_rhythm, pose_space, timewarp
 from .errors import GaitAnalogyError
@@ -206,7 +207,8 @@ class Synthesis:
 def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
                weights: Weights = Weights(), max_slope: int = 2,
                stride_phases: tuple | None = None, limbs=None,
-               free_ends: tuple = ((0, 0), (0, 0)), sessions_apart: bool = False) -> Synthesis:
+               free_ends: tuple = ((0, 0), (0, 0)), sessions_apart: bool = False,
+               stances: tuple | None = None) -> Synthesis:
     """Make B' from A (healthy), A' (affected) and B (target), all with the same DOFs.
 
     The motions are taken as they are (crop them to corresponding strides first). A and A'
@@ -228,6 +230,10 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     ``sessions_apart``: A and A' were rebuilt from two sessions of markers on the dog (their
     skeletons differ): A' is aligned to A about its own mean pose, and A' to A and A to B
     without the limbs' short end segments (:func:`session_features`).
+    ``stances``: optionally where each paw (LH, LF, RH, RF) of A and of B is on the ground,
+    (frames_A, 4) and (frames_B, 4), 1 in stance and 0 in swing (the footfalls' contacts);
+    with them and ``limbs``, a hind limb's change made by its own motion is made separately
+    in its stance and its swing (:func:`change_by_stance_and_swing`).
     """
     used = ((0, healthy.frames - 1), (0, affected.frames - 1))
     apart = (limbs or ()) if sessions_apart else None  # the limbs whose ends are left out
@@ -237,6 +243,8 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
             None if stride_phases is None else stride_phases[0], apart)
         if stride_phases is not None:
             stride_phases = (phase, stride_phases[1])
+        if stances is not None:
+            stances = (np.asarray(stances[0])[used[0][0]:used[0][1] + 1], stances[1])
     b_motion, travel, b_reference, a_motion, a2_motion, (a_shape, b_shape, a_features,
                                                          a2_features) = _prepared(
         healthy, affected, target, apart)
@@ -265,8 +273,12 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
         spatial = root_turns_at_phase(spatial, b_motion, np.interp(
             healthy_time, np.arange(a_motion.frames), stride_phases[0]), stride_phases[1])
         if limbs:
+            on_b = None if stances is None else (
+                stance_weights(stances[0], a_motion.fps, healthy_time),
+                stance_weights(stances[1], b_motion.fps))
             spatial = limbs_at_their_phase(spatial, b_motion, warped_healthy,
-                                           warped_affected, stride_phases[1], limbs)
+                                           warped_affected, stride_phases[1], limbs,
+                                           stances=on_b)
     aligned_result = spatial.apply(b_motion.values)
     if stride_phases is None:
         # A's seconds in B's: a change of rhythm within A's strides carries over in proportion
@@ -428,7 +440,8 @@ PHASE_PRECISION = 0.05  # strides: footfall phases and a pose alignment agree to
 
 
 def limbs_at_their_phase(spatial: Fit, motion: Motion, healthy: np.ndarray,
-                         affected: np.ndarray, phase: np.ndarray, limbs, /) -> Fit:
+                         affected: np.ndarray, phase: np.ndarray, limbs, /, *,
+                         stances: tuple | None = None) -> Fit:
     """``spatial`` with the change of every limb made by B's own motion of that limb
     (:func:`change_by_own_motion`) where the pose alignment put a limb off B's in its swing.
 
@@ -445,7 +458,13 @@ def limbs_at_their_phase(spatial: Fit, motion: Motion, healthy: np.ndarray,
     stride). Where a limb's lag exceeds :data:`LIMB_LAG`, the alignment does not match the
     two walks' limbs, and every limb's DOFs get a = 1 and b(t) the change as A's own motion
     of each DOF makes it, played on B's. With less than a whole stride of B, or every lag
-    within :data:`LIMB_LAG`, ``spatial`` is returned as it is.
+    within :data:`LIMB_LAG`, ``spatial`` is returned as it is. ``stances``: optionally A's
+    and B's stance weights on B's frames, (frames_B, 4) each (:func:`stance_weights`; paws
+    LH, LF, RH, RF, the order of ``limbs``): the hind limbs' change is then made separately
+    in stance and in swing (:func:`change_by_stance_and_swing`). Not the fore limbs': on the
+    shared real dog their change followed the pelvis hiked with the lame hind's stance (held
+    by the planted fore paw), which comes at another moment of another walk's fore stance,
+    and B' of an uncut session lost a twentieth of the condition recovered.
     """
     phase = np.asarray(phase, dtype=np.float64)
     if phase[-1] - phase[0] < 1:
@@ -458,11 +477,19 @@ def limbs_at_their_phase(spatial: Fit, motion: Motion, healthy: np.ndarray,
                for limb in columns):
         return spatial
     a, b = spatial.a.copy(), spatial.b.copy()
-    for limb in columns:
+    for paw, limb in enumerate(columns):
         a[:, limb] = 1.0
-        b[:, limb] = change_by_own_motion(source[:, limb], np.asarray(affected)[:, limb],
-                                          target[:, limb])
+        if stances is not None and paw in _HIND:
+            b[:, limb] = change_by_stance_and_swing(
+                source[:, limb], np.asarray(affected)[:, limb], target[:, limb],
+                stances[0][:, paw], stances[1][:, paw])
+        else:
+            b[:, limb] = change_by_own_motion(source[:, limb], np.asarray(affected)[:, limb],
+                                              target[:, limb])
     return Fit(a=a, b=b, source_mean=spatial.source_mean)
+
+
+_HIND = (0, 2)  # the hind paws' places in LH, LF, RH, RF
 
 
 def change_by_own_motion(healthy: np.ndarray, affected: np.ndarray, target: np.ndarray,
@@ -485,6 +512,64 @@ def change_by_own_motion(healthy: np.ndarray, affected: np.ndarray, target: np.n
                                        affected[:, k] - healthy[:, k], rcond=None)[0]
         change[:, k] = _own_motion(target[:, k]) @ coefficients
     return change
+
+
+def change_by_stance_and_swing(healthy: np.ndarray, affected: np.ndarray,
+                               target: np.ndarray, healthy_stance: np.ndarray,
+                               target_stance: np.ndarray, /) -> np.ndarray:
+    """The change (frames_B, k) of B's motion ``target`` (frames_B, k) where each DOF changes
+    with its own motion as in A, and differently in the limb's stance and in its swing: as
+    :func:`change_by_own_motion` (A' and A as ``affected`` and ``healthy``, (frames, k)), but
+    the constant and the scale of A's curve fitted for A's stance and for A's swing
+    (``healthy_stance`` (frames,), 1 in stance, 0 in swing, blended between) and played on B's
+    stance and swing (``target_stance`` (frames_B,)); one lead for both.
+
+    A paw kept planted, a hip's range cut through the stance or a swing shortened changes a
+    limb by so many degrees through its stance and otherwise in its swing; B, walking with
+    each paw down longer than A, gets the stance's change through its own longer stance. A
+    DOF keeps the change of :func:`change_by_own_motion` unless the split leaves at most
+    :data:`SPLIT_GAIN` of the squared residual that a single fit leaves on A: A's frames
+    follow one another closely, and a split that explains little of them follows their noise.
+    """
+    change = np.empty(np.shape(target))
+    for k in range(change.shape[1]):
+        delta = affected[:, k] - healthy[:, k]
+        fits = []
+        for columns, played in ((_own_motion(healthy[:, k]), _own_motion(target[:, k])),
+                                (_split(_own_motion(healthy[:, k]), healthy_stance),
+                                 _split(_own_motion(target[:, k]), target_stance))):
+            coefficients = np.linalg.lstsq(columns, delta, rcond=None)[0]
+            fits.append((np.sum((columns @ coefficients - delta) ** 2), played @ coefficients))
+        (single_residual, single), (residual, split) = fits
+        change[:, k] = split if residual <= SPLIT_GAIN * single_residual else single
+    return change
+
+
+SPLIT_GAIN = 0.5  # share of the single fit's squared residual a stance/swing split must reach
+
+
+def _split(own, stance):
+    """Own-motion columns (frames, 3) (:func:`_own_motion`) as (frames, 5): the constant and
+    the curve once weighted by ``stance`` (frames,) and once by the swing, one rate."""
+    stance = stance[:, None]
+    return np.hstack([own[:, :2] * stance, own[:, :2] * (1 - stance), own[:, 2:]])
+
+
+def stance_weights(contact: np.ndarray, fps: float, times: np.ndarray | None = None
+                   ) -> np.ndarray:
+    """Stance weights (frames, 4), 1 in stance and 0 in swing, from paw contacts (frames, 4)
+    (booleans or 0/1) blended over :data:`STANCE_BLEND` seconds at touchdown and lift-off, at
+    fractional frames ``times`` (k,) (then (k, 4)) or at every frame."""
+    contact = np.asarray(contact, dtype=np.float64)
+    blended = np.clip(gaussian_filter1d(contact, STANCE_BLEND * fps, axis=0, mode="nearest"),
+                      0.0, 1.0)
+    if times is None:
+        return blended
+    frames = np.arange(contact.shape[0], dtype=np.float64)
+    return np.column_stack([np.interp(times, frames, column) for column in blended.T])
+
+
+STANCE_BLEND = 0.05  # s: a paw's stance blended in and out over this
 
 
 def _own_motion(curve):

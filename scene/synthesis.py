@@ -58,11 +58,14 @@ def synthesize(collection, names, *, ranges, standards, weights, max_slope=2, pa
         phases = None if a[2] is None or a2[4] or target.used_phase() is None else \
             (a[2], target.used_phase())
         limbs = None if target.gait is None else gaits.limb_bones(target.obj, target.gait)
+        stances = None if a[5] is None or target.gait is None else \
+            (a[5], target.gait.footfalls.contact[slice(*target.used)])
         synthesis = analogy.synthesize(a[1], a2[1], target.used_motion(), weights=weights,
                                        max_slope=max_slope, stride_phases=phases, limbs=limbs,
                                        free_ends=(a[3][:2], a2[3][:2]),
-                                       sessions_apart=_sessions_apart(inputs, a[0], a2[0]))
-        for (label, _, _, (*_, origin), _), used in zip((a, a2), synthesis.used, strict=True):
+                                       sessions_apart=_sessions_apart(inputs, a[0], a2[0]),
+                                       stances=stances)
+        for (label, _, _, (*_, origin), *_), used in zip((a, a2), synthesis.used, strict=True):
             if origin is not None:
                 notes.append(f"{label}: frames {origin + used[0]:.1f}-{origin + used[1]:.1f}, "
                              "where its poses meet those of the motion it is aligned to.")
@@ -181,7 +184,7 @@ def _matched(source, target, notes, like):
     source of the same dog is to be like or None, (the cut's frames to spare at its start
     and end, the action's frame of its first frame or None where it has none to spare),
     whether its strides are repeated at joins of its own, not at those of the same dog's
-    motion cut before).
+    motion cut before, its paws' contacts on the cut's frames (frames, 4) or None).
 
     Refuses a source whose gait is not the target's. Frames the user chose, or motions whose
     strides cannot be found, are taken as they are; otherwise the source is cut from the
@@ -205,14 +208,15 @@ def _matched(source, target, notes, like):
         missing = source if source.gait is None else target
         notes.append(f"{missing.obj.name}: strides not found ({missing.gait_error}); its frames "
                      "are used as they are")
-        return source.obj, source.motion, None, None, (0, 0, None), False
+        return source.obj, source.motion, None, None, (0, 0, None), False, None
     check_compatible(source.gait.pattern, target.gait.pattern, source.obj.name,
                      target.obj.name)
     notes.append(source.used_note())
     if source.explicit:
         whole = [(0, source.motion.frames)]
         return source.obj, source.motion, source.phase_over(*whole[0]), \
-            _like(source, source.gait.strides, whole, source.gait.phase), (0, 0, None), False
+            _like(source, source.gait.strides, whole, source.gait.phase), (0, 0, None), False, \
+            source.gait.footfalls.contact
     name = source.obj.name
     phase = target.gait.phase[slice(*target.used)]
     if like is not None and like[4] is not None:
@@ -260,16 +264,18 @@ def _matched(source, target, notes, like):
         first, stop = int(round(start)), int(round(end)) + 1
         (start, end), free = _spared(source, start, end)
         cut = cut_ends.cut_between(source.motion, start, end)
-        cut_phase = np.interp(np.linspace(start, end, cut.frames), np.arange(source.motion.frames),
+        times = np.linspace(start, end, cut.frames)
+        cut_phase = np.interp(times, np.arange(source.motion.frames),
                               source.phase_over(int(start), int(np.ceil(end)) + 1))
         return source.obj, cut, cut_phase, _like(source, chosen, [(first, stop)], None), \
-            (*free, source.first + start), False
+            (*free, source.first + start), False, _contact_at(source, times)
     if len(pieces) == 1:
         (first, last), free = _spared(source, pieces[0][0], pieces[0][1] - 1)
         first, stop = int(first), int(last) + 1
         return source.obj, source.motion.crop(first, stop), \
             source.phase_over(first, stop)[first:stop], \
-            _like(source, chosen, [(first, stop)], None), (*free, source.first + first), False
+            _like(source, chosen, [(first, stop)], None), (*free, source.first + first), False, \
+            source.gait.footfalls.contact[first:stop]
     # strides repeated to cover B, joined at whole frames, the stride phase counting on
     # across each join; frames to spare before the first piece and after the last
     (first, last), free = _spared(source, pieces[0][0], pieces[-1][1] - 1)
@@ -279,7 +285,16 @@ def _matched(source, target, notes, like):
         strides.joined_phase(source.phase_over(min(a for a, _ in joined),
                                                max(b for _, b in joined)), joined), \
         _like(source, chosen, pieces, None), \
-        (*free, None), own_joins
+        (*free, None), own_joins, \
+        np.concatenate([source.gait.footfalls.contact[a:b] for a, b in joined])
+
+
+def _contact_at(source, times):
+    """The paws' contacts (k, 4), 0 to 1, of ``source``'s motion at fractional frames
+    ``times`` (k,)."""
+    contact = source.gait.footfalls.contact.astype(np.float64)
+    frames = np.arange(contact.shape[0], dtype=np.float64)
+    return np.column_stack([np.interp(times, frames, column) for column in contact.T])
 
 
 def _same_strides(source, before, pieces):
@@ -366,19 +381,22 @@ def _dog_size(inputs, role):
 
 
 def _normalized(matched, target_size, as_standard, source_size=None):
-    """(label, motion, stride phase, spare, own joins) from (armature, motion, stride phase,
-    spare, own joins), the motions carried onto the target's proportions (thesis sec. 3.2);
+    """(label, motion, stride phase, spare, own joins, contacts) from (armature, motion,
+    stride phase, spare, own joins, contacts), the motions carried onto the target's
+    proportions (thesis sec. 3.2);
     ``spare``: the frames to spare at the motion's start and end and the action's frame of
     its first frame (None where it has none to spare); ``own joins``: whether strides are
-    repeated at joins of its own, not at those of the same dog's motion cut before. A
-    standard has no one phase, no frames to spare and no joins. ``source_size``: the size
+    repeated at joins of its own, not at those of the same dog's motion cut before;
+    ``contacts``: its paws' (frames, 4) or None. A standard has no one phase, no frames to
+    spare, no joins and no contacts. ``source_size``: the size
     (m) to carry every motion from, if not its own armature's."""
     scaled = [(obj.name, scale_locations(m, target_size / (source_size or
                                                            armature.rest_size(obj))),
-               phase, free, joins) for obj, m, phase, free, joins in matched]
+               phase, free, joins, contact) for obj, m, phase, free, joins, contact in matched]
     if as_standard and len(scaled) > 1:
         label = "standard(" + "+".join(name for name, *_ in scaled) + ")"
-        return [(label, standard([m for _, m, *_ in scaled]), None, (0, 0, None), False)]
+        return [(label, standard([m for _, m, *_ in scaled]), None, (0, 0, None), False,
+                 None)]
     return scaled
 
 

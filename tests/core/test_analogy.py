@@ -172,6 +172,68 @@ def test_a_still_dof_gets_the_constant_change(labrador):
     np.testing.assert_allclose(change, 3.0, atol=1e-9)
 
 
+def _knee(frames, stride, duty, rise=0.0, swing=0.5):
+    """A walking leg of two segments 1 long: the knee's flexion (degrees, (frames,)) from the
+    hip-to-paw distance, 1.8 and straighter at mid-stance, ``swing`` shorter at mid-swing,
+    with the hip ``rise`` higher and the paw kept on the floor through the stance (reached
+    over 3 frames after touchdown and before lift-off); and the stance (frames,)."""
+    into = np.mod(np.arange(frames) / stride, 1.0)
+    stance = into < duty
+    planted = np.clip(np.minimum(into, duty - into) * stride / 3, 0, 1)
+    distance = np.where(stance, 1.8 + 0.1 * np.sin(np.pi * into / duty) + rise * planted,
+                        1.8 - swing * np.sin(np.pi * (into - duty) / (1 - duty)))
+    return 180 - np.degrees(np.arccos((2 - distance ** 2) / 2)), stance
+
+
+def test_a_planted_stance_and_a_stiffer_swing_land_on_bs_longer_stance():
+    """The knee of a leg kept planted with the hip 8 % of the leg higher, its swing flexing
+    40 % less: A with each paw down 0.6 of a 50-frame stride, B 0.75 of 64 frames. Made
+    separately in stance and swing (from the paws' contacts), B's knee gets its own change
+    (15 degrees RMS) within 2.5 degrees RMS, where one fit over the whole stride is 4.7 off."""
+    healthy, a_stance = _knee(128, 50, 0.6)
+    affected, _ = _knee(128, 50, 0.6, rise=0.08, swing=0.3)
+    target, b_stance = _knee(128, 64, 0.75)
+    truth, _ = _knee(128, 64, 0.75, rise=0.08, swing=0.3)
+    weights = [analogy.stance_weights(np.column_stack([stance] * 4), 60.0)[:, 0]
+               for stance in (a_stance, b_stance)]
+    change = analogy.change_by_stance_and_swing(healthy[:, None], affected[:, None],
+                                                target[:, None], *weights)[:, 0]
+    single = analogy.change_by_own_motion(healthy[:, None], affected[:, None],
+                                          target[:, None])[:, 0]
+
+    def rms(values):
+        return np.sqrt(np.mean(values ** 2))
+
+    assert rms(truth - target) > 14
+    assert rms(change - (truth - target)) < 2.5
+    assert rms(single - (truth - target)) > 4.5
+
+
+def test_a_change_alike_in_stance_and_swing_keeps_the_single_fit():
+    """A hip's range cut to 0.7 throughout the stride, on noisy curves: the split explains
+    hardly more of A' - A than one fit, and B gets the change of one fit as it is."""
+    rng = np.random.default_rng(3)
+    healthy, a_stance = _knee(128, 50, 0.6)
+    target, b_stance = _knee(128, 64, 0.75)
+    affected = 0.7 * (healthy - healthy.mean()) + healthy.mean() + rng.normal(0, 0.5, 128)
+    weights = [analogy.stance_weights(np.column_stack([stance] * 4), 60.0)[:, 0]
+               for stance in (a_stance, b_stance)]
+    curves = healthy[:, None], affected[:, None], target[:, None]
+    np.testing.assert_array_equal(analogy.change_by_stance_and_swing(*curves, *weights),
+                                  analogy.change_by_own_motion(*curves))
+
+
+def test_stance_weights_blend_at_touchdown_and_liftoff():
+    """A stance of frames 10-49 at 60 fps: full weight from 8 frames (0.13 s) inside it, none
+    8 frames into the swing, a half between the last swing frame and touchdown."""
+    contact = np.zeros((60, 4), dtype=bool)
+    contact[10:50] = True
+    weights = analogy.stance_weights(contact, 60.0)
+    assert np.all(weights[18:42] > 0.99) and np.all(weights[:2] < 0.01)
+    np.testing.assert_allclose(analogy.stance_weights(contact, 60.0, np.array([9.5, 49.5])),
+                               0.5, atol=1e-9)
+
+
 def test_the_change_keeps_what_repeats_in_every_stride_not_the_skin_movement(labrador):
     """b(t) over five strides of 60 frames from phase 0.3: a hip flexed 5 degrees more
     around 70 % of every stride, and skin movement at 1.13 and 2.26 cycles a stride (not
