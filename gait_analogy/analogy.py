@@ -236,6 +236,10 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     in its stance and its swing (:func:`change_by_stance_and_swing`).
     """
     used = ((0, healthy.frames - 1), (0, affected.frames - 1))
+    if stances is not None and (len(stances[0]) != healthy.frames
+                                or len(stances[1]) != target.frames):
+        raise ValueError(f"stances of {len(stances[0])} and {len(stances[1])} frames for "
+                         f"motions of {healthy.frames} and {target.frames}")
     apart = (limbs or ()) if sessions_apart else None  # the limbs whose ends are left out
     if any(free_ends[0]) or any(free_ends[1]):
         healthy, affected, phase, used = _trimmed(
@@ -471,13 +475,14 @@ def limbs_at_their_phase(spatial: Fit, motion: Motion, healthy: np.ndarray,
         return spatial
     columns = [[motion.index(f"{joint}.rot_{axis}") for joint in limb for axis in "xyz"
                 if f"{joint}.rot_{axis}" in motion.dof_names] for limb in limbs]
-    columns = [limb for limb in columns if limb]
     source, target = np.asarray(healthy), motion.values
     if not any(abs(_cycle_lag(source[:, limb], target[:, limb], phase)) > LIMB_LAG
-               for limb in columns):
+               for limb in columns if limb):
         return spatial
     a, b = spatial.a.copy(), spatial.b.copy()
     for paw, limb in enumerate(columns):
+        if not limb:
+            continue
         a[:, limb] = 1.0
         if stances is not None and paw in _HIND:
             b[:, limb] = change_by_stance_and_swing(

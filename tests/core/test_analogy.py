@@ -209,6 +209,47 @@ def test_a_planted_stance_and_a_stiffer_swing_land_on_bs_longer_stance():
     assert rms(single - (truth - target)) > 4.5
 
 
+def test_with_the_paws_contacts_the_hind_limbs_change_lands_on_bs_stance(labrador):
+    """Every limb of A at B's frames a fifth of a stride ahead of B's (an alignment of two
+    unlike walks), each paw down 0.6 of A's stride and 0.75 of B's; the condition holds each
+    hind joint 5 degrees further through its stance. With the paws' contacts the hind limbs
+    get the 5 degrees through B's stance (within 0.9 degree RMS, blended at touchdown and
+    lift-off; one fit over the stride 1.8 off), the forelimbs the change of one fit."""
+    rig = skeleton.canine(synthetic.breed("labrador").proportions)
+    paws = {label: rig.index(paw) for label, paw in zip(pw.PAW_LABELS, skeleton.PAWS, strict=True)}
+    limbs = [[rig.joints[j] for j in chain] for chain in pw.limb_chains(rig.parents,
+                                                                          paws).values()]
+    frames = np.arange(labrador.frames, dtype=np.float64)
+    phase = 3 * frames / labrador.frames
+    a_stance, b_stance = (np.mod(phase + lag, 1.0) < duty for lag, duty in ((0.2, 0.6),
+                                                                            (0.0, 0.75)))
+    values = labrador.values.copy()
+    healthy, affected = values.copy(), values.copy()
+    for limb in limbs:
+        for k, column in enumerate(labrador.index(f"{joint}.rot_{axis}") for joint in limb
+                                   for axis in "xyz"):
+            values[:, column] = 20 * np.sin(2 * np.pi * phase + k)
+            healthy[:, column] = 30 * np.sin(2 * np.pi * (phase + 0.2) + k)
+            affected[:, column] = healthy[:, column] + 5 * a_stance
+    stances = [analogy.stance_weights(np.column_stack([stance] * 4), labrador.fps)
+               for stance in (a_stance, b_stance)]
+    spatial = analogy.Fit(a=np.ones_like(values), b=np.zeros_like(values),
+                          source_mean=np.zeros(values.shape[1]))
+    result = analogy.limbs_at_their_phase(spatial, labrador.with_values(values), healthy,
+                                          affected, phase, limbs, stances=stances)
+    for paw, limb in enumerate(limbs):
+        columns = [labrador.index(f"{joint}.rot_{axis}") for joint in limb for axis in "xyz"]
+        single = analogy.change_by_own_motion(healthy[:, columns], affected[:, columns],
+                                              values[:, columns])
+        if paw in (0, 2):
+            def error(change):
+                return np.sqrt(np.mean((change - 5 * b_stance[:, None]) ** 2))
+
+            assert error(result.b[:, columns]) < 1.0 and error(single) > 1.5
+        else:
+            np.testing.assert_array_equal(result.b[:, columns], single)
+
+
 def test_a_change_alike_in_stance_and_swing_keeps_the_single_fit():
     """A hip's range cut to 0.7 throughout the stride, on noisy curves: the split explains
     hardly more of A' - A than one fit, and B gets the change of one fit as it is."""
