@@ -49,7 +49,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg import solveh_banded
 
-from . import cut_ends, limb_rhythm, pose_space, timewarp
+from . import body_turns, cut_ends, limb_rhythm, pose_space, timewarp
 from .errors import GaitAnalogyError
 from .motion import Motion, analysed_together, from_analysis_space, moved
 
@@ -259,6 +259,9 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
             np.interp(healthy_time, np.arange(a_motion.frames), affected_on_healthy))[:, carried]
     spatial = fit(warped_healthy, warped_affected, weights=weights, fps=b_motion.fps,
                   min_scale_share=SCALE_SHARE)
+    spatial = root_change_in_body_axes(spatial, b_motion, warped_healthy, warped_affected,
+                                       np.interp(healthy_time, np.arange(a_motion.frames),
+                                                 body_turns.travel_yaw(a_motion)))
     if stride_phases is not None:
         spatial = travel_over_strides(spatial, b_motion, stride_phases[1])
         spatial = change_over_strides(spatial, b_motion, stride_phases[1])
@@ -267,7 +270,7 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
         if limbs:
             spatial = limbs_at_their_phase(spatial, b_motion, warped_healthy,
                                            warped_affected, stride_phases[1], limbs)
-    aligned_result = spatial.apply(b_motion.values)
+    aligned_result = root_turned_in_body_axes(spatial, b_motion)
     if stride_phases is None:
         # A's seconds in B's: a change of rhythm within A's strides carries over in proportion
         # to B's strides, not as so many of A's seconds.
@@ -422,6 +425,34 @@ def root_turns_at_phase(spatial: Fit, motion: Motion, healthy_phase: np.ndarray,
     b = spatial.b.copy()
     b[:, columns] += _moved_by(b[:, columns], healthy_phase, lead)
     return Fit(a=spatial.a, b=b, source_mean=spatial.source_mean)
+
+
+def root_change_in_body_axes(spatial: Fit, motion: Motion, healthy: np.ndarray,
+                             affected: np.ndarray, healthy_yaw: np.ndarray, /) -> Fit:
+    """``spatial`` with the root's rotation change as a turn in the body's axes
+    (:mod:`body_turns`): a = 1 and b(t) the turn from A to A' at B's frames in A's axes of
+    travel. ``healthy`` and ``affected`` (frames_B, dofs) are A and A' at B's frames,
+    ``healthy_yaw`` (frames_B,) A's direction of travel there (:func:`body_turns.travel_yaw`);
+    ``motion`` (B) names the columns. Play it with :func:`root_turned_in_body_axes`."""
+    columns = body_turns.root_rotation_columns(motion)
+    if columns is None:
+        return spatial
+    a, b = spatial.a.copy(), spatial.b.copy()
+    a[:, columns] = 1.0
+    b[:, columns] = body_turns.change_in_body_axes(healthy[:, columns], affected[:, columns],
+                                                   healthy_yaw)
+    return Fit(a=a, b=b, source_mean=spatial.source_mean)
+
+
+def root_turned_in_body_axes(spatial: Fit, motion: Motion, /) -> np.ndarray:
+    """``spatial`` applied to B (``motion``, pose space), the root's rotation turned by its
+    b(t) in B's own axes of travel (:func:`root_change_in_body_axes`): (frames_B, dofs)."""
+    values = spatial.apply(motion.values)
+    columns = body_turns.root_rotation_columns(motion)
+    if columns is not None:
+        values[:, columns] = body_turns.turned_in_body_axes(
+            motion.values[:, columns], spatial.b[:, columns], body_turns.travel_yaw(motion))
+    return values
 
 
 PHASE_PRECISION = 0.05  # strides: footfall phases and a pose alignment agree to about this
