@@ -430,29 +430,41 @@ def root_turns_at_phase(spatial: Fit, motion: Motion, healthy_phase: np.ndarray,
 def root_change_in_body_axes(spatial: Fit, motion: Motion, healthy: np.ndarray,
                              affected: np.ndarray, healthy_yaw: np.ndarray, /) -> Fit:
     """``spatial`` with the root's rotation change as a turn in the body's axes
-    (:mod:`body_turns`): a = 1 and b(t) the turn from A to A' at B's frames in A's axes of
-    travel. ``healthy`` and ``affected`` (frames_B, dofs) are A and A' at B's frames,
+    (:mod:`body_turns`) where the fit carries it as a change, not a scale (a = 1 in the
+    root's three rotation DOFs): b(t) there the turn from A to A' at B's frames in A's axes
+    of travel. ``healthy`` and ``affected`` (frames_B, dofs) are A and A' at B's frames,
     ``healthy_yaw`` (frames_B,) A's direction of travel there (:func:`body_turns.travel_yaw`);
-    ``motion`` (B) names the columns. Play it with :func:`root_turned_in_body_axes`."""
-    columns = body_turns.root_rotation_columns(motion)
+    ``motion`` (B) names the columns. Play it with :func:`root_turned_in_body_axes`.
+
+    Where a scale of the root's rotation explains A''s change (:data:`SCALE_SHARE`; the
+    made-up hip dysplasia's wider roll), it stays a scale of B's own rotation vectors: with
+    B = A, B' is then A' within a millimetre, as the curves fitted as they are give it.
+    """
+    columns = _turned_root_columns(spatial, motion)
     if columns is None:
         return spatial
-    a, b = spatial.a.copy(), spatial.b.copy()
-    a[:, columns] = 1.0
+    b = spatial.b.copy()
     b[:, columns] = body_turns.change_in_body_axes(healthy[:, columns], affected[:, columns],
                                                    healthy_yaw)
-    return Fit(a=a, b=b, source_mean=spatial.source_mean)
+    return Fit(a=spatial.a, b=b, source_mean=spatial.source_mean)
 
 
 def root_turned_in_body_axes(spatial: Fit, motion: Motion, /) -> np.ndarray:
     """``spatial`` applied to B (``motion``, pose space), the root's rotation turned by its
-    b(t) in B's own axes of travel (:func:`root_change_in_body_axes`): (frames_B, dofs)."""
+    b(t) in B's own axes of travel where :func:`root_change_in_body_axes` made it a turn:
+    (frames_B, dofs)."""
     values = spatial.apply(motion.values)
-    columns = body_turns.root_rotation_columns(motion)
+    columns = _turned_root_columns(spatial, motion)
     if columns is not None:
         values[:, columns] = body_turns.turned_in_body_axes(
             motion.values[:, columns], spatial.b[:, columns], body_turns.travel_yaw(motion))
     return values
+
+
+def _turned_root_columns(spatial, motion):
+    """The root's rotation columns where ``spatial`` carries no scale of them, else None."""
+    columns = body_turns.root_rotation_columns(motion)
+    return None if columns is None or np.any(spatial.a[:, columns] != 1.0) else columns
 
 
 PHASE_PRECISION = 0.05  # strides: footfall phases and a pose alignment agree to about this
@@ -461,7 +473,8 @@ PHASE_PRECISION = 0.05  # strides: footfall phases and a pose alignment agree to
 def limbs_at_their_phase(spatial: Fit, motion: Motion, healthy: np.ndarray,
                          affected: np.ndarray, phase: np.ndarray, limbs, /) -> Fit:
     """``spatial`` with the change of every limb made by B's own motion of that limb
-    (:func:`change_by_own_motion`) where the pose alignment put a limb off B's in its swing.
+    (:func:`change_by_own_motion`) where the pose alignment put the limbs off B's in their
+    swing.
 
     b(t) is on B's frames through the pose alignment of A onto B, which matches whole poses:
     two unlike walks keep other lags between their limbs (on the shared real dog a slow,
@@ -469,14 +482,15 @@ def limbs_at_their_phase(spatial: Fit, motion: Motion, healthy: np.ndarray,
     one: the alignment put A's limbs 0.1 to 0.2 of a stride off B's in their swing), and a
     change of a limb's swing came at another moment of B's. ``healthy`` and ``affected``
     (frames_B, dofs) are A and A' at B's frames (the pose alignment), ``phase`` (frames_B,)
-    B's stride phase, ``limbs`` the joint names of each limb. Per limb, its rotations in A
-    and in B, each DOF over its spread, are taken as a linear trend and the first four
-    harmonics of B's phase (least squares); the lag is the share of a stride, within half a
-    stride, by which B's cycle best matches A's (least squares over a stride, to 1/200 of a
-    stride). Where a limb's lag exceeds :data:`LIMB_LAG`, the alignment does not match the
-    two walks' limbs, and every limb's DOFs get a = 1 and b(t) the change as A's own motion
-    of each DOF makes it, played on B's. With less than a whole stride of B, or every lag
-    within :data:`LIMB_LAG`, ``spatial`` is returned as it is.
+    B's stride phase, ``limbs`` the joint names of each limb. The limbs' rotations in A and
+    in B, each DOF over its spread, are taken as a linear trend and the first four harmonics
+    of B's phase (least squares); their lag is the share of a stride, within half a stride,
+    by which B's cycle of every limb's DOFs together best matches A's (least squares over a
+    stride, to 1/200 of a stride): one figure over all the limbs, which a limb's own noise
+    moves less than its own lag. Where it exceeds :data:`LIMB_LAG`, the alignment does not
+    match the two walks' limbs, and every limb's DOFs get a = 1 and b(t) the change as A's
+    own motion of each DOF makes it, played on B's. With less than a whole stride of B, or
+    the lag within :data:`LIMB_LAG`, ``spatial`` is returned as it is.
     """
     phase = np.asarray(phase, dtype=np.float64)
     if phase[-1] - phase[0] < 1:
@@ -485,8 +499,8 @@ def limbs_at_their_phase(spatial: Fit, motion: Motion, healthy: np.ndarray,
                 if f"{joint}.rot_{axis}" in motion.dof_names] for limb in limbs]
     columns = [limb for limb in columns if limb]
     source, target = np.asarray(healthy), motion.values
-    if not any(abs(_cycle_lag(source[:, limb], target[:, limb], phase)) > LIMB_LAG
-               for limb in columns):
+    every = [column for limb in columns for column in limb]
+    if not every or abs(_cycle_lag(source[:, every], target[:, every], phase)) <= LIMB_LAG:
         return spatial
     a, b = spatial.a.copy(), spatial.b.copy()
     for limb in columns:
@@ -524,9 +538,10 @@ def _own_motion(curve):
     return np.column_stack([np.ones_like(curve), curve - curve.mean(), np.gradient(curve)])
 
 
-# strides: a limb's lag moved; the pose alignment and B's phase put limbs within 0.035 of a
-# stride of each other on captures cut at strides, within 0.055 on noisy marker captures.
-LIMB_LAG = 0.1
+# strides: the limbs' lag together beyond which the pose alignment did not match the two
+# walks' limbs: 0.13 on the uncut real sessions (each limb 0.095 to 0.155), at most 0.01 on
+# every other case (cut at strides, made-up, marker captures; each limb up to 0.04).
+LIMB_LAG = 0.07
 _LAGS = np.linspace(-0.5, 0.5, 201)  # strides: the lags :func:`_cycle_lag` tries
 _CYCLE = np.linspace(0.0, 1.0, 200, endpoint=False)  # phases of a stride it compares
 

@@ -162,6 +162,41 @@ def test_a_limbs_change_is_made_by_bs_own_swing(labrador):
     np.testing.assert_array_equal(result.a, 1.0)
 
 
+def test_the_limbs_are_judged_by_their_lag_together(labrador):
+    """Four limbs, A's at B's frames each swinging some share of a stride off B's. As on the
+    uncut real sessions (0.155, 0.10, 0.095 and 0.115 of a stride: 0.13 together) and on a
+    stretch where every limb is a little under a tenth (0.095, 0.095, 0.09, 0.095), every
+    limb's change is made by B's own swing; as on the noisy marker captures (0.04, 0.01,
+    0.03, 0.01: 0.02 together) or with every limb within 0.05, the change stays as it is.
+    Each side of the cut-off by 0.02 of a stride is decided the same way."""
+    frames = np.arange(labrador.frames, dtype=np.float64)
+    phase = 3 * frames / labrador.frames + 0.3  # three strides
+    limbs = (("thigh_L", "shin_L"), ("scapula_L", "upper_arm_L"), ("thigh_R", "shin_R"),
+             ("scapula_R", "upper_arm_R"))
+
+    def changed(lags):
+        values = labrador.values.copy()
+        healthy, affected = values.copy(), values.copy()
+        for limb, lag in zip(limbs, lags, strict=True):
+            for k, column in enumerate(labrador.index(f"{joint}.rot_{axis}")
+                                       for joint in limb for axis in "xyz"):
+                values[:, column] = 20 * np.sin(2 * np.pi * phase + k)
+                healthy[:, column] = 30 * np.sin(2 * np.pi * (phase + lag) + k)
+                affected[:, column] = 0.7 * healthy[:, column] + 2
+        b = np.random.default_rng(3).normal(size=values.shape)
+        spatial = analogy.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
+        result = analogy.limbs_at_their_phase(spatial, labrador.with_values(values), healthy,
+                                              affected, phase, limbs)
+        return not np.array_equal(result.b, b)
+
+    assert changed((-0.155, -0.10, -0.095, -0.115))
+    assert changed((0.095, 0.095, 0.09, 0.095))
+    assert not changed((-0.04, 0.01, -0.03, 0.01))
+    assert not changed((0.05, 0.05, 0.05, 0.05))
+    assert changed((analogy.LIMB_LAG + 0.02,) * 4)
+    assert not changed((analogy.LIMB_LAG - 0.02,) * 4)
+
+
 def test_a_still_dof_gets_the_constant_change(labrador):
     """A DOF that A does not move, offset by 3 degrees in A': B gets the 3 degrees, whatever
     B's own curve does (no scale or lead is found in a curve that does not move)."""
