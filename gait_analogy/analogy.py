@@ -410,20 +410,22 @@ def root_turns_at_phase(spatial: Fit, motion: Motion, healthy_phase: np.ndarray,
     B's frames through that alignment, ``phase`` (frames_B,) B's own (strides). Where the
     two differ on average by more than the footfalls' own precision (``PHASE_PRECISION``),
     the root's b(t) is fitted by least squares as a linear trend and the first four
-    harmonics of A's phase, and those harmonics are taken again at A's phase moved by the
-    mean difference; the rest of b(t) stays as it is. Only the steady lead is moved: from
-    footfall to footfall the phase of a noisy capture jitters by a few hundredths of a
-    stride, where the pose alignment is the steadier.
+    harmonics of A's phase, and those harmonics are played again at B's phase, frame by
+    frame: the alignment's lead wanders along the walk (on the uncut real sessions 0.2 of a
+    stride, 0.1 RMS about that), and moving them by the mean lead alone left the trunk's
+    roll up to a tenth of a stride off. The rest of b(t) stays as it is. Within that
+    precision nothing is moved: from footfall to footfall the phase of a noisy capture
+    jitters by a few hundredths of a stride, where the pose alignment is the steadier.
     """
     healthy_phase = np.asarray(healthy_phase, dtype=np.float64)
-    lead = np.angle(np.mean(np.exp(2j * np.pi * (healthy_phase - np.asarray(phase)))))
-    lead /= 2 * np.pi
+    phase = np.asarray(phase, dtype=np.float64)
+    lead = np.angle(np.mean(np.exp(2j * np.pi * (healthy_phase - phase)))) / (2 * np.pi)
     names = [f"{motion.root}.rot_{axis}" for axis in "xyz"]
     if abs(lead) <= PHASE_PRECISION or names[0] not in motion.dof_names:
         return spatial
     columns = [motion.index(name) for name in names]
     b = spatial.b.copy()
-    b[:, columns] += _moved_by(b[:, columns], healthy_phase, lead)
+    b[:, columns] += _played_at(b[:, columns], healthy_phase, phase)
     return Fit(a=spatial.a, b=b, source_mean=spatial.source_mean)
 
 
@@ -577,10 +579,11 @@ def _repeating(values, phase):
     return np.linalg.lstsq(design, values, rcond=None)[0][2:]
 
 
-def _moved_by(values, phase, lead):
+def _played_at(values, phase, at):
     """What to add to ``values`` (frames, k) so that what their harmonics of the stride
-    ``phase`` (frames,) (:func:`_repeating`) held at phase p comes at p + ``lead`` (strides)."""
-    return (_stride_waves(phase - lead, _HARMONICS) - _stride_waves(phase, _HARMONICS)) \
+    ``phase`` (frames,) (:func:`_repeating`) held at each frame's phase comes at that frame's
+    phase ``at`` (frames,) instead."""
+    return (_stride_waves(at, _HARMONICS) - _stride_waves(phase, _HARMONICS)) \
         @ _repeating(values, phase)
 
 

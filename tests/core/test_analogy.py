@@ -91,16 +91,19 @@ def test_the_travel_keeps_what_repeats_in_every_stride_not_what_differs(labrador
 def test_the_trunks_roll_with_the_stride_moves_to_bs_phase(labrador):
     """b(t) of the root's roll: 3 degrees with A's stride phase, where A's phase at B's
     frames leads B's by a fifth of a stride (a pose alignment of two unlike walks), plus a
-    steady change of 1 degree a stride. The roll comes at B's phase (within 0.05 degree
-    RMS), the steady change stays; with a lead of 0.03 of a stride (the footfalls' own
-    precision) b(t) stays as it is, as do the other DOFs' b(t)."""
+    steady change of 1 degree a stride; then with that lead wandering by 0.1 of a stride
+    along the walk. The roll comes at B's phase (within 0.05 degree RMS), the steady change
+    stays; with a lead of 0.03 of a stride (the footfalls' own precision) b(t) stays as it
+    is, as do the other DOFs' b(t)."""
     frames = np.arange(labrador.frames, dtype=np.float64)
     phase = frames / 50.0
     roll = labrador.index(f"{labrador.root}.rot_x")
     b = np.random.default_rng(5).normal(size=labrador.values.shape)
     steady = phase - phase.mean()
     spatial = analogy.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
-    for lead, expected in ((0.2, 3 * np.sin(2 * np.pi * phase)), (0.03, None)):
+    wandering = 0.2 + 0.1 * np.sqrt(2) * np.sin(2 * np.pi * frames / frames[-1])
+    for lead, expected in ((0.2, 3 * np.sin(2 * np.pi * phase)),
+                           (wandering, 3 * np.sin(2 * np.pi * phase)), (0.03, None)):
         b[:, roll] = 3 * np.sin(2 * np.pi * (phase + lead)) + steady
         moved = analogy.root_turns_at_phase(spatial, labrador, phase + lead, phase)
         if expected is None:
