@@ -411,8 +411,8 @@ def root_turns_at_phase(spatial: Fit, motion: Motion, healthy_phase: np.ndarray,
     two differ on average by more than the footfalls' own precision (``PHASE_PRECISION``),
     the root's b(t) is fitted by least squares as a linear trend and the first four
     harmonics of A's phase, and those harmonics are played again at B's phase, frame by
-    frame: the alignment's lead wanders along the walk (on the uncut real sessions 0.2 of a
-    stride, 0.1 RMS about that), and moving them by the mean lead alone left the trunk's
+    frame: the alignment's lead wanders along the walk (on the uncut real sessions 0.215 of
+    a stride, 0.085 RMS about that), and moving them by the mean lead alone left the trunk's
     roll up to a tenth of a stride off. The rest of b(t) stays as it is. Within that
     precision nothing is moved: from footfall to footfall the phase of a noisy capture
     jitters by a few hundredths of a stride, where the pose alignment is the steadier.
