@@ -359,6 +359,58 @@ def test_known_condition_is_recovered_on_another_breed(labrador, shepherd, condi
     assert abs(duration_error) < 1.5, f"{condition}: duration off by {duration_error:+.2f} %"
 
 
+def _root_columns(motion):
+    return [motion.index(f"{motion.root}.rot_{axis}") for axis in "xyz"]
+
+
+def _on_a_curve(motion, degrees):
+    """``motion`` walking an S-curve: its steps and root turned about the vertical by up to
+    ``degrees`` either side, one full wave over the walk; and that turn (radians, (frames,))."""
+    turn = np.radians(degrees) * np.sin(2 * np.pi * np.arange(motion.frames) / (motion.frames - 1))
+    values = motion.values.copy()
+    travel = [motion.index(f"{motion.root}.loc_{axis}") for axis in "xy"]
+    steps = np.diff(values[:, travel], axis=0)
+    c, s = np.cos(turn[:-1]), np.sin(turn[:-1])
+    steps = np.column_stack([c * steps[:, 0] - s * steps[:, 1], s * steps[:, 0] + c * steps[:, 1]])
+    values[:, travel] = values[0, travel] + np.vstack([np.zeros(2), np.cumsum(steps, axis=0)])
+    root = _root_columns(motion)
+    values[:, root] = skeleton.euler_from_rotations(
+        Rotation.from_rotvec(np.outer(turn, [0.0, 0.0, 1.0]))
+        * skeleton.rotations_from_euler(values[:, root]))
+    return motion.with_values(values), turn
+
+
+def _pitched(motion, turn, degrees):
+    """``motion`` with its trunk pitched nose-down by ``degrees`` about the dog's left, the
+    left of its travel turned by ``turn`` (radians, (frames,)) from +Y."""
+    values = motion.values.copy()
+    root = _root_columns(motion)
+    left = np.column_stack([-np.sin(turn), np.cos(turn), np.zeros_like(turn)])
+    values[:, root] = skeleton.euler_from_rotations(
+        Rotation.from_rotvec(left * np.radians(degrees))
+        * skeleton.rotations_from_euler(values[:, root]))
+    return motion.with_values(values)
+
+
+def test_a_turning_dogs_trunk_pitch_reaches_b_about_bs_own_left(labrador, shepherd):
+    """A walks an S-curve, its travel turning 40 degrees either side of its heading; the
+    condition pitches its trunk 3 degrees nose-down about the dog's own left. B' of the
+    German Shepherd walking straight has its root within 0.25 degree RMS of B pitched 3
+    degrees about B's left (the root's pose-space curves fitted as they are: 0.74, the pitch
+    taken in part for a roll where A's travel turned)."""
+    lab, gsd = synthetic.breed("labrador"), synthetic.breed("german_shepherd")
+    size = synthetic.relative_size(gsd) / synthetic.relative_size(lab)
+    healthy, turn = _on_a_curve(labrador, 40.0)
+    affected = _pitched(healthy, turn, 3.0)
+    truth = _pitched(shepherd, np.zeros(shepherd.frames), 3.0)
+    result = analogy.synthesize(scale_locations(healthy, size), scale_locations(affected, size),
+                                shepherd).motion
+    assert result.frames == truth.frames
+    off = skeleton.rotations_from_euler(truth.values[:, _root_columns(truth)]) * \
+        skeleton.rotations_from_euler(result.values[:, _root_columns(result)]).inv()
+    assert np.degrees(np.sqrt(np.mean(off.magnitude() ** 2))) < 0.25
+
+
 def test_a_slower_affected_dog_gives_a_longer_b_prime(labrador, golden):
     slower = synthetic.Condition("20 % slower", duration_scale=1.2)
     affected = synthetic.apply_condition(labrador, slower)
