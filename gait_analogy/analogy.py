@@ -598,7 +598,7 @@ def change_by_stance_and_swing(healthy: np.ndarray, affected: np.ndarray,
     return change
 
 
-SPLIT_GAIN = 0.5  # share of the single fit's squared residual a stance/swing split must reach
+SPLIT_GAIN = 0.3  # share of the single fit's squared residual a stance/swing split must reach
 
 
 def _split(own, stance):

@@ -250,25 +250,34 @@ def test_a_planted_stance_and_a_stiffer_swing_land_on_bs_longer_stance():
 def test_with_the_paws_contacts_the_hind_limbs_change_lands_on_bs_stance(labrador):
     """Every limb of A at B's frames a fifth of a stride ahead of B's (an alignment of two
     unlike walks), each paw down 0.6 of A's stride and 0.75 of B's; the condition holds each
-    hind joint 5 degrees further through its stance. With the paws' contacts the hind limbs
-    get the 5 degrees through B's stance (within 0.9 degree RMS, blended at touchdown and
-    lift-off; one fit over the stride 1.8 off), the forelimbs the change of one fit."""
+    joint 5 degrees further through its stance (reached in 3 frames) and swings it 30 % less
+    about its mean. With the paws' contacts the hind limbs get their own change (4.7 degrees
+    RMS) within 1.1 degrees RMS, where one fit over the stride is 2.7 off; the forelimbs
+    the change of one fit."""
     rig = skeleton.canine(synthetic.breed("labrador").proportions)
     paws = {label: rig.index(paw) for label, paw in zip(pw.PAW_LABELS, skeleton.PAWS, strict=True)}
     limbs = [[rig.joints[j] for j in chain] for chain in pw.limb_chains(rig.parents,
                                                                           paws).values()]
     frames = np.arange(labrador.frames, dtype=np.float64)
     phase = 3 * frames / labrador.frames
-    a_stance, b_stance = (np.mod(phase + lag, 1.0) < duty for lag, duty in ((0.2, 0.6),
-                                                                            (0.0, 0.75)))
+
+    def held(lag, duty):  # the stance (frames,) and its share of the 5 degrees, in 3 frames
+        into = np.mod(phase + lag, 1.0)
+        return into < duty, np.clip(np.minimum(into, duty - into) * labrador.frames / 9, 0, 1)
+
+    def affected_by(curve, held_share):
+        return curve + 5 * held_share - 0.3 * (curve - curve.mean()) * (1 - held_share)
+
+    (a_stance, a_held), (b_stance, b_held) = held(0.2, 0.6), held(0.0, 0.75)
     values = labrador.values.copy()
-    healthy, affected = values.copy(), values.copy()
+    healthy, affected, truth = values.copy(), values.copy(), values.copy()
     for limb in limbs:
         for k, column in enumerate(labrador.index(f"{joint}.rot_{axis}") for joint in limb
                                    for axis in "xyz"):
             values[:, column] = 20 * np.sin(2 * np.pi * phase + k)
             healthy[:, column] = 30 * np.sin(2 * np.pi * (phase + 0.2) + k)
-            affected[:, column] = healthy[:, column] + 5 * a_stance
+            affected[:, column] = affected_by(healthy[:, column], a_held)
+            truth[:, column] = affected_by(values[:, column], b_held)
     stances = [analogy.stance_weights(np.column_stack([stance] * 4), labrador.fps)
                for stance in (a_stance, b_stance)]
     spatial = analogy.Fit(a=np.ones_like(values), b=np.zeros_like(values),
@@ -280,10 +289,9 @@ def test_with_the_paws_contacts_the_hind_limbs_change_lands_on_bs_stance(labrado
         single = analogy.change_by_own_motion(healthy[:, columns], affected[:, columns],
                                               values[:, columns])
         if paw in (0, 2):
-            def error(change):
-                return np.sqrt(np.mean((change - 5 * b_stance[:, None]) ** 2))
-
-            assert error(result.b[:, columns]) < 1.0 and error(single) > 1.5
+            true = truth[:, columns] - values[:, columns]
+            assert np.sqrt(np.mean((result.b[:, columns] - true) ** 2)) < 1.1
+            assert np.sqrt(np.mean((single - true) ** 2)) > 2.5
         else:
             np.testing.assert_array_equal(result.b[:, columns], single)
 
