@@ -5,12 +5,12 @@ a file is written with ``gait_analogy.c3d.write_c3d`` in a temporary folder, the
 measurement runs in a fresh process (so peak memory is its own):
 
 - ezc3d alone: ``ezc3d.c3d(path)`` in-process, as a plain script would;
-- read: ``read_c3d`` (child reader process, transfer, conversion to metres);
+- read: ``read_c3d`` (header, parameters and points, conversion to metres);
 - scene: ``read_c3d`` then the scene build (one empty per marker, bulk keyframes) with bpy;
 - operator: ``bpy.ops.gait.import_c3d`` end to end, with its defaults (sampled points);
 - stages: the processor seconds of each stage of ``batch.py import``, sampled points and keys
   (batch.py's imports, extension load, factory scene, reading with the reader child's own
-  share, empties and curves, the scene's evaluation, save);
+  share (none where ezc3d is not needed), empties and curves, the scene's evaluation, save);
 - start to saved file, as a user runs it: ``batch.py import FILE --out FILE.blend
   --frame-rate SET`` with ``--keys CAPTURE`` (a key per frame) and ``--keys SAMPLES``
   (sampled points), beside the io_anim_c3d add-on (Mattias Fredriksson's, its own defaults:

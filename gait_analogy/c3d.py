@@ -1,13 +1,13 @@
 """C3D in and out: marker positions in metres, labels, frame rate, gaps, events, measurements.
 
-Reading happens in a child process (``c3d_child.py``, run with the host's own Python), so that
-a corrupted file that makes a C++ reader die with a signal gives a :class:`GaitAnalogyError`
-here instead of taking Blender down. The child's own parser of the header and parameter section
-(standard library only, so the child takes 7 to 8 ms of processor time) reads first and says
-where the points are; they are decoded here with numpy (:mod:`c3d_points`). It reads any length,
-MIPS files and float ``ANALOG:OFFSET``, which ezc3d 1.7.2 refuses; ezc3d reads what it refuses (it
-insists that header and parameters agree). Both give the same :class:`MarkerCapture` for the
-same file.
+The header and parameter section are parsed in pure Python (:mod:`c3d_parameters`), in this
+process: 0.1 to 0.2 ms, and no C code runs over the file's bytes. Where they agree the points
+are decoded here with numpy (:mod:`c3d_points`). That reader reads any length, MIPS files and
+float ``ANALOG:OFFSET``, which ezc3d 1.7.2 refuses. A file whose header and parameters disagree
+goes to ezc3d (which insists they agree), in a child process (``c3d_child.py``, run with the
+host's own Python), so that a corrupted file that makes the C++ reader die with a signal gives a
+:class:`GaitAnalogyError` here instead of taking Blender down. Both give the same
+:class:`MarkerCapture` for the same file.
 
 >>> capture = read_c3d("walk.c3d")                              # doctest: +SKIP
 >>> capture.positions.shape, capture.rate                        # doctest: +SKIP
@@ -25,16 +25,19 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .c3d_parameters import Unreadable, data_layout, parameter_section, read_header
 from .c3d_points import all_finite, decode_points
 from .errors import GaitAnalogyError
 
 CHILD = Path(__file__).with_name("c3d_child.py")
 # What the child runs: CHILD imported by name (from its bytecode cache, where running it by path
 # would compile it each time: 2.3 ms of the child's 12), its folder on sys.path only meanwhile,
-# then its run(BACKEND, SOURCE). Arguments: CHILD's folder, its module name, BACKEND, SOURCE.
+# then its run(SOURCE). Arguments: CHILD's folder, its module name, SOURCE.
 CHILD_START = ("import sys; sys.path.append(sys.argv[1]); child = __import__(sys.argv[2]); "
                "sys.path.pop(); child.run(sys.argv[3:])")
 EXIT_UNREADABLE = 3
+EZC3D_MAX_FRAMES = 65535
+BACKENDS = {"auto": ("python", "ezc3d"), "python": ("python",), "ezc3d": ("ezc3d",)}
 UNITS_TO_METRES = {"mm": 1e-3, "cm": 1e-2, "dm": 1e-1, "m": 1.0, "in": 0.0254, "ft": 0.3048}
 # The subject measurements (mm) the skeleton needs, as snake_case keys.
 MEASUREMENTS = (
@@ -151,16 +154,17 @@ def _bytecode_options():
     return options
 
 
-def _run_child(path, backend, timeout):
-    """Run the reader child on ``path``; returns (points, meta) or raises GaitAnalogyError
-    (also when the child is killed by a signal or runs past ``timeout`` seconds).
+def _run_child(path, timeout, refusals):
+    """Read ``path`` with ezc3d in the reader child; returns (points, parameters) or raises
+    GaitAnalogyError (also when the child is killed by a signal or runs past ``timeout``
+    seconds). ``refusals`` are the reasons the other reader gave, said with ezc3d's.
 
     The child runs isolated and without ``site`` (``-I -S``), its imports found in the standard
     library at once; the host's ``sys.path`` (``GAIT_C3D_SYS_PATH``) gives it ezc3d, from the
-    extension's wheels, for the files its own parser refuses. It keeps its bytecode where the
-    host keeps its own (``-I`` ignores the environment that says where: ``-X pycache_prefix``,
-    ``-B``). Its answer comes back on its stdout through :mod:`marshal`, written by the same
-    Python and read only when the child succeeded: no temporary file."""
+    extension's wheels. It keeps its bytecode where the host keeps its own (``-I`` ignores the
+    environment that says where: ``-X pycache_prefix``, ``-B``). Its answer comes back on its
+    stdout through :mod:`marshal`, written by the same Python and read only when the child
+    succeeded: no temporary file."""
     env = dict(os.environ)
     env["GAIT_C3D_SYS_PATH"] = os.pathsep.join(p for p in sys.path if p)
     # the child does no linear algebra: one BLAS thread keeps its address space (capped by the
@@ -169,7 +173,7 @@ def _run_child(path, backend, timeout):
     try:
         done = subprocess.run(
             [sys.executable, "-I", "-S", *_bytecode_options(), "-c", CHILD_START,
-             str(CHILD.parent), CHILD.stem, backend, str(path)],
+             str(CHILD.parent), CHILD.stem, str(path)],
             capture_output=True,
             timeout=timeout,
             env=env,
@@ -180,7 +184,7 @@ def _run_child(path, backend, timeout):
             f"{path}: reading took longer than {timeout:.0f} s and was stopped; "
             "the file is probably corrupted."
         ) from None
-    said = done.stderr.decode("utf-8", errors="replace").strip().splitlines()
+    said = [*refusals, *done.stderr.decode("utf-8", errors="replace").strip().splitlines()]
     if done.returncode < 0:
         try:
             name = signal.Signals(-done.returncode).name
@@ -190,21 +194,57 @@ def _run_child(path, backend, timeout):
         raise GaitAnalogyError(f"{path}: the reader process was killed by {name}{after}; "
                                "the file is probably corrupted.")
     if done.returncode != 0:
-        reason = said[-1] if said else f"exit status {done.returncode}"
         if done.returncode == EXIT_UNREADABLE:
-            raise GaitAnalogyError(f"{path}: not a readable C3D file: {reason}.")
+            raise GaitAnalogyError(f"{path}: not a readable C3D file: {'; '.join(said)}.")
+        reason = said[-1] if said else f"exit status {done.returncode}"
         raise GaitAnalogyError(f"{path}: the C3D reader failed: {reason}.")
     try:
-        meta = marshal.loads(done.stdout)
-        if "points" in meta:  # read by ezc3d
-            shape, data = meta["points"]
-            return np.frombuffer(data, dtype=np.float32).reshape(shape).copy(), meta
-        layout = dict(meta["data"])
-        declared, _ = _declared_frames(meta["parameters"], meta["header"])
-        layout["frames"] = max(min(layout["frames"], declared), 0)
-        return decode_points(path, layout), meta
-    except (EOFError, KeyError, TypeError, ValueError, OSError) as error:
+        answer = marshal.loads(done.stdout)
+        shape, data = answer["points"]
+        points = np.frombuffer(data, dtype=np.float32).reshape(shape).copy()
+        return points, answer["parameters"]
+    except (EOFError, KeyError, TypeError, ValueError) as error:
         raise GaitAnalogyError(f"{path}: the C3D reader failed: {error}.") from None
+
+
+def _header_and_parameters(path):
+    """The raw header and the parameters of ``path`` (:mod:`c3d_parameters`), or
+    GaitAnalogyError naming the file and what is wrong."""
+    try:
+        header = read_header(path)
+        return header, parameter_section(path, header)
+    except (Unreadable, OSError, MemoryError) as error:
+        raise GaitAnalogyError(f"{path}: not a readable C3D file: {error}.") from None
+    except Exception as error:  # any bytes may stand anywhere: an error, never a crash
+        raise GaitAnalogyError(
+            f"{path}: the C3D reader failed: {type(error).__name__}: {error}.") from None
+
+
+def _read_points(path, backend, timeout):
+    """(points (frames, markers, 3) float32 in the file's units, header, parameters, reader)."""
+    if backend not in BACKENDS:
+        raise ValueError(f"backend must be one of {', '.join(BACKENDS)}; got {backend!r}")
+    header, parameters = _header_and_parameters(path)
+    refusals = []
+    if "python" in BACKENDS[backend]:
+        try:
+            layout = data_layout(header, parameters)
+        except Unreadable as error:
+            refusals.append(str(error))
+        else:
+            declared, _ = _declared_frames(parameters, header)
+            layout["frames"] = max(min(layout["frames"], declared), 0)
+            try:
+                return decode_points(path, layout), header, parameters, "python"
+            except (ValueError, OSError, MemoryError) as error:
+                raise GaitAnalogyError(f"{path}: the C3D reader failed: {error}.") from None
+    if "ezc3d" not in BACKENDS[backend]:
+        raise GaitAnalogyError(f"{path}: not a readable C3D file: {'; '.join(refusals)}.")
+    points, parameters = _run_child(path, timeout, refusals)
+    if len(points) >= EZC3D_MAX_FRAMES and header["data_frames"] > len(points):
+        refusals.append(f"ezc3d: it reads at most {EZC3D_MAX_FRAMES} frames")
+        raise GaitAnalogyError(f"{path}: not a readable C3D file: {'; '.join(refusals)}.")
+    return points, header, parameters, "ezc3d"
 
 
 def _values(parameters, group, name):
@@ -350,8 +390,7 @@ def _declared_frames(parameters, header):
     return counts[0], (int(frames) % 65536 if frames is not None else None)
 
 
-def _capture(path, points, meta):
-    header, parameters = meta["header"], meta["parameters"]
+def _capture(path, points, header, parameters, reader):
     warnings = []
     frames, markers = points.shape[:2]
     rate = _number(parameters, "POINT", "RATE") or header["rate"]
@@ -394,7 +433,7 @@ def _capture(path, points, meta):
         screen=(_text(parameters, "POINT", "X_SCREEN"), _text(parameters, "POINT", "Y_SCREEN")),
         warnings=tuple(warnings),
         source=str(path),
-        reader=meta["reader"],
+        reader=reader,
     )
 
 
@@ -405,8 +444,8 @@ def read_c3d(path, *, report=None, backend="auto", timeout=None):
     ----------
     path : the .c3d file.
     report : called with each warning sentence (for example an operator's report), optional.
-    backend : "auto" (the child's own parser, then ezc3d), "python" or "ezc3d".
-    timeout : seconds before the reader is stopped; default 60 s plus 1 s per MB.
+    backend : "auto" (the own reader, then ezc3d), "python" or "ezc3d".
+    timeout : seconds before the ezc3d child is stopped; default 60 s plus 1 s per MB.
 
     Returns
     -------
@@ -422,8 +461,7 @@ def read_c3d(path, *, report=None, backend="auto", timeout=None):
         raise GaitAnalogyError(f"{path}: no such file.")
     if timeout is None:
         timeout = 60.0 + path.stat().st_size / 1e6
-    points, meta = _run_child(path, backend, timeout)
-    capture = _capture(path, points, meta)
+    capture = _capture(path, *_read_points(path, backend, timeout))
     if report is not None:
         for sentence in capture.warnings:
             report(sentence)

@@ -1,37 +1,22 @@
-"""The C3D readers, run in a child process so that a file that kills a reader cannot kill Blender.
+"""ezc3d in a child process, so that a file that kills the C++ reader cannot kill Blender.
 
-Run as ``python -I -S c3d_child.py BACKEND SOURCE`` (isolated, without ``site``: the standard
-library only; the host hands its own ``sys.path`` over in ``GAIT_C3D_SYS_PATH``, which is added
-to this one only for ezc3d), or imported by name and its :func:`run` called, as the importer
-does so that the child runs from its bytecode cache instead of compiling this file. It reads
-the C3D file SOURCE and writes to stdout, with :func:`marshal.dump` (``json`` alone would take
-longer to import than the rest of the start), a dict: ``header`` (the raw header: processor,
-frame numbers, rate, header events, frames the data section has room for), ``parameters`` (the
-groups the importer uses, ``{GROUP: {NAME: [values in file order]}}``), ``reader`` (the backend
-that read it) and one of
+The importer parses the header and parameters itself (:mod:`c3d_parameters`, pure Python, in
+Blender's process) and starts this child only for a file its own reader refuses (header and
+parameters disagree) or when asked for ezc3d. Run isolated and without ``site`` (``python -I
+-S``), it is imported by name and its :func:`run` called (from its bytecode cache, where
+running it by path would compile it each time); the host hands its own ``sys.path`` over in
+``GAIT_C3D_SYS_PATH``, added to this one for ezc3d. It reads SOURCE and writes to stdout, with
+:func:`marshal.dump`, a dict of
 
-- ``data`` (backend ``python``): where the points are in SOURCE, checked against the file's
-  size: ``offset`` (bytes), ``frames``, ``markers``, ``frame_words`` (words a frame takes,
-  analog samples included), ``word`` (2 for integer storage, 4 for float), ``scale``
-  (POINT:SCALE) and the ``processor``. The importer decodes them with numpy in one pass
-  (:mod:`gait_analogy.c3d_points`): this process imports no more than ``math``, ``struct``,
-  ``marshal`` and the operating system's builtin module behind ``os`` (``os`` itself takes
-  0.8 ms to import), so it takes 7 to 8 ms where numpy alone took 0.1 s;
-- ``points`` (backend ``ezc3d``): ``(shape, bytes)`` of a (frames, markers, 3) float32 array
-  in this machine's byte order, coordinates in the file's units, NaN at gaps.
+- ``points``: ``(shape, bytes)`` of a (frames, markers, 3) float32 array in this machine's byte
+  order, coordinates in the file's units, NaN at gaps;
+- ``parameters``: the groups the importer uses, ``{GROUP: {NAME: [values in file order]}}``.
 
-BACKEND is ``python`` (the header and parameter section parsed here), ``ezc3d`` or ``auto``
-(``python``, then ezc3d for a file whose header and parameters disagree). The ``python`` path
-goes first: it reads any length (ezc3d 1.7.2 stops at 65,535 frames), Intel, DEC and MIPS files
-and float ``ANALOG:OFFSET``, and costs no import. Exit status 0 on success; 3 with a one-line
-reason on stderr when no backend can read the file; each refusal is printed to stderr as it
-happens, so that the parent can tell what was tried if ezc3d then dies. Nothing of
-``gait_analogy`` is imported, so that the script runs by path in any Python.
+Exit status 0 on success; 3 with a one-line reason on stderr when ezc3d cannot read the file.
+Nothing of ``gait_analogy`` is imported, so that it runs in any Python.
 """
 
 import marshal
-import math
-import struct
 import sys
 
 try:  # the builtin module behind os, imported at start where os is not
@@ -40,205 +25,17 @@ except ImportError:  # Windows
     import nt as _system
 
 EXIT_UNREADABLE = 3
-EZC3D_MAX_FRAMES = 65535
-PROCESSORS = {84: "intel", 85: "dec", 86: "mips"}
 # Groups the importer reads; the rest (analog channels, force plates) are not transferred.
 GROUPS = ("POINT", "TRIAL", "EVENT", "SUBJECTS", "SUBJECT", "PROCESSING", "MANUFACTURER")
 
 
 class Unreadable(Exception):
-    """The file cannot be read by this backend; the message says why."""
-
-
-def _floats(raw, processor):
-    """4-byte floats of ``processor`` ("intel", "dec" or "mips") in ``raw`` -> list of float.
-
-    DEC (VAX F) floats are IEEE floats with their 16-bit halves swapped, times 4."""
-    count = len(raw) // 4
-    if processor == "mips":
-        return list(struct.unpack(f">{count}f", raw[: 4 * count]))
-    if processor == "dec":
-        swapped = b"".join(raw[i + 2: i + 4] + raw[i: i + 2] for i in range(0, 4 * count, 4))
-        return [value / 4.0 for value in struct.unpack(f"<{count}f", swapped)]
-    return list(struct.unpack(f"<{count}f", raw[: 4 * count]))
-
-
-def read_header(path):
-    """The raw 512-byte header of ``path`` as a dict, with the processor of the parameter section.
-
-    Frame numbers are as stored (1-based); ``data_frames`` is the number of whole frames the
-    bytes after the data block's start can hold (points and analog samples).
-    """
-    with open(path, "rb") as handle:
-        head = handle.read(512)
-        if len(head) < 512 or head[1] != 0x50:
-            raise Unreadable("it does not start with a C3D header (byte 2 must be 0x50)")
-        parameter_block = head[0]
-        if parameter_block < 2:
-            raise Unreadable(f"the header points to parameter block {parameter_block}")
-        handle.seek((parameter_block - 1) * 512)
-        section = handle.read(4)
-        handle.seek(0, 2)
-        size = handle.tell()
-    if len(section) < 4 or section[3] not in PROCESSORS:
-        raise Unreadable("the parameter section does not name an Intel, DEC or MIPS processor")
-    processor = PROCESSORS[section[3]]
-    order = ">" if processor == "mips" else "<"
-    words = struct.unpack(order + "HHHHHHHHHHHH", head[:24])
-    point_count, analog_count, first, last = words[1], words[2], words[3], words[4]
-    scale = _floats(head[12:16], processor)[0]
-    data_block = words[8]
-    rate = _floats(head[20:24], processor)[0]
-    event_count = min(struct.unpack(order + "H", head[300:302])[0], 18)
-    times = _floats(head[304:304 + 4 * event_count], processor)
-    flags = head[376:376 + event_count]
-    events = [
-        (head[396 + 4 * i: 400 + 4 * i].decode("latin-1").strip(" \x00"), times[i])
-        for i in range(event_count)
-        if flags[i] and math.isfinite(times[i])
-    ]
-    word = 4 if scale < 0 else 2
-    frame_bytes = (4 * point_count + analog_count) * word
-    data_bytes = size - (max(data_block, 1) - 1) * 512
-    return {
-        "processor": processor,
-        "parameter_block": parameter_block,
-        "point_count": point_count,
-        "analog_count": analog_count,
-        "analog_per_frame": words[9],
-        "first_frame": first,
-        "last_frame": last,
-        "scale": scale,
-        "data_block": data_block,
-        "rate": rate,
-        "events": events,
-        "data_frames": max(data_bytes, 0) // frame_bytes if frame_bytes else 0,
-    }
-
-
-def _text(raw):
-    """Bytes of a name or string value -> str: UTF-8, else Latin-1; trailing blanks removed."""
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError:
-        text = raw.decode("latin-1")
-    return text.rstrip(" \x00")
-
-
-def _values(kind, dims, raw, processor):
-    """A parameter's values in file order: strings for type -1 (the first dimension is their
-    length), int for types 1 and 2 (signed), float for type 4."""
-    if kind == -1:
-        if not dims:
-            return []
-        length = dims[0]
-        return [_text(raw[i: i + length]) for i in range(0, len(raw), length)] if length else []
-    if kind == 4:
-        return _floats(raw, processor)
-    order = ">" if processor == "mips" else "<"
-    code = "b" if kind == 1 else "h"
-    return list(struct.unpack(f"{order}{len(raw) // kind}{code}", raw))
-
-
-def parameter_section(path, header):
-    """Walk the parameter section: ``{GROUP: {NAME: [values]}}`` (names upper case), or
-    Unreadable where an entry does not fit in the file.
-
-    ezc3d trusts a parameter's dimensions: a corrupted one makes it allocate gigabytes (12 GB
-    and 13 s for c3d.org's bad_parameter_section.c3d) before it gives up. Walked here first,
-    a corrupt section costs nothing. An entry may run past the section's declared block count
-    (Dance.c3d's does) but not past the data section or the end of the file.
-    """
-    processor = header["processor"]
-    order = ">" if processor == "mips" else "<"
-    first = (header["parameter_block"] - 1) * 512
-    with open(path, "rb") as handle:
-        handle.seek(first)
-        blocks = handle.read(4)[2]
-        ends = [512 * blocks]
-        if header["data_block"] > header["parameter_block"]:
-            ends.append((header["data_block"] - header["parameter_block"]) * 512)
-        handle.seek(first)
-        section = handle.read(max(ends))
-    names, entries = {}, []
-    position = 4
-    while position + 4 <= len(section):
-        where = f"the parameter section is corrupt at byte {first + position}"
-        length, group = struct.unpack("bb", section[position: position + 2])
-        if length == 0 or group == 0:
-            break
-        name_end = position + 2 + abs(length)
-        if name_end + 2 > len(section):
-            raise Unreadable(f"{where}: a name runs past the section")
-        name = _text(section[position + 2: name_end]).upper()
-        step, = struct.unpack(order + "h", section[name_end: name_end + 2])
-        body = name_end + 2
-        if group < 0:
-            names[-group] = name
-        else:
-            if body + 2 > len(section):
-                raise Unreadable(f"{where}: a parameter runs past the section")
-            kind, ndims = struct.unpack("bB", section[body: body + 2])
-            if kind not in (-1, 1, 2, 4) or ndims > 7:
-                raise Unreadable(f"{where}: a parameter has type {kind} and {ndims} dimensions")
-            dims = list(section[body + 2: body + 2 + ndims])
-            start = body + 2 + ndims
-            size = abs(kind) * math.prod(dims)
-            if start + size > len(section):
-                raise Unreadable(f"{where}: a parameter declares {size} bytes, more than the "
-                                 "section holds")
-            entries.append((group, name, kind, dims, section[start: start + size]))
-        if step == 0:
-            break
-        if step < 2:
-            raise Unreadable(f"{where}: an entry points backwards")
-        position = body + step - 2
-    parameters = {}
-    for group, name, kind, dims, raw in entries:
-        if group in names:
-            parameters.setdefault(names[group], {})[name] = _values(kind, dims, raw, processor)
-    return parameters
-
-
-def _first(parameters, group, name, default):
-    values = parameters.get(group, {}).get(name, [])
-    return values[0] if values and not isinstance(values[0], str) else default
-
-
-def data_layout(header, parameters):
-    """Where the points are (see the module docstring), once header and parameters are found to
-    agree on the point count, scale, rate and analog samples; else Unreadable."""
-    rate = _first(parameters, "POINT", "RATE", header["rate"])
-    checks = (
-        ("point count", header["point_count"],
-         _first(parameters, "POINT", "USED", header["point_count"]) % 65536),
-        ("scale factor", header["scale"], _first(parameters, "POINT", "SCALE", header["scale"])),
-        ("frame rate", header["rate"], rate),
-    )
-    if "ANALOG" in parameters:
-        analog_rate = _first(parameters, "ANALOG", "RATE", 0.0)
-        per_frame = analog_rate / rate if rate else 0.0
-        used = _first(parameters, "ANALOG", "USED", 0) % 65536
-        checks += (("analog rate", header["analog_per_frame"], per_frame),
-                   ("analog count", header["analog_count"], used * header["analog_per_frame"]))
-    for what, in_header, in_parameters in checks:
-        if in_header != in_parameters:
-            raise Unreadable(f"inconsistent {what}: {in_header} in the header, "
-                             f"{in_parameters} in the parameters")
-    return {
-        "offset": (max(header["data_block"], 1) - 1) * 512,
-        "frames": header["data_frames"],
-        "markers": header["point_count"],
-        "frame_words": 4 * header["point_count"] + header["analog_count"],
-        "word": 4 if header["scale"] < 0 else 2,
-        "scale": header["scale"],
-        "processor": header["processor"],
-    }
+    """ezc3d cannot read the file; the message says why."""
 
 
 def _limit_memory(size):
     """Cap this process's address space (where the OS allows) so that a corrupted count
-    cannot make a reader take the machine's memory: 4 GiB or 64 times the file, if more."""
+    cannot make ezc3d take the machine's memory: 4 GiB or 64 times the file, if more."""
     try:
         import resource
     except ImportError:  # Windows
@@ -251,8 +48,7 @@ def _limit_memory(size):
 
 
 def read_ezc3d(path):
-    """Read ``path`` with ezc3d: returns its points as ``(shape, bytes)`` (see the module
-    docstring) and the parameters of GROUPS."""
+    """Read ``path`` with ezc3d: the dict of the module docstring."""
     import os
 
     sys.path.extend(p for p in os.environ.get("GAIT_C3D_SYS_PATH", "").split(os.pathsep) if p)
@@ -280,47 +76,18 @@ def read_ezc3d(path):
                 group[name.upper()] = value.ravel(order="F").tolist()
             else:
                 group[name.upper()] = [str(v).rstrip(" \x00") for v in value]
-    return (points.shape, points.tobytes()), parameters
-
-
-ORDER = {"auto": ("python", "ezc3d"), "python": ("python",), "ezc3d": ("ezc3d",)}
-
-
-def read(path, backend):
-    """Read ``path`` with ``backend``; returns the dict of the module docstring."""
-    if backend not in ORDER:
-        raise Unreadable(f"unknown backend {backend!r}")
-    header = read_header(path)
-    parameters = parameter_section(path, header)
-    reasons = []
-    for name in ORDER[backend]:
-        meta = {"header": header, "reader": name}
-        try:
-            if name == "python":
-                meta["data"] = data_layout(header, parameters)
-            else:
-                meta["points"], meta["parameters"] = read_ezc3d(path)
-                frames = meta["points"][0][0]
-                if frames >= EZC3D_MAX_FRAMES and header["data_frames"] > frames:
-                    raise Unreadable(f"ezc3d: it reads at most {EZC3D_MAX_FRAMES} frames")
-        except Unreadable as error:
-            reasons.append(str(error))
-            print(error, file=sys.stderr, flush=True)
-            continue
-        meta.setdefault("parameters", {g: v for g, v in parameters.items() if g in GROUPS})
-        return meta
-    raise Unreadable("; ".join(reasons))
+    return {"points": (points.shape, points.tobytes()), "parameters": parameters}
 
 
 def main(argv):
-    backend, source = argv
-    # the answer goes to the stdout this process was given; whatever a reader library prints
-    # goes to stderr with the rest
+    source, = argv
+    # the answer goes to the stdout this process was given; whatever ezc3d prints goes to
+    # stderr with the rest
     answer = open(_system.dup(1), "wb")
     _system.dup2(2, 1)
     try:
         _limit_memory(_system.stat(source).st_size)
-        meta = read(source, backend)
+        meta = read_ezc3d(source)
     except (Unreadable, OSError, MemoryError) as error:
         print(str(error).replace("\n", " "), file=sys.stderr)
         return EXIT_UNREADABLE
@@ -330,15 +97,9 @@ def main(argv):
 
 
 def run(argv):
-    """:func:`main`, then the end of this process: at once unless ezc3d was loaded, as the
-    interpreter's teardown (1.3 ms of the child's 8) has nothing left to flush or close; a C++
-    library's buffered output is written by a normal exit."""
-    status = main(argv)
-    if "ezc3d" in sys.modules:
-        sys.exit(status)
-    sys.stdout.flush()
-    sys.stderr.flush()
-    _system._exit(status)
+    """:func:`main`, then the end of this process (a normal exit, which writes the C++
+    library's buffered output)."""
+    sys.exit(main(argv))
 
 
 if __name__ == "__main__":

@@ -1,7 +1,7 @@
-"""The data section of a C3D file decoded with numpy, where the reader child found it.
+"""The data section of a C3D file decoded with numpy, where the parameters say it is.
 
-The child (``c3d_child.py``) checks the header and parameters and says where the points are
-(``data``: offset, frames, markers, words per frame, word size, scale, processor); this module
+:func:`c3d_parameters.data_layout` checks the header and parameters and says where the points
+are (offset, frames, markers, words per frame, word size, scale, processor); this module
 reads those bytes in one call and decodes them in one pass. A layout that does not fit the file
 (it changed since the child read it) is an error, never a crash.
 """
@@ -23,7 +23,7 @@ def _dec_float(raw):
 
 
 def decode_points(path, layout):
-    """Points of the C3D file ``path`` at ``layout`` (the child's ``data``): (frames, markers,
+    """Points of the C3D file ``path`` at ``layout`` (``data_layout``'s): (frames, markers,
     3) float32 in the file's units, NaN where the residual word is negative (-1 and below for
     float storage) or a coordinate is not finite. Raises ValueError when the file is shorter
     than the layout."""

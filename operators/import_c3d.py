@@ -1,10 +1,10 @@
 """File > Import > Motion capture markers (.c3d), and drag and drop of .c3d files.
 
-``gait.import_c3d`` reads each file with :func:`gait_analogy.c3d.read_c3d` (in a child
-process, so a corrupted file gives an error, never a crash) and builds one collection per
-file with one animated empty per marker (:mod:`scene.markers`); events become timeline
-markers. Warnings about a file (frames declared and found, markers never seen, missing units)
-are reported, not hidden.
+``gait.import_c3d`` reads each file with :func:`gait_analogy.c3d.read_c3d` (its own pure
+Python reader, and ezc3d in a child process, so a corrupted file gives an error, never a
+crash) and builds one collection per file with one animated empty per marker
+(:mod:`scene.markers`); events become timeline markers. Warnings about a file (frames declared
+and found, markers never seen, missing units) are reported, not hidden.
 """
 
 import math

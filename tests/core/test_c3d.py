@@ -287,20 +287,30 @@ def test_missing_file(tmp_path):
         read_c3d(tmp_path / "absent.c3d")
 
 
+def refused_by_the_own_reader(path):
+    """A small C3D file at ``path`` whose header rate disagrees with POINT:RATE, which the own
+    reader refuses and ezc3d reads (in the reader child)."""
+    write_c3d(path, ["A"], np.zeros((3, 1, 3)), 120.0)
+    data = bytearray(path.read_bytes())
+    data[20:24] = struct.pack("<f", 119.0)
+    path.write_bytes(bytes(data))
+    return path
+
+
 def with_fake_reader(tmp_path, monkeypatch, code):
-    """A small good C3D file, and the reader child replaced by a script running ``code``."""
+    """A small C3D file that goes to ezc3d, and the reader child replaced by a script running
+    ``code``."""
     script = tmp_path / "reader.py"
     script.write_text(code)
     monkeypatch.setattr(c3d, "CHILD", script)
-    path = tmp_path / "walk.c3d"
-    write_c3d(path, ["A"], np.zeros((3, 1, 3)), 100.0)
-    return path
+    return refused_by_the_own_reader(tmp_path / "walk.c3d")
 
 
 def test_a_reader_killed_by_a_signal_is_an_error(tmp_path, monkeypatch):
     path = with_fake_reader(tmp_path, monkeypatch,
                             "import os, signal\nos.kill(os.getpid(), signal.SIGSEGV)\n")
-    with pytest.raises(GaitAnalogyError, match="killed by SIGSEGV") as error:
+    with pytest.raises(GaitAnalogyError, match="killed by SIGSEGV after inconsistent frame rate"
+                       ) as error:
         read_c3d(path)
     assert str(path) in str(error.value)
 
@@ -309,6 +319,17 @@ def test_a_reader_that_hangs_is_stopped(tmp_path, monkeypatch):
     path = with_fake_reader(tmp_path, monkeypatch, "import time\ntime.sleep(30)\n")
     with pytest.raises(GaitAnalogyError, match="longer than 1 s"):
         read_c3d(path, timeout=1.0)
+
+
+def test_a_file_the_own_reader_reads_starts_no_child(tmp_path, monkeypatch):
+    # the own reader is pure Python in this process: the child, which would die here, is for
+    # ezc3d alone
+    path = with_fake_reader(tmp_path, monkeypatch,
+                            "import os, signal\nos.kill(os.getpid(), signal.SIGSEGV)\n")
+    write_c3d(path, ["A"], np.zeros((3, 1, 3)), 100.0)
+    assert read_c3d(path).frame_count == 3
+    with pytest.raises(GaitAnalogyError, match="killed by SIGSEGV"):
+        read_c3d(path, backend="ezc3d")
 
 
 @pytest.mark.parametrize("up", ["+X", "-X", "+Y", "-Y", "+Z", "-Z"])
@@ -332,8 +353,7 @@ def test_the_core_does_not_import_bpy():
 def test_the_reader_child_keeps_its_bytecode_where_the_host_does(tmp_path, dont_write):
     # the child runs isolated (-I), which ignores the environment: it is told the host's
     # cache settings, and runs from its bytecode there instead of compiling itself each time
-    path = tmp_path / "walk.c3d"
-    write_c3d(path, ["A"], np.zeros((3, 1, 3)), 100.0)
+    path = refused_by_the_own_reader(tmp_path / "walk.c3d")
     cache = tmp_path / "cache"
     env = {"PATH": "/usr/bin:/bin", "PYTHONPYCACHEPREFIX": str(cache)}
     if dont_write:

@@ -1,7 +1,8 @@
 """Mutated and truncated copies of real C3D files: the host survives every one of them.
 
 Each copy gives a MarkerCapture or a GaitAnalogyError naming the file; anything else (another
-exception, a dead test process) fails. The reads run two at a time, as each is a child process.
+exception, a dead test process) fails. The reads run two at a time (those of ezc3d start a
+child process).
 """
 
 from collections import Counter
