@@ -9,13 +9,14 @@ measurement runs in a fresh process (so peak memory is its own):
 - scene: ``read_c3d`` then the scene build (one empty per marker, bulk keyframes) with bpy;
 - operator: ``bpy.ops.gait.import_c3d`` end to end, with its defaults (sampled points);
 - stages: the processor seconds of each stage of ``batch.py import``, sampled points and keys
-  (batch.py's imports, extension load, factory scene, reading with the reader child's own
+  (batch.py's imports, extension load, empty scene, reading with the reader child's own
   share (none where ezc3d is not needed), empties and curves, the scene's evaluation, save);
 - start to saved file, as a user runs it: ``batch.py import FILE --out FILE.blend
   --frame-rate SET`` with ``--keys CAPTURE`` (a key per frame) and ``--keys SAMPLES``
   (sampled points), beside the io_anim_c3d add-on (Mattias Fredriksson's, its own defaults:
-  an armature with a bone per marker, Bezier keys) run the same way in the same Python, the
-  three taking turns. Two spans of the same processes: the whole process, from its start to
+  an armature with a bone per marker, Bezier keys) run the same way in the same Python, from
+  the same empty scene (the factory startup file's datablocks removed), the three taking
+  turns. Two spans of the same processes: the whole process, from its start to
   its end (Blender's own start, 0.45 s of processor time, is in both), and the import, from
   just after ``import bpy`` (Blender up, no add-on or extension loaded yet) to the saved
   .blend: what a user waits for in Blender, where Blender is already running. The span ends
@@ -35,10 +36,10 @@ Usage: ``python benchmarks/import_c3d.py [--frames 300 1000 3000 10000 | --secon
 """
 
 import argparse
+import ast
 import json
 import os
 import resource
-import runpy
 import subprocess
 import sys
 import tempfile
@@ -85,8 +86,7 @@ def cpu_seconds(*who):
 def mark_bpy_imported(mark):
     """``import bpy``, then write to ``mark`` the monotonic clock and this process's processor
     seconds, where the import's span starts, and again once a .blend is saved (Blender's
-    ``save_post`` handler, kept across the factory reset that both importers' runs begin with),
-    where it ends."""
+    ``save_post`` handler), where it ends."""
     import bpy
 
     everything = (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)  # the reader child's too
@@ -102,20 +102,30 @@ def mark_bpy_imported(mark):
 
 
 def run_batch(mark, arguments):
-    """Run ``batch.py`` with ``arguments`` in this process after :func:`mark_bpy_imported`, as
-    ``python batch.py`` would: what ``runpy`` itself imports to run a file is imported before
-    the span starts."""
-    import pkgutil  # noqa: F401  (runpy.run_path's own import; python batch.py makes none)
-
+    """Run ``batch.py`` with ``arguments`` in this process as ``python batch.py`` would, the
+    import's span starting at its own ``import bpy`` (:func:`mark_bpy_imported`): Python
+    compiles the whole script before it runs its first line, and batch.py's statements before
+    ``import bpy`` (its standard library imports) run before it too."""
+    script = ROOT / "batch.py"
+    tree = ast.parse(script.read_bytes(), str(script))
+    first = next(i for i, node in enumerate(tree.body) if isinstance(node, ast.Import)
+                 and any(alias.name == "bpy" for alias in node.names))
+    before, after = (compile(ast.Module(body=part, type_ignores=[]), str(script), "exec")
+                     for part in (tree.body[:first], tree.body[first:]))
+    sys.argv = [str(script), *arguments]
+    namespace = {"__name__": "__main__", "__file__": str(script), "__builtins__": __builtins__}
+    exec(before, namespace)
     mark_bpy_imported(mark)
-    sys.argv = [str(ROOT / "batch.py"), *arguments]
-    runpy.run_path(sys.argv[0], run_name="__main__")
+    exec(after, namespace)
 
 
 def run_io_anim_c3d(folder, path, out, mark):
     """Import ``path`` with the io_anim_c3d add-on in ``folder`` and save ``out`` (a .blend)
-    after :func:`mark_bpy_imported`."""
+    after :func:`mark_bpy_imported`, into the empty scene that ``batch.py`` starts from (the
+    factory startup file's datablocks removed, as batch.py does)."""
     import importlib.util
+
+    import batch  # before the span: only its empty scene is used, as batch.py makes it
 
     mark_bpy_imported(mark)
     import bpy
@@ -126,7 +136,7 @@ def run_io_anim_c3d(folder, path, out, mark):
     sys.modules["io_anim_c3d"] = addon
     spec.loader.exec_module(addon)
     addon.register()
-    bpy.ops.wm.read_homefile(use_factory_startup=True, use_empty=True)
+    batch.remove_startup_datablocks()
     bpy.ops.import_anim.c3d(filepath=str(path), perf_mon=False)
     bpy.ops.wm.save_as_mainfile(filepath=str(out), check_existing=False)
 
@@ -148,14 +158,14 @@ def start_to_saved(command):
                 "peak_mb": peak_mb(), "blend_mb": out.stat().st_size / 1e6}
 
 
-STAGES = ("batch.py", "extension", "factory scene", "read", "reader child",
+STAGES = ("batch.py", "extension", "empty scene", "read", "reader child",
           "empties and curves", "depsgraph", "save")
 
 
 def stages(path, keys):
     """Processor seconds of each stage of ``batch.py import --frame-rate SET --keys KEYS`` on
     ``path``, done as it does them, in this process after ``import bpy``: batch.py's own
-    imports, loading the extension (module imports, registration), the factory scene, reading
+    imports, loading the extension (module imports, registration), the empty scene, reading
     (``read_c3d``: the reader child, of which its own processor time is "reader child", the
     transfer, decoding, conversion to metres), the empties and their curves, the scene's
     evaluation that ``bpy.ops`` runs after an operator, and the save."""
@@ -174,8 +184,10 @@ def stages(path, keys):
     done("batch.py")
     batch.load_extension()
     done("extension")
+    # as where batch.py starts as a script: this process holds the factory startup file
+    batch._factory_startup_as_loaded = bpy.app.factory_startup and not bpy.data.filepath
     batch.empty_scene()
-    done("factory scene")
+    done("empty scene")
     from gait_analogy_extension.gait_analogy.c3d import read_c3d
     from gait_analogy_extension.scene import markers
 
