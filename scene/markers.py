@@ -128,6 +128,9 @@ def build_markers(scene, capture, name, *, frames, rotation=None, scale=1.0, key
     frames = np.asarray(frames, dtype=np.float64)
     grid = whole_frames(frames) if keys != "CAPTURE" and len(frames) else None
     seen = capture.valid
+    # per marker, in one pass each over the capture: seen at all, throughout, first seen
+    seen_at_all, seen_throughout, first_seen = (
+        seen.any(axis=0), seen.all(axis=0), np.argmax(seen, axis=0))
     collection = bpy.data.collections.new(name)
     scene.collection.children.link(collection)
     diameter = capture.measurements.get("marker_diameter")
@@ -141,17 +144,16 @@ def build_markers(scene, capture, name, *, frames, rotation=None, scale=1.0, key
         empty["c3d_label"] = full_labels[index]
         empty["c3d_file"] = capture.source
         collection.objects.link(empty)
-        marker_seen = seen[:, index]
-        if not marker_seen.any():
+        if not seen_at_all[index]:
             empty.hide_viewport = empty.hide_render = True
         else:
             positions = capture.positions[:, index] @ transform  # (frames, 3) float32
-            empty.location = positions[np.argmax(marker_seen)]
+            empty.location = positions[first_seen[index]]
             title = name if action is None else f"{name}: {label}"
             action = animation.new_action(empty, title, share=action)
             _write_location(action, empty, label, frames, grid, positions, keys)
-            if not marker_seen.all():
-                key_index, hidden = _visibility_keys(marker_seen)
+            if not seen_throughout[index]:
+                key_index, hidden = _visibility_keys(seen[:, index])
                 for path in ("hide_viewport", "hide_render"):
                     animation.write_curve(action, empty, path, 0, frames[key_index], hidden,
                                           group=label, interpolation="CONSTANT")
