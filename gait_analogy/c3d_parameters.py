@@ -12,6 +12,9 @@ import math
 import struct
 
 PROCESSORS = {84: "intel", 85: "dec", 86: "mips"}
+# Entries (groups and parameters) a parameter section may hold: real files hold hundreds; a
+# corrupt one of 7-byte entries could hold millions, each a few hundred bytes of Python objects.
+MAX_ENTRIES = 100_000
 
 
 class Unreadable(Exception):
@@ -115,7 +118,8 @@ def parameter_section(path, header):
     ezc3d trusts a parameter's dimensions: a corrupted one makes it allocate gigabytes (12 GB
     and 13 s for c3d.org's bad_parameter_section.c3d) before it gives up. Walked here first,
     a corrupt section costs nothing. An entry may run past the section's declared block count
-    (Dance.c3d's does) but not past the data section or the end of the file.
+    (Dance.c3d's does) but not past the data section or the end of the file, and a section
+    holds at most MAX_ENTRIES entries.
     """
     processor = header["processor"]
     order = ">" if processor == "mips" else "<"
@@ -129,12 +133,15 @@ def parameter_section(path, header):
         handle.seek(first)
         section = handle.read(max(ends))
     names, entries = {}, []
-    position = 4
+    position, count = 4, 0
     while position + 4 <= len(section):
         where = f"the parameter section is corrupt at byte {first + position}"
         length, group = struct.unpack("bb", section[position: position + 2])
         if length == 0 or group == 0:
             break
+        count += 1
+        if count > MAX_ENTRIES:
+            raise Unreadable(f"{where}: it holds more than {MAX_ENTRIES} entries")
         name_end = position + 2 + abs(length)
         if name_end + 2 > len(section):
             raise Unreadable(f"{where}: a name runs past the section")

@@ -282,6 +282,24 @@ def test_files_that_are_not_c3d(tmp_path, content, message):
     assert str(path) in str(error.value)
 
 
+def test_a_parameter_section_of_too_many_entries_is_an_error(tmp_path):
+    # read in this process: a corrupt section of millions of tiny entries must not take
+    # gigabytes of Blender's memory
+    entries = 100_001
+    entry = struct.pack("<bbsh", 1, 1, b"A", 4) + struct.pack("<bB", 1, 0)  # 7 bytes, no data
+    section = bytes([1, 80, 0, 84]) + entry * entries
+    blocks = -(-len(section) // 512)
+    header = bytearray(512)
+    header[0], header[1] = 2, 0x50
+    # 1 point, no analog channels, frame 1 to 1, float storage, data after the section, 100 Hz
+    struct.pack_into("<HHHHHfHHf", header, 2, 1, 0, 1, 1, 0, -1.0, 2 + blocks, 0, 100.0)
+    path = tmp_path / "many.c3d"
+    path.write_bytes(bytes(header) + section.ljust(512 * blocks, b"\0") + bytes(512))
+    with pytest.raises(GaitAnalogyError, match="more than 100000 entries") as error:
+        read_c3d(path)
+    assert str(path) in str(error.value)
+
+
 def test_missing_file(tmp_path):
     with pytest.raises(GaitAnalogyError, match="no such file"):
         read_c3d(tmp_path / "absent.c3d")
