@@ -91,16 +91,19 @@ def test_the_travel_keeps_what_repeats_in_every_stride_not_what_differs(labrador
 def test_the_trunks_roll_with_the_stride_moves_to_bs_phase(labrador):
     """b(t) of the root's roll: 3 degrees with A's stride phase, where A's phase at B's
     frames leads B's by a fifth of a stride (a pose alignment of two unlike walks), plus a
-    steady change of 1 degree a stride. The roll comes at B's phase (within 0.05 degree
-    RMS), the steady change stays; with a lead of 0.03 of a stride (the footfalls' own
-    precision) b(t) stays as it is, as do the other DOFs' b(t)."""
+    steady change of 1 degree a stride; then with that lead wandering by 0.1 of a stride
+    along the walk. The roll comes at B's phase (within 0.05 degree RMS), the steady change
+    stays; with a lead of 0.03 of a stride (the footfalls' own precision) b(t) stays as it
+    is, as do the other DOFs' b(t)."""
     frames = np.arange(labrador.frames, dtype=np.float64)
     phase = frames / 50.0
     roll = labrador.index(f"{labrador.root}.rot_x")
     b = np.random.default_rng(5).normal(size=labrador.values.shape)
     steady = phase - phase.mean()
     spatial = analogy.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
-    for lead, expected in ((0.2, 3 * np.sin(2 * np.pi * phase)), (0.03, None)):
+    wandering = 0.2 + 0.1 * np.sqrt(2) * np.sin(2 * np.pi * frames / frames[-1])
+    for lead, expected in ((0.2, 3 * np.sin(2 * np.pi * phase)),
+                           (wandering, 3 * np.sin(2 * np.pi * phase)), (0.03, None)):
         b[:, roll] = 3 * np.sin(2 * np.pi * (phase + lead)) + steady
         moved = analogy.root_turns_at_phase(spatial, labrador, phase + lead, phase)
         if expected is None:
@@ -160,6 +163,41 @@ def test_a_limbs_change_is_made_by_bs_own_swing(labrador):
     b, _, result = made((0.035, 0.03))
     np.testing.assert_array_equal(result.b, b)
     np.testing.assert_array_equal(result.a, 1.0)
+
+
+def test_the_limbs_are_judged_by_their_lag_together(labrador):
+    """Four limbs, A's at B's frames each swinging some share of a stride off B's. As on the
+    uncut real sessions (0.155, 0.10, 0.095 and 0.115 of a stride: 0.13 together) and on a
+    stretch where every limb is a little under a tenth (0.095, 0.095, 0.09, 0.095), every
+    limb's change is made by B's own swing; as on the noisy marker captures (0.04, 0.01,
+    0.03, 0.01: 0.02 together) or with every limb within 0.05, the change stays as it is.
+    Each side of the cut-off by 0.02 of a stride is decided the same way."""
+    frames = np.arange(labrador.frames, dtype=np.float64)
+    phase = 3 * frames / labrador.frames + 0.3  # three strides
+    limbs = (("thigh_L", "shin_L"), ("scapula_L", "upper_arm_L"), ("thigh_R", "shin_R"),
+             ("scapula_R", "upper_arm_R"))
+
+    def changed(lags):
+        values = labrador.values.copy()
+        healthy, affected = values.copy(), values.copy()
+        for limb, lag in zip(limbs, lags, strict=True):
+            for k, column in enumerate(labrador.index(f"{joint}.rot_{axis}")
+                                       for joint in limb for axis in "xyz"):
+                values[:, column] = 20 * np.sin(2 * np.pi * phase + k)
+                healthy[:, column] = 30 * np.sin(2 * np.pi * (phase + lag) + k)
+                affected[:, column] = 0.7 * healthy[:, column] + 2
+        b = np.random.default_rng(3).normal(size=values.shape)
+        spatial = analogy.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
+        result = analogy.limbs_at_their_phase(spatial, labrador.with_values(values), healthy,
+                                              affected, phase, limbs)
+        return not np.array_equal(result.b, b)
+
+    assert changed((-0.155, -0.10, -0.095, -0.115))
+    assert changed((0.095, 0.095, 0.09, 0.095))
+    assert not changed((-0.04, 0.01, -0.03, 0.01))
+    assert not changed((0.05, 0.05, 0.05, 0.05))
+    assert changed((analogy.LIMB_LAG + 0.02,) * 4)
+    assert not changed((analogy.LIMB_LAG - 0.02,) * 4)
 
 
 def test_a_still_dof_gets_the_constant_change(labrador):
@@ -319,6 +357,58 @@ def test_known_condition_is_recovered_on_another_breed(labrador, shepherd, condi
     duration_error = 100 * (result.duration / truth.duration - 1)
     assert error < max_degrees, f"{condition}: {error:.2f} degrees RMS against the true B'"
     assert abs(duration_error) < 1.5, f"{condition}: duration off by {duration_error:+.2f} %"
+
+
+def _root_columns(motion):
+    return [motion.index(f"{motion.root}.rot_{axis}") for axis in "xyz"]
+
+
+def _on_a_curve(motion, degrees):
+    """``motion`` walking an S-curve: its steps and root turned about the vertical by up to
+    ``degrees`` either side, one full wave over the walk; and that turn (radians, (frames,))."""
+    turn = np.radians(degrees) * np.sin(2 * np.pi * np.arange(motion.frames) / (motion.frames - 1))
+    values = motion.values.copy()
+    travel = [motion.index(f"{motion.root}.loc_{axis}") for axis in "xy"]
+    steps = np.diff(values[:, travel], axis=0)
+    c, s = np.cos(turn[:-1]), np.sin(turn[:-1])
+    steps = np.column_stack([c * steps[:, 0] - s * steps[:, 1], s * steps[:, 0] + c * steps[:, 1]])
+    values[:, travel] = values[0, travel] + np.vstack([np.zeros(2), np.cumsum(steps, axis=0)])
+    root = _root_columns(motion)
+    values[:, root] = skeleton.euler_from_rotations(
+        Rotation.from_rotvec(np.outer(turn, [0.0, 0.0, 1.0]))
+        * skeleton.rotations_from_euler(values[:, root]))
+    return motion.with_values(values), turn
+
+
+def _pitched(motion, turn, degrees):
+    """``motion`` with its trunk pitched nose-down by ``degrees`` about the dog's left, the
+    left of its travel turned by ``turn`` (radians, (frames,)) from +Y."""
+    values = motion.values.copy()
+    root = _root_columns(motion)
+    left = np.column_stack([-np.sin(turn), np.cos(turn), np.zeros_like(turn)])
+    values[:, root] = skeleton.euler_from_rotations(
+        Rotation.from_rotvec(left * np.radians(degrees))
+        * skeleton.rotations_from_euler(values[:, root]))
+    return motion.with_values(values)
+
+
+def test_a_turning_dogs_trunk_pitch_reaches_b_about_bs_own_left(labrador, shepherd):
+    """A walks an S-curve, its travel turning 40 degrees either side of its heading; the
+    condition pitches its trunk 3 degrees nose-down about the dog's own left. B' of the
+    German Shepherd walking straight has its root within 0.25 degree RMS of B pitched 3
+    degrees about B's left (the root's pose-space curves fitted as they are: 0.74, the pitch
+    taken in part for a roll where A's travel turned)."""
+    lab, gsd = synthetic.breed("labrador"), synthetic.breed("german_shepherd")
+    size = synthetic.relative_size(gsd) / synthetic.relative_size(lab)
+    healthy, turn = _on_a_curve(labrador, 40.0)
+    affected = _pitched(healthy, turn, 3.0)
+    truth = _pitched(shepherd, np.zeros(shepherd.frames), 3.0)
+    result = analogy.synthesize(scale_locations(healthy, size), scale_locations(affected, size),
+                                shepherd).motion
+    assert result.frames == truth.frames
+    off = skeleton.rotations_from_euler(truth.values[:, _root_columns(truth)]) * \
+        skeleton.rotations_from_euler(result.values[:, _root_columns(result)]).inv()
+    assert np.degrees(np.sqrt(np.mean(off.magnitude() ** 2))) < 0.25
 
 
 def test_a_slower_affected_dog_gives_a_longer_b_prime(labrador, golden):
