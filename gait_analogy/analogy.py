@@ -48,8 +48,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.linalg import solveh_banded
+from scipy.ndimage import gaussian_filter1d
 
-from . import cut_ends, limb_rhythm, pose_space, timewarp
+from . import body_turns, cut_ends, limb_rhythm, pose_space, timewarp
 from .errors import GaitAnalogyError
 from .motion import Motion, analysed_together, from_analysis_space, moved
 
@@ -206,7 +207,8 @@ class Synthesis:
 def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
                weights: Weights = Weights(), max_slope: int = 2,
                stride_phases: tuple | None = None, limbs=None,
-               free_ends: tuple = ((0, 0), (0, 0)), sessions_apart: bool = False) -> Synthesis:
+               free_ends: tuple = ((0, 0), (0, 0)), sessions_apart: bool = False,
+               stances: tuple | None = None) -> Synthesis:
     """Make B' from A (healthy), A' (affected) and B (target), all with the same DOFs.
 
     The motions are taken as they are (crop them to corresponding strides first). A and A'
@@ -228,8 +230,16 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     ``sessions_apart``: A and A' were rebuilt from two sessions of markers on the dog (their
     skeletons differ): A' is aligned to A about its own mean pose, and A' to A and A to B
     without the limbs' short end segments (:func:`session_features`).
+    ``stances``: optionally where each paw (LH, LF, RH, RF) of A and of B is on the ground,
+    (frames_A, 4) and (frames_B, 4), 1 in stance and 0 in swing (the footfalls' contacts);
+    with them and ``limbs``, a hind limb's change made by its own motion is made separately
+    in its stance and its swing (:func:`change_by_stance_and_swing`).
     """
     used = ((0, healthy.frames - 1), (0, affected.frames - 1))
+    if stances is not None and (len(stances[0]) != healthy.frames
+                                or len(stances[1]) != target.frames):
+        raise ValueError(f"stances of {len(stances[0])} and {len(stances[1])} frames for "
+                         f"motions of {healthy.frames} and {target.frames}")
     apart = (limbs or ()) if sessions_apart else None  # the limbs whose ends are left out
     prepared_target = _prepared_target(target, apart)
     if any(free_ends[0]) or any(free_ends[1]):
@@ -238,6 +248,8 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
             None if stride_phases is None else stride_phases[0], apart)
         if stride_phases is not None:
             stride_phases = (phase, stride_phases[1])
+        if stances is not None:
+            stances = (np.asarray(stances[0])[used[0][0]:used[0][1] + 1], stances[1])
     b_motion, travel, b_reference, _ = prepared_target
     a_motion, a2_motion, (a_shape, b_shape, a_features, a2_features) = _prepared(
         healthy, affected, prepared_target, apart)
@@ -260,15 +272,22 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
             np.interp(healthy_time, np.arange(a_motion.frames), affected_on_healthy))[:, carried]
     spatial = fit(warped_healthy, warped_affected, weights=weights, fps=b_motion.fps,
                   min_scale_share=SCALE_SHARE)
+    spatial = root_change_in_body_axes(spatial, b_motion, warped_healthy, warped_affected,
+                                       np.interp(healthy_time, np.arange(a_motion.frames),
+                                                 body_turns.travel_yaw(a_motion)))
     if stride_phases is not None:
         spatial = travel_over_strides(spatial, b_motion, stride_phases[1])
         spatial = change_over_strides(spatial, b_motion, stride_phases[1])
         spatial = root_turns_at_phase(spatial, b_motion, np.interp(
             healthy_time, np.arange(a_motion.frames), stride_phases[0]), stride_phases[1])
         if limbs:
+            on_b = None if stances is None else (
+                stance_weights(stances[0], a_motion.fps, healthy_time),
+                stance_weights(stances[1], b_motion.fps))
             spatial = limbs_at_their_phase(spatial, b_motion, warped_healthy,
-                                           warped_affected, stride_phases[1], limbs)
-    aligned_result = spatial.apply(b_motion.values)
+                                           warped_affected, stride_phases[1], limbs,
+                                           stances=on_b)
+    aligned_result = root_turned_in_body_axes(spatial, b_motion)
     if stride_phases is None:
         # A's seconds in B's: a change of rhythm within A's strides carries over in proportion
         # to B's strides, not as so many of A's seconds.
@@ -417,30 +436,74 @@ def root_turns_at_phase(spatial: Fit, motion: Motion, healthy_phase: np.ndarray,
     B's frames through that alignment, ``phase`` (frames_B,) B's own (strides). Where the
     two differ on average by more than the footfalls' own precision (``PHASE_PRECISION``),
     the root's b(t) is fitted by least squares as a linear trend and the first four
-    harmonics of A's phase, and those harmonics are taken again at A's phase moved by the
-    mean difference; the rest of b(t) stays as it is. Only the steady lead is moved: from
-    footfall to footfall the phase of a noisy capture jitters by a few hundredths of a
-    stride, where the pose alignment is the steadier.
+    harmonics of A's phase, and those harmonics are played again at B's phase, frame by
+    frame: the alignment's lead wanders along the walk (on the uncut real sessions 0.215 of
+    a stride, 0.085 RMS about that), and moving them by the mean lead alone left the trunk's
+    roll up to a tenth of a stride off. The rest of b(t) stays as it is. Within that
+    precision nothing is moved: from footfall to footfall the phase of a noisy capture
+    jitters by a few hundredths of a stride, where the pose alignment is the steadier.
     """
     healthy_phase = np.asarray(healthy_phase, dtype=np.float64)
-    lead = np.angle(np.mean(np.exp(2j * np.pi * (healthy_phase - np.asarray(phase)))))
-    lead /= 2 * np.pi
+    phase = np.asarray(phase, dtype=np.float64)
+    lead = np.angle(np.mean(np.exp(2j * np.pi * (healthy_phase - phase)))) / (2 * np.pi)
     names = [f"{motion.root}.rot_{axis}" for axis in "xyz"]
     if abs(lead) <= PHASE_PRECISION or names[0] not in motion.dof_names:
         return spatial
     columns = [motion.index(name) for name in names]
     b = spatial.b.copy()
-    b[:, columns] += _moved_by(b[:, columns], healthy_phase, lead)
+    b[:, columns] += _played_at(b[:, columns], healthy_phase, phase)
     return Fit(a=spatial.a, b=b, source_mean=spatial.source_mean)
+
+
+def root_change_in_body_axes(spatial: Fit, motion: Motion, healthy: np.ndarray,
+                             affected: np.ndarray, healthy_yaw: np.ndarray, /) -> Fit:
+    """``spatial`` with the root's rotation change as a turn in the body's axes
+    (:mod:`body_turns`) where the fit carries it as a change, not a scale (a = 1 in the
+    root's three rotation DOFs): b(t) there the turn from A to A' at B's frames in A's axes
+    of travel. ``healthy`` and ``affected`` (frames_B, dofs) are A and A' at B's frames,
+    ``healthy_yaw`` (frames_B,) A's direction of travel there (:func:`body_turns.travel_yaw`);
+    ``motion`` (B) names the columns. Play it with :func:`root_turned_in_body_axes`.
+
+    Where a scale of the root's rotation explains A''s change (:data:`SCALE_SHARE`; the
+    made-up hip dysplasia's wider roll), it stays a scale of B's own rotation vectors: with
+    B = A, B' is then A' within a millimetre, as the curves fitted as they are give it.
+    """
+    columns = _turned_root_columns(spatial, motion)
+    if columns is None:
+        return spatial
+    b = spatial.b.copy()
+    b[:, columns] = body_turns.change_in_body_axes(healthy[:, columns], affected[:, columns],
+                                                   healthy_yaw)
+    return Fit(a=spatial.a, b=b, source_mean=spatial.source_mean)
+
+
+def root_turned_in_body_axes(spatial: Fit, motion: Motion, /) -> np.ndarray:
+    """``spatial`` applied to B (``motion``, pose space), the root's rotation turned by its
+    b(t) in B's own axes of travel where :func:`root_change_in_body_axes` made it a turn:
+    (frames_B, dofs)."""
+    values = spatial.apply(motion.values)
+    columns = _turned_root_columns(spatial, motion)
+    if columns is not None:
+        values[:, columns] = body_turns.turned_in_body_axes(
+            motion.values[:, columns], spatial.b[:, columns], body_turns.travel_yaw(motion))
+    return values
+
+
+def _turned_root_columns(spatial, motion):
+    """The root's rotation columns where ``spatial`` carries no scale of them, else None."""
+    columns = body_turns.root_rotation_columns(motion)
+    return None if columns is None or np.any(spatial.a[:, columns] != 1.0) else columns
 
 
 PHASE_PRECISION = 0.05  # strides: footfall phases and a pose alignment agree to about this
 
 
 def limbs_at_their_phase(spatial: Fit, motion: Motion, healthy: np.ndarray,
-                         affected: np.ndarray, phase: np.ndarray, limbs, /) -> Fit:
+                         affected: np.ndarray, phase: np.ndarray, limbs, /, *,
+                         stances: tuple | None = None) -> Fit:
     """``spatial`` with the change of every limb made by B's own motion of that limb
-    (:func:`change_by_own_motion`) where the pose alignment put a limb off B's in its swing.
+    (:func:`change_by_own_motion`) where the pose alignment put the limbs off B's in their
+    swing.
 
     b(t) is on B's frames through the pose alignment of A onto B, which matches whole poses:
     two unlike walks keep other lags between their limbs (on the shared real dog a slow,
@@ -448,31 +511,48 @@ def limbs_at_their_phase(spatial: Fit, motion: Motion, healthy: np.ndarray,
     one: the alignment put A's limbs 0.1 to 0.2 of a stride off B's in their swing), and a
     change of a limb's swing came at another moment of B's. ``healthy`` and ``affected``
     (frames_B, dofs) are A and A' at B's frames (the pose alignment), ``phase`` (frames_B,)
-    B's stride phase, ``limbs`` the joint names of each limb. Per limb, its rotations in A
-    and in B, each DOF over its spread, are taken as a linear trend and the first four
-    harmonics of B's phase (least squares); the lag is the share of a stride, within half a
-    stride, by which B's cycle best matches A's (least squares over a stride, to 1/200 of a
-    stride). Where a limb's lag exceeds :data:`LIMB_LAG`, the alignment does not match the
-    two walks' limbs, and every limb's DOFs get a = 1 and b(t) the change as A's own motion
-    of each DOF makes it, played on B's. With less than a whole stride of B, or every lag
-    within :data:`LIMB_LAG`, ``spatial`` is returned as it is.
+    B's stride phase, ``limbs`` the joint names of each limb. The limbs' rotations in A and
+    in B, each DOF over its spread, are taken as a linear trend and the first four harmonics
+    of B's phase (least squares); their lag is the share of a stride, within half a stride,
+    by which B's cycle of every limb's DOFs together best matches A's (least squares over a
+    stride, to 1/200 of a stride): one figure over all the limbs, which a limb's own noise
+    moves less than its own lag. Where it exceeds :data:`LIMB_LAG`, the alignment does not
+    match the two walks' limbs, and every limb's DOFs get a = 1 and b(t) the change as A's
+    own motion of each DOF makes it, played on B's. With less than a whole stride of B, or
+    the lag within :data:`LIMB_LAG`, ``spatial`` is returned as it is.
+    ``stances``: optionally A's and B's stance weights on B's frames, (frames_B, 4) each
+    (:func:`stance_weights`; paws LH, LF, RH, RF, the order of ``limbs``): the hind limbs'
+    change is then made separately in stance and in swing (:func:`change_by_stance_and_swing`).
+    Not the fore limbs': on the shared real dog their change followed the pelvis hiked with
+    the lame hind's stance (held by the planted fore paw), which comes at another moment of
+    another walk's fore stance, and B' of an uncut session lost a twentieth of the condition
+    recovered.
     """
     phase = np.asarray(phase, dtype=np.float64)
     if phase[-1] - phase[0] < 1:
         return spatial
     columns = [[motion.index(f"{joint}.rot_{axis}") for joint in limb for axis in "xyz"
                 if f"{joint}.rot_{axis}" in motion.dof_names] for limb in limbs]
-    columns = [limb for limb in columns if limb]
     source, target = np.asarray(healthy), motion.values
-    if not any(abs(_cycle_lag(source[:, limb], target[:, limb], phase)) > LIMB_LAG
-               for limb in columns):
+    every = [column for limb in columns for column in limb]
+    if not every or abs(_cycle_lag(source[:, every], target[:, every], phase)) <= LIMB_LAG:
         return spatial
     a, b = spatial.a.copy(), spatial.b.copy()
-    for limb in columns:
+    for paw, limb in enumerate(columns):
+        if not limb:
+            continue
         a[:, limb] = 1.0
-        b[:, limb] = change_by_own_motion(source[:, limb], np.asarray(affected)[:, limb],
-                                          target[:, limb])
+        if stances is not None and paw in _HIND:
+            b[:, limb] = change_by_stance_and_swing(
+                source[:, limb], np.asarray(affected)[:, limb], target[:, limb],
+                stances[0][:, paw], stances[1][:, paw])
+        else:
+            b[:, limb] = change_by_own_motion(source[:, limb], np.asarray(affected)[:, limb],
+                                              target[:, limb])
     return Fit(a=a, b=b, source_mean=spatial.source_mean)
+
+
+_HIND = (0, 2)  # the hind paws' places in LH, LF, RH, RF
 
 
 def change_by_own_motion(healthy: np.ndarray, affected: np.ndarray, target: np.ndarray,
@@ -497,15 +577,74 @@ def change_by_own_motion(healthy: np.ndarray, affected: np.ndarray, target: np.n
     return change
 
 
+def change_by_stance_and_swing(healthy: np.ndarray, affected: np.ndarray,
+                               target: np.ndarray, healthy_stance: np.ndarray,
+                               target_stance: np.ndarray, /) -> np.ndarray:
+    """The change (frames_B, k) of B's motion ``target`` (frames_B, k) where each DOF changes
+    with its own motion as in A, and differently in the limb's stance and in its swing: as
+    :func:`change_by_own_motion` (A' and A as ``affected`` and ``healthy``, (frames, k)), but
+    the constant and the scale of A's curve fitted for A's stance and for A's swing
+    (``healthy_stance`` (frames,), 1 in stance, 0 in swing, blended between) and played on B's
+    stance and swing (``target_stance`` (frames_B,)); one lead for both.
+
+    A paw kept planted, a hip's range cut through the stance or a swing shortened changes a
+    limb by so many degrees through its stance and otherwise in its swing; B, walking with
+    each paw down longer than A, gets the stance's change through its own longer stance. A
+    DOF keeps the change of :func:`change_by_own_motion` unless the split leaves at most
+    :data:`SPLIT_GAIN` of the squared residual that a single fit leaves on A: A's frames
+    follow one another closely, and a split that explains little of them follows their noise.
+    """
+    change = np.empty(np.shape(target))
+    for k in range(change.shape[1]):
+        delta = affected[:, k] - healthy[:, k]
+        fits = []
+        for columns, played in ((_own_motion(healthy[:, k]), _own_motion(target[:, k])),
+                                (_split(_own_motion(healthy[:, k]), healthy_stance),
+                                 _split(_own_motion(target[:, k]), target_stance))):
+            coefficients = np.linalg.lstsq(columns, delta, rcond=None)[0]
+            fits.append((np.sum((columns @ coefficients - delta) ** 2), played @ coefficients))
+        (single_residual, single), (residual, split) = fits
+        change[:, k] = split if residual <= SPLIT_GAIN * single_residual else single
+    return change
+
+
+SPLIT_GAIN = 0.3  # share of the single fit's squared residual a stance/swing split must reach
+
+
+def _split(own, stance):
+    """Own-motion columns (frames, 3) (:func:`_own_motion`) as (frames, 5): the constant and
+    the curve once weighted by ``stance`` (frames,) and once by the swing, one rate."""
+    stance = stance[:, None]
+    return np.hstack([own[:, :2] * stance, own[:, :2] * (1 - stance), own[:, 2:]])
+
+
+def stance_weights(contact: np.ndarray, fps: float, times: np.ndarray | None = None
+                   ) -> np.ndarray:
+    """Stance weights (frames, 4), 1 in stance and 0 in swing, from paw contacts (frames, 4)
+    (booleans or 0/1) blended over :data:`STANCE_BLEND` seconds at touchdown and lift-off, at
+    fractional frames ``times`` (k,) (then (k, 4)) or at every frame."""
+    contact = np.asarray(contact, dtype=np.float64)
+    blended = np.clip(gaussian_filter1d(contact, STANCE_BLEND * fps, axis=0, mode="nearest"),
+                      0.0, 1.0)
+    if times is None:
+        return blended
+    frames = np.arange(contact.shape[0], dtype=np.float64)
+    return np.column_stack([np.interp(times, frames, column) for column in blended.T])
+
+
+STANCE_BLEND = 0.05  # s: a paw's stance blended in and out over this
+
+
 def _own_motion(curve):
     """(frames, 3) columns of one DOF's curve (frames,): a constant, the curve about its mean
     and its rate of change per frame."""
     return np.column_stack([np.ones_like(curve), curve - curve.mean(), np.gradient(curve)])
 
 
-# strides: a limb's lag moved; the pose alignment and B's phase put limbs within 0.035 of a
-# stride of each other on captures cut at strides, within 0.055 on noisy marker captures.
-LIMB_LAG = 0.1
+# strides: the limbs' lag together beyond which the pose alignment did not match the two
+# walks' limbs: 0.13 on the uncut real sessions (each limb 0.095 to 0.155), at most 0.01 on
+# every other case (cut at strides, made-up, marker captures; each limb up to 0.04).
+LIMB_LAG = 0.07
 _LAGS = np.linspace(-0.5, 0.5, 201)  # strides: the lags :func:`_cycle_lag` tries
 _CYCLE = np.linspace(0.0, 1.0, 200, endpoint=False)  # phases of a stride it compares
 
@@ -541,10 +680,11 @@ def _repeating(values, phase):
     return np.linalg.lstsq(design, values, rcond=None)[0][2:]
 
 
-def _moved_by(values, phase, lead):
+def _played_at(values, phase, at):
     """What to add to ``values`` (frames, k) so that what their harmonics of the stride
-    ``phase`` (frames,) (:func:`_repeating`) held at phase p comes at p + ``lead`` (strides)."""
-    return (_stride_waves(phase - lead, _HARMONICS) - _stride_waves(phase, _HARMONICS)) \
+    ``phase`` (frames,) (:func:`_repeating`) held at each frame's phase comes at that frame's
+    phase ``at`` (frames,) instead."""
+    return (_stride_waves(at, _HARMONICS) - _stride_waves(phase, _HARMONICS)) \
         @ _repeating(values, phase)
 
 

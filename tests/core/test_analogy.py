@@ -91,16 +91,19 @@ def test_the_travel_keeps_what_repeats_in_every_stride_not_what_differs(labrador
 def test_the_trunks_roll_with_the_stride_moves_to_bs_phase(labrador):
     """b(t) of the root's roll: 3 degrees with A's stride phase, where A's phase at B's
     frames leads B's by a fifth of a stride (a pose alignment of two unlike walks), plus a
-    steady change of 1 degree a stride. The roll comes at B's phase (within 0.05 degree
-    RMS), the steady change stays; with a lead of 0.03 of a stride (the footfalls' own
-    precision) b(t) stays as it is, as do the other DOFs' b(t)."""
+    steady change of 1 degree a stride; then with that lead wandering by 0.1 of a stride
+    along the walk. The roll comes at B's phase (within 0.05 degree RMS), the steady change
+    stays; with a lead of 0.03 of a stride (the footfalls' own precision) b(t) stays as it
+    is, as do the other DOFs' b(t)."""
     frames = np.arange(labrador.frames, dtype=np.float64)
     phase = frames / 50.0
     roll = labrador.index(f"{labrador.root}.rot_x")
     b = np.random.default_rng(5).normal(size=labrador.values.shape)
     steady = phase - phase.mean()
     spatial = analogy.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
-    for lead, expected in ((0.2, 3 * np.sin(2 * np.pi * phase)), (0.03, None)):
+    wandering = 0.2 + 0.1 * np.sqrt(2) * np.sin(2 * np.pi * frames / frames[-1])
+    for lead, expected in ((0.2, 3 * np.sin(2 * np.pi * phase)),
+                           (wandering, 3 * np.sin(2 * np.pi * phase)), (0.03, None)):
         b[:, roll] = 3 * np.sin(2 * np.pi * (phase + lead)) + steady
         moved = analogy.root_turns_at_phase(spatial, labrador, phase + lead, phase)
         if expected is None:
@@ -162,6 +165,41 @@ def test_a_limbs_change_is_made_by_bs_own_swing(labrador):
     np.testing.assert_array_equal(result.a, 1.0)
 
 
+def test_the_limbs_are_judged_by_their_lag_together(labrador):
+    """Four limbs, A's at B's frames each swinging some share of a stride off B's. As on the
+    uncut real sessions (0.155, 0.10, 0.095 and 0.115 of a stride: 0.13 together) and on a
+    stretch where every limb is a little under a tenth (0.095, 0.095, 0.09, 0.095), every
+    limb's change is made by B's own swing; as on the noisy marker captures (0.04, 0.01,
+    0.03, 0.01: 0.02 together) or with every limb within 0.05, the change stays as it is.
+    Each side of the cut-off by 0.02 of a stride is decided the same way."""
+    frames = np.arange(labrador.frames, dtype=np.float64)
+    phase = 3 * frames / labrador.frames + 0.3  # three strides
+    limbs = (("thigh_L", "shin_L"), ("scapula_L", "upper_arm_L"), ("thigh_R", "shin_R"),
+             ("scapula_R", "upper_arm_R"))
+
+    def changed(lags):
+        values = labrador.values.copy()
+        healthy, affected = values.copy(), values.copy()
+        for limb, lag in zip(limbs, lags, strict=True):
+            for k, column in enumerate(labrador.index(f"{joint}.rot_{axis}")
+                                       for joint in limb for axis in "xyz"):
+                values[:, column] = 20 * np.sin(2 * np.pi * phase + k)
+                healthy[:, column] = 30 * np.sin(2 * np.pi * (phase + lag) + k)
+                affected[:, column] = 0.7 * healthy[:, column] + 2
+        b = np.random.default_rng(3).normal(size=values.shape)
+        spatial = analogy.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
+        result = analogy.limbs_at_their_phase(spatial, labrador.with_values(values), healthy,
+                                              affected, phase, limbs)
+        return not np.array_equal(result.b, b)
+
+    assert changed((-0.155, -0.10, -0.095, -0.115))
+    assert changed((0.095, 0.095, 0.09, 0.095))
+    assert not changed((-0.04, 0.01, -0.03, 0.01))
+    assert not changed((0.05, 0.05, 0.05, 0.05))
+    assert changed((analogy.LIMB_LAG + 0.02,) * 4)
+    assert not changed((analogy.LIMB_LAG - 0.02,) * 4)
+
+
 def test_a_still_dof_gets_the_constant_change(labrador):
     """A DOF that A does not move, offset by 3 degrees in A': B gets the 3 degrees, whatever
     B's own curve does (no scale or lead is found in a curve that does not move)."""
@@ -170,6 +208,117 @@ def test_a_still_dof_gets_the_constant_change(labrador):
     target = 10 * np.sin(frames / 8)[:, None]
     change = analogy.change_by_own_motion(healthy, healthy + 3, target)
     np.testing.assert_allclose(change, 3.0, atol=1e-9)
+
+
+def _knee(frames, stride, duty, rise=0.0, swing=0.5):
+    """A walking leg of two segments 1 long: the knee's flexion (degrees, (frames,)) from the
+    hip-to-paw distance, 1.8 and straighter at mid-stance, ``swing`` shorter at mid-swing,
+    with the hip ``rise`` higher and the paw kept on the floor through the stance (reached
+    over 3 frames after touchdown and before lift-off); and the stance (frames,)."""
+    into = np.mod(np.arange(frames) / stride, 1.0)
+    stance = into < duty
+    planted = np.clip(np.minimum(into, duty - into) * stride / 3, 0, 1)
+    distance = np.where(stance, 1.8 + 0.1 * np.sin(np.pi * into / duty) + rise * planted,
+                        1.8 - swing * np.sin(np.pi * (into - duty) / (1 - duty)))
+    return 180 - np.degrees(np.arccos((2 - distance ** 2) / 2)), stance
+
+
+def test_a_planted_stance_and_a_stiffer_swing_land_on_bs_longer_stance():
+    """The knee of a leg kept planted with the hip 8 % of the leg higher, its swing flexing
+    40 % less: A with each paw down 0.6 of a 50-frame stride, B 0.75 of 64 frames. Made
+    separately in stance and swing (from the paws' contacts), B's knee gets its own change
+    (15 degrees RMS) within 2.5 degrees RMS, where one fit over the whole stride is 4.7 off."""
+    healthy, a_stance = _knee(128, 50, 0.6)
+    affected, _ = _knee(128, 50, 0.6, rise=0.08, swing=0.3)
+    target, b_stance = _knee(128, 64, 0.75)
+    truth, _ = _knee(128, 64, 0.75, rise=0.08, swing=0.3)
+    weights = [analogy.stance_weights(np.column_stack([stance] * 4), 60.0)[:, 0]
+               for stance in (a_stance, b_stance)]
+    change = analogy.change_by_stance_and_swing(healthy[:, None], affected[:, None],
+                                                target[:, None], *weights)[:, 0]
+    single = analogy.change_by_own_motion(healthy[:, None], affected[:, None],
+                                          target[:, None])[:, 0]
+
+    def rms(values):
+        return np.sqrt(np.mean(values ** 2))
+
+    assert rms(truth - target) > 14
+    assert rms(change - (truth - target)) < 2.5
+    assert rms(single - (truth - target)) > 4.5
+
+
+def test_with_the_paws_contacts_the_hind_limbs_change_lands_on_bs_stance(labrador):
+    """Every limb of A at B's frames a fifth of a stride ahead of B's (an alignment of two
+    unlike walks), each paw down 0.6 of A's stride and 0.75 of B's; the condition holds each
+    joint 5 degrees further through its stance (reached in 3 frames) and swings it 30 % less
+    about its mean. With the paws' contacts the hind limbs get their own change (4.7 degrees
+    RMS) within 1.1 degrees RMS, where one fit over the stride is 2.7 off; the forelimbs
+    the change of one fit."""
+    rig = skeleton.canine(synthetic.breed("labrador").proportions)
+    paws = {label: rig.index(paw) for label, paw in zip(pw.PAW_LABELS, skeleton.PAWS, strict=True)}
+    limbs = [[rig.joints[j] for j in chain] for chain in pw.limb_chains(rig.parents,
+                                                                          paws).values()]
+    frames = np.arange(labrador.frames, dtype=np.float64)
+    phase = 3 * frames / labrador.frames
+
+    def held(lag, duty):  # the stance (frames,) and its share of the 5 degrees, in 3 frames
+        into = np.mod(phase + lag, 1.0)
+        return into < duty, np.clip(np.minimum(into, duty - into) * labrador.frames / 9, 0, 1)
+
+    def affected_by(curve, held_share):
+        return curve + 5 * held_share - 0.3 * (curve - curve.mean()) * (1 - held_share)
+
+    (a_stance, a_held), (b_stance, b_held) = held(0.2, 0.6), held(0.0, 0.75)
+    values = labrador.values.copy()
+    healthy, affected, truth = values.copy(), values.copy(), values.copy()
+    for limb in limbs:
+        for k, column in enumerate(labrador.index(f"{joint}.rot_{axis}") for joint in limb
+                                   for axis in "xyz"):
+            values[:, column] = 20 * np.sin(2 * np.pi * phase + k)
+            healthy[:, column] = 30 * np.sin(2 * np.pi * (phase + 0.2) + k)
+            affected[:, column] = affected_by(healthy[:, column], a_held)
+            truth[:, column] = affected_by(values[:, column], b_held)
+    stances = [analogy.stance_weights(np.column_stack([stance] * 4), labrador.fps)
+               for stance in (a_stance, b_stance)]
+    spatial = analogy.Fit(a=np.ones_like(values), b=np.zeros_like(values),
+                          source_mean=np.zeros(values.shape[1]))
+    result = analogy.limbs_at_their_phase(spatial, labrador.with_values(values), healthy,
+                                          affected, phase, limbs, stances=stances)
+    for paw, limb in enumerate(limbs):
+        columns = [labrador.index(f"{joint}.rot_{axis}") for joint in limb for axis in "xyz"]
+        single = analogy.change_by_own_motion(healthy[:, columns], affected[:, columns],
+                                              values[:, columns])
+        if paw in (0, 2):
+            true = truth[:, columns] - values[:, columns]
+            assert np.sqrt(np.mean((result.b[:, columns] - true) ** 2)) < 1.1
+            assert np.sqrt(np.mean((single - true) ** 2)) > 2.5
+        else:
+            np.testing.assert_array_equal(result.b[:, columns], single)
+
+
+def test_a_change_alike_in_stance_and_swing_keeps_the_single_fit():
+    """A hip's range cut to 0.7 throughout the stride, on noisy curves: the split explains
+    hardly more of A' - A than one fit, and B gets the change of one fit as it is."""
+    rng = np.random.default_rng(3)
+    healthy, a_stance = _knee(128, 50, 0.6)
+    target, b_stance = _knee(128, 64, 0.75)
+    affected = 0.7 * (healthy - healthy.mean()) + healthy.mean() + rng.normal(0, 0.5, 128)
+    weights = [analogy.stance_weights(np.column_stack([stance] * 4), 60.0)[:, 0]
+               for stance in (a_stance, b_stance)]
+    curves = healthy[:, None], affected[:, None], target[:, None]
+    np.testing.assert_array_equal(analogy.change_by_stance_and_swing(*curves, *weights),
+                                  analogy.change_by_own_motion(*curves))
+
+
+def test_stance_weights_blend_at_touchdown_and_liftoff():
+    """A stance of frames 10-49 at 60 fps: full weight from 8 frames (0.13 s) inside it, none
+    8 frames into the swing, a half between the last swing frame and touchdown."""
+    contact = np.zeros((60, 4), dtype=bool)
+    contact[10:50] = True
+    weights = analogy.stance_weights(contact, 60.0)
+    assert np.all(weights[18:42] > 0.99) and np.all(weights[:2] < 0.01)
+    np.testing.assert_allclose(analogy.stance_weights(contact, 60.0, np.array([9.5, 49.5])),
+                               0.5, atol=1e-9)
 
 
 def test_the_change_keeps_what_repeats_in_every_stride_not_the_skin_movement(labrador):
@@ -319,6 +468,58 @@ def test_known_condition_is_recovered_on_another_breed(labrador, shepherd, condi
     duration_error = 100 * (result.duration / truth.duration - 1)
     assert error < max_degrees, f"{condition}: {error:.2f} degrees RMS against the true B'"
     assert abs(duration_error) < 1.5, f"{condition}: duration off by {duration_error:+.2f} %"
+
+
+def _root_columns(motion):
+    return [motion.index(f"{motion.root}.rot_{axis}") for axis in "xyz"]
+
+
+def _on_a_curve(motion, degrees):
+    """``motion`` walking an S-curve: its steps and root turned about the vertical by up to
+    ``degrees`` either side, one full wave over the walk; and that turn (radians, (frames,))."""
+    turn = np.radians(degrees) * np.sin(2 * np.pi * np.arange(motion.frames) / (motion.frames - 1))
+    values = motion.values.copy()
+    travel = [motion.index(f"{motion.root}.loc_{axis}") for axis in "xy"]
+    steps = np.diff(values[:, travel], axis=0)
+    c, s = np.cos(turn[:-1]), np.sin(turn[:-1])
+    steps = np.column_stack([c * steps[:, 0] - s * steps[:, 1], s * steps[:, 0] + c * steps[:, 1]])
+    values[:, travel] = values[0, travel] + np.vstack([np.zeros(2), np.cumsum(steps, axis=0)])
+    root = _root_columns(motion)
+    values[:, root] = skeleton.euler_from_rotations(
+        Rotation.from_rotvec(np.outer(turn, [0.0, 0.0, 1.0]))
+        * skeleton.rotations_from_euler(values[:, root]))
+    return motion.with_values(values), turn
+
+
+def _pitched(motion, turn, degrees):
+    """``motion`` with its trunk pitched nose-down by ``degrees`` about the dog's left, the
+    left of its travel turned by ``turn`` (radians, (frames,)) from +Y."""
+    values = motion.values.copy()
+    root = _root_columns(motion)
+    left = np.column_stack([-np.sin(turn), np.cos(turn), np.zeros_like(turn)])
+    values[:, root] = skeleton.euler_from_rotations(
+        Rotation.from_rotvec(left * np.radians(degrees))
+        * skeleton.rotations_from_euler(values[:, root]))
+    return motion.with_values(values)
+
+
+def test_a_turning_dogs_trunk_pitch_reaches_b_about_bs_own_left(labrador, shepherd):
+    """A walks an S-curve, its travel turning 40 degrees either side of its heading; the
+    condition pitches its trunk 3 degrees nose-down about the dog's own left. B' of the
+    German Shepherd walking straight has its root within 0.25 degree RMS of B pitched 3
+    degrees about B's left (the root's pose-space curves fitted as they are: 0.74, the pitch
+    taken in part for a roll where A's travel turned)."""
+    lab, gsd = synthetic.breed("labrador"), synthetic.breed("german_shepherd")
+    size = synthetic.relative_size(gsd) / synthetic.relative_size(lab)
+    healthy, turn = _on_a_curve(labrador, 40.0)
+    affected = _pitched(healthy, turn, 3.0)
+    truth = _pitched(shepherd, np.zeros(shepherd.frames), 3.0)
+    result = analogy.synthesize(scale_locations(healthy, size), scale_locations(affected, size),
+                                shepherd).motion
+    assert result.frames == truth.frames
+    off = skeleton.rotations_from_euler(truth.values[:, _root_columns(truth)]) * \
+        skeleton.rotations_from_euler(result.values[:, _root_columns(result)]).inv()
+    assert np.degrees(np.sqrt(np.mean(off.magnitude() ** 2))) < 0.25
 
 
 def test_a_slower_affected_dog_gives_a_longer_b_prime(labrador, golden):
