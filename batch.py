@@ -192,7 +192,7 @@ def configure_synthesize(parser):
 def run_synthesize(args):
     """Import the inputs, run the synthesis operator, clean up, write what was asked for."""
     from gait_analogy_extension.gait_analogy.paws import parse_paws
-    from gait_analogy_extension.scene import armature, captures, files, gaits
+    from gait_analogy_extension.scene import armature, captures, files, gaits, keys
     from gait_analogy_extension.scene.keys import INPUT_KEYS, RESULT_KEY, TARGET_FRAMES_KEY
 
     if args.preview and args.no_compare:
@@ -215,14 +215,15 @@ def run_synthesize(args):
                  affected_range=args.affected_frames, target_range=args.target_frames)
     results = [obj for obj in bpy.data.objects if obj not in before and RESULT_KEY in obj]
     for index, obj in enumerate(results):
-        first, last = obj[TARGET_FRAMES_KEY]
+        first, last = keys.read(obj, TARGET_FRAMES_KEY)
         line = f"B' {index + 1}: {obj.name!r} ({obj[RESULT_KEY]}; B's frames {first}-{last})"
         if not args.no_cleanup:
             line += ", " + _clean_footskate(obj, args.paws)
         first, last = armature.frame_span(obj)
         frames, fps = last - first + 1, armature.frame_rate(obj)
         line += f", {frames} frames at {fps:g} fps"
-        inputs = {role: bpy.data.objects.get(obj[key]) for role, key in INPUT_KEYS.items()}
+        inputs = {role: bpy.data.objects.get(keys.read(obj, key))
+                  for role, key in INPUT_KEYS.items()}
         if args.export_bvh:
             path = files.export_bvh(obj, _numbered(args.export_bvh, index, len(results)),
                                     fps, frames)
@@ -230,7 +231,7 @@ def run_synthesize(args):
         if args.export_c3d:
             path = captures.export_c3d(obj, _numbered(args.export_c3d, index, len(results)),
                                        target_obj=inputs["B"],
-                                       markers=markers[obj[INPUT_KEYS["B"]]])
+                                       markers=markers[keys.read(obj, INPUT_KEYS["B"])])
             line += f", C3D {path}"
         if args.report:
             roles_present = {r: o for r, o in inputs.items() if o is not None} | {"B'": obj}

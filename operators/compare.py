@@ -7,6 +7,7 @@ import bpy
 from bpy.props import BoolProperty, IntProperty, IntVectorProperty, StringProperty
 
 from ..gait_analogy.errors import GaitAnalogyError
+from ..scene import keys
 from ..scene.keys import INPUT_KEYS, PREVIEW_SIZE, RESULT_KEY, find_layout
 from .guard import all_or_nothing
 
@@ -14,7 +15,8 @@ from .guard import all_or_nothing
 def roles_of_result(obj):
     """``{"A": obj, "A'": obj, "B": obj, "B'": obj}`` for a B' armature, the inputs it names
     that are objects of this file (a standard of several motions is none)."""
-    roles = {role: bpy.data.objects.get(obj.get(key, "")) for role, key in INPUT_KEYS.items()}
+    roles = {role: bpy.data.objects.get(keys.read(obj, key, ""))
+             for role, key in INPUT_KEYS.items()}
     return {role: o for role, o in roles.items() if o is not None} | {"B'": obj}
 
 

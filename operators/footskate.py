@@ -9,11 +9,9 @@ Headless, as the last step of a synthesis::
 import bpy
 from bpy.props import BoolProperty, FloatProperty, StringProperty
 
+from ..scene.keys import FOOTSKATE_KEY, PLANTS_KEY
 from .guard import all_or_nothing
 from .polls import active_animated_armature
-
-RESULT_KEY = "gait_footskate"  # object property: the last cleanup's summary
-PLANTS_KEY = "gait_footplants"  # object property: per paw bone, its plants' frame ranges
 
 
 class GAIT_OT_clean_footskate(bpy.types.Operator):
@@ -57,7 +55,7 @@ class GAIT_OT_clean_footskate(bpy.types.Operator):
         result = footskate.clean_footskate(obj, paws=paws, blend=self.blend,
                                            keep_helpers=self.keep_helpers)
         summary = result.summary()
-        obj[RESULT_KEY] = summary
+        obj[FOOTSKATE_KEY] = summary
         obj[PLANTS_KEY] = result.ranges()
         for paw, ranges in result.ranges().items():
             self.report({"INFO"}, f"{paw} planted on frames {ranges}")

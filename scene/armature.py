@@ -18,9 +18,9 @@ from ..gait_analogy import quaternions
 from ..gait_analogy import skeleton as sk
 from ..gait_analogy.errors import GaitAnalogyError
 from ..gait_analogy.motion import Motion
-from . import animation, pose_arrays
+from . import animation, keys, pose_arrays
+from .keys import FPS_KEY
 
-FPS_KEY = "gait_analogy_fps"  # object property: a capture's own frame rate, if not the scene's
 _TAIL_LENGTH_M = 0.05
 
 
@@ -129,7 +129,7 @@ def frame_span(obj, frame_start=None, frame_end=None):
 def frame_rate(obj):
     """The armature's frames per second: its capture's own, else the scene's."""
     render = bpy.context.scene.render
-    return float(obj.get(FPS_KEY, render.fps / render.fps_base))
+    return float(keys.read(obj, FPS_KEY, render.fps / render.fps_base))
 
 
 def read_motion(obj, frame_start=None, frame_end=None, *, sampled=None):

@@ -8,8 +8,7 @@ from ..gait_analogy import body
 from ..gait_analogy import paws as pw
 from ..gait_analogy.landmarks import find_trunk
 from . import armature, gaits
-
-BODY_KEY = "gait_preview_body"  # mesh object property: the armature it is the body of
+from .keys import BODY_KEY
 
 
 def add_preview_body(obj, collection, colour, *, paws=None, joints=None):

@@ -32,9 +32,9 @@ from ..gait_analogy import footfalls, footplant
 from ..gait_analogy import paws as pw
 from ..gait_analogy.errors import GaitAnalogyError
 from ..gait_analogy.paws import PAW_LABELS
-from . import animation, armature, visual_bake
+from . import animation, armature, keys, visual_bake
+from .keys import HELPER_KEY
 
-HELPER_KEY = "gait_footskate_of"  # on helper empties: the name of the armature they serve
 CONSTRAINT_NAME = "Footplant"  # the IK; "Footplant 1", ... pull its target onto plants
 _REACH = 0.97  # how far a chain may be stretched, as a fraction of its rest span
 _LOWEST = 0.05  # the root is lowered by at most this fraction of the mean limb span
@@ -100,8 +100,7 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
     start, end = (int(round(f)) for f in action.frame_range)
     if end - start < 2:
         raise GaitAnalogyError(f"armature {obj.name!r}: its action has fewer than 3 frames")
-    fps = float(obj.get(armature.FPS_KEY, bpy.context.scene.render.fps
-                        / bpy.context.scene.render.fps_base))
+    fps = armature.frame_rate(obj)
     if not blend >= 0:
         raise GaitAnalogyError(f"the blend time must be 0 s or more; got {blend}")
     blend = int(round(blend * fps))
@@ -377,7 +376,7 @@ def _helper(collection, obj, name, display, size):
 def remove_helpers(obj):
     """Remove the footskate helpers a kept cleanup left on ``obj`` (constraints, empties)."""
     action = obj.animation_data.action if obj.animation_data else None
-    helpers = [o for o in bpy.data.objects if o.get(HELPER_KEY) == obj.name]
+    helpers = [o for o in bpy.data.objects if keys.read(o, HELPER_KEY) == obj.name]
     _remove(obj, action, helpers)
 
 

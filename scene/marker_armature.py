@@ -1,8 +1,8 @@
 """A marker collection read back from the scene, and the dog's armature built from it.
 
 A marker collection holds one empty per marker, named by its label (the C3D importer makes
-one per file, keeping the label in the empty's ``c3d_label`` property and the file in
-``c3d_file``), with ``location`` keyed on every frame the marker is seen, or sampled at every
+one per file, keeping the label in the empty's ``keys.LABEL_KEY`` property and the file in
+``keys.SOURCE_KEY``), with ``location`` keyed on every frame the marker is seen, or sampled at every
 frame with the gaps where ``hide_viewport`` is keyed on. The empties are only read: the
 armature and its action are new.
 """
@@ -14,14 +14,15 @@ import numpy as np
 
 from ..gait_analogy import markers_to_motion
 from ..gait_analogy.errors import GaitAnalogyError
-from . import animation, armature
+from . import animation, armature, keys
+from .keys import LABEL_KEY, SOURCE_KEY
 
 _DUPLICATE_SUFFIX = re.compile(r"\.\d{3}$")  # Blender's ".001" for a repeated object name
 _GAP_FACTOR = 1.5  # keys further apart than this times their usual spacing bound a gap
 
 
 def _label(obj):
-    return str(obj.get("c3d_label") or _DUPLICATE_SUFFIX.sub("", obj.name))
+    return str(keys.read(obj, LABEL_KEY) or _DUPLICATE_SUFFIX.sub("", obj.name))
 
 
 def _location_curves(obj):
@@ -89,9 +90,9 @@ def read_marker_collection(name, marker_empties):
 
 
 def _capture_file(empties):
-    """The C3D file the markers came from (``c3d_file`` of the empties), or None."""
+    """The C3D file the markers came from (``SOURCE_KEY`` of the empties), or None."""
     for obj in empties:
-        path = obj.get("c3d_file")
+        path = keys.read(obj, SOURCE_KEY)
         if path and Path(str(path)).is_file():
             return Path(str(path))
     return None

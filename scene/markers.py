@@ -21,6 +21,7 @@ import numpy as np
 
 from ..gait_analogy.c3d_points import all_finite
 from . import animation
+from .keys import LABEL_KEY, SOURCE_KEY
 
 MARKER_SIZE = 0.01  # m, the empties' display size when the file gives no marker diameter
 
@@ -141,8 +142,8 @@ def build_markers(scene, capture, name, *, frames, rotation=None, scale=1.0, key
         empty = bpy.data.objects.new(label, None)
         empty.empty_display_type = "SPHERE"
         empty.empty_display_size = size
-        empty["c3d_label"] = full_labels[index]
-        empty["c3d_file"] = capture.source
+        empty[LABEL_KEY] = full_labels[index]
+        empty[SOURCE_KEY] = capture.source
         collection.objects.link(empty)
         if not seen_at_all[index]:
             empty.hide_viewport = empty.hide_render = True

@@ -18,17 +18,16 @@ import numpy as np
 from mathutils import Euler, Vector
 
 from ..gait_analogy.errors import GaitAnalogyError
-from . import animation, armature
-from .keys import PREVIEW_SIZE, ROLE_KEY
+from . import animation, armature, keys
+from .keys import PREVIEW_SIZE, ROLE_KEY, VIEW_KEY
 
-VIEW_KEY = "gait_preview_view"  # camera property: "side" or "top"
 SIDE_ELEVATION_DEG = 35.0
 
 
 def layout_copies(collection):
     """The role copies of a compare layout's collection, by role."""
-    return {obj[ROLE_KEY]: obj for obj in collection.objects
-            if obj.type == "ARMATURE" and ROLE_KEY in obj}
+    return {keys.read(obj, ROLE_KEY): obj for obj in collection.objects
+            if obj.type == "ARMATURE" and keys.holds(obj, ROLE_KEY)}
 
 
 def place_cameras(collection, frames, *, size=PREVIEW_SIZE):
@@ -43,7 +42,8 @@ def place_cameras(collection, frames, *, size=PREVIEW_SIZE):
     follow = np.interp(every, samples, centres)
     relative = np.concatenate([p - [c, 0.0, 0.0] for c, p in zip(centres, points, strict=True)])
     aspect = size[0] / size[1]
-    cameras = {obj[VIEW_KEY]: obj for obj in collection.objects if VIEW_KEY in obj}
+    cameras = {keys.read(obj, VIEW_KEY): obj for obj in collection.objects
+               if keys.holds(obj, VIEW_KEY)}
     elevation = math.radians(SIDE_ELEVATION_DEG)
     views = {"side": Euler((math.pi / 2 - elevation, 0.0, 0.0)), "top": Euler((0.0, 0.0, 0.0))}
     for view, rotation in views.items():

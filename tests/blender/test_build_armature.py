@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from gait_analogy_extension.gait_analogy import markers_to_motion, skeleton, synthetic
 from gait_analogy_extension.gait_analogy import synthetic_markers as sm
-from gait_analogy_extension.scene import animation, armature
+from gait_analogy_extension.scene import animation, armature, keys
 
 FPS = 50
 
@@ -89,7 +89,7 @@ def test_measurements_come_from_the_json_beside_the_imported_file(scene, tmp_pat
     labels, positions, _, _, _ = markers_to_motion.read_markers(path)
     collection = marker_collection(scene, "lab", labels, positions)
     for obj in collection.objects:
-        obj["c3d_file"] = str(path)
+        obj[keys.SOURCE_KEY] = str(path)
     assert bpy.ops.gait.build_armature(collection="lab") == {"FINISHED"}
     bones = bpy.data.objects["lab skeleton"].data.bones
     rest = reference.rest_positions()

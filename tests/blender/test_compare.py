@@ -226,3 +226,55 @@ def test_compare_and_render_preview_operators(scene, dogs, tmp_path):
     assert [s.name for s in bpy.data.scenes] == [scene.name]  # its scenes are gone again
     cameras = sorted(o.name for o in layout.objects if o.type == "CAMERA")
     assert cameras == ["Gait Compare side view", "Gait Compare top view"]
+
+
+def test_keys_share_one_prefix_and_differ():
+    from gait_analogy_extension.scene import keys
+
+    names = [value for name, value in vars(keys).items() if name.endswith("_KEY")]
+    names += list(keys.INPUT_KEYS.values())
+    assert len(names) == 15 and len(set(names)) == len(names)
+    assert all(name.startswith("gait_analogy_") for name in names)
+    assert set(keys.OLD_NAMES) <= set(names)
+
+
+def test_a_b_prime_saved_with_the_old_keys_still_compares(scene, dogs):
+    """A B' made by an older version holds its keys under their former names: it still opens
+    in Compare, its frame rate is still read and its kept footskate helpers are still found."""
+    from gait_analogy_extension.scene import footskate, keys, preview_video
+
+    def to_old_names(block):
+        for key, old in keys.OLD_NAMES.items():
+            if key in block:
+                block[old] = block[key]
+                del block[key]
+
+    b_prime = dogs["B'"]
+    scene.render.fps = 24
+    b_prime[keys.FPS_KEY] = 50.0
+    assert armature.frame_rate(b_prime) == 50.0
+    b_prime[keys.RESULT_KEY] = "Lab : Lab HD :: GSD"
+    for role, key in keys.INPUT_KEYS.items():
+        b_prime[keys.OLD_NAMES[key]] = dogs[role].name
+    bpy.context.view_layer.objects.active = b_prime
+    assert bpy.ops.gait.clean_footskate(keep_helpers=True) == {"FINISHED"}
+    helpers = [o for o in bpy.data.objects if keys.holds(o, keys.HELPER_KEY)]
+    assert len(helpers) > 8
+    for helper in helpers:
+        to_old_names(helper)
+    assert not [o for o in bpy.data.objects if keys.HELPER_KEY in o]
+    to_old_names(b_prime)
+
+    assert bpy.ops.gait.compare() == {"FINISHED"}
+    layout = bpy.data.collections[f"Gait Compare: {b_prime.name}"]
+    assert set(preview_video.layout_copies(layout)) == {"A", "A'", "B", "B'"}
+    to_old_names(layout)
+    for obj in layout.objects:
+        to_old_names(obj)
+    assert keys.find_layout(scene) == layout
+    assert set(preview_video.layout_copies(layout)) == {"A", "A'", "B", "B'"}
+    assert keys.read(b_prime, keys.PLANTS_KEY) is not None  # the cleanup's plants, old name
+
+    footskate.remove_helpers(b_prime)
+    assert not [o for o in bpy.data.objects if keys.holds(o, keys.HELPER_KEY)]
+    assert not any(pb.constraints for pb in b_prime.pose.bones)

@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 from gait_analogy_extension.gait_analogy import footfalls, footplant, skeleton, synthetic
 from gait_analogy_extension.gait_analogy.paws import PAW_LABELS
-from gait_analogy_extension.operators.footskate import PLANTS_KEY, RESULT_KEY
 from gait_analogy_extension.scene import animation, armature, files, footskate
+from gait_analogy_extension.scene.keys import FOOTSKATE_KEY, PLANTS_KEY
 from mathutils import Matrix
 
 import batch
@@ -142,7 +142,7 @@ def test_hip_dysplasia_paws_stop_sliding(scene):
     obj = make_dog(scene, "Lab HD", hip_dysplasia())
     slide_before, _ = check_cleanup(obj, "hip dysplasia", pop_bound=13.0)
     assert slide_before > 20.0  # the fixture does slide: ~26 cm/s over the four paws
-    assert "paw sliding" in obj[RESULT_KEY]
+    assert "paw sliding" in obj[FOOTSKATE_KEY]
     shown = obj[PLANTS_KEY].to_dict()  # the plants as the action's frame numbers (from 1)
     ranges = [tuple(map(int, r.split("-"))) for r in shown["rear_paw_L"].split(", ")]
     # the true stances: 62 % of each 66-frame stride (60 frames, 10 % slower), from frame 1;
@@ -266,7 +266,7 @@ def test_a_shared_action_is_copied_not_changed_for_the_others(scene):
     assert obj.animation_data.action != shared and twin.animation_data.action == shared
     after = snapshot(twin)
     assert all(np.array_equal(after[2][k], untouched[2][k]) for k in untouched[2])
-    assert "the action was shared" in obj[RESULT_KEY]
+    assert "the action was shared" in obj[FOOTSKATE_KEY]
     _, sliding, _, _ = measure(obj, plants)
     assert max(sliding.values()) < 0.005
 
@@ -339,7 +339,7 @@ def test_any_armature_by_lowest_chains_or_by_named_paws(scene, tmp_path):
     _, other = bvh_dog(scene, tmp_path, "BVH dog 2")
     named = ",".join(f"{label}={bone}" for label, bone in bones.items())
     assert bpy.ops.gait.clean_footskate(paws=named) == {"FINISHED"}
-    assert "on 4 paws" in other[RESULT_KEY]
+    assert "on 4 paws" in other[FOOTSKATE_KEY]
     with pytest.raises(RuntimeError, match="no bone named 'LeftToe'"):
         bpy.ops.gait.clean_footskate(paws=named.replace(bones["LH"], "LeftToe"))
     with pytest.raises(RuntimeError, match="LH=bone,LF=bone,RH=bone,RF=bone"):

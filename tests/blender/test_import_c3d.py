@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from gait_analogy_extension.gait_analogy import c3d
 from gait_analogy_extension.operators import import_c3d
-from gait_analogy_extension.scene import animation
+from gait_analogy_extension.scene import animation, keys
 
 from tests.conftest import SHARED
 
@@ -100,7 +100,7 @@ def test_vicon_labels_and_subjects(scene):
     bpy.ops.gait.import_c3d(filepath=str(CORPUS / "ezc3d-testfiles" / "Vicon.c3d"))
     collection = bpy.data.collections["Vicon"]
     assert len(collection.objects) == 51
-    assert collection.objects["ASISr"]["c3d_label"] == "Daphnee:ASISr"
+    assert collection.objects["ASISr"][keys.LABEL_KEY] == "Daphnee:ASISr"
 
 
 @needs_corpus
