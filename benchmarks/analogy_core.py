@@ -40,10 +40,11 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from gait_analogy import analogy, strides, synthetic, timewarp  # noqa: E402
+from gait_analogy import analogy, strides, timewarp  # noqa: E402
 from gait_analogy import paws as pw  # noqa: E402
 from gait_analogy import skeleton as sk  # noqa: E402
 from gait_analogy.motion import Motion, pose_features  # noqa: E402
+from tools.made_up_dogs import synthetic  # noqa: E402
 
 FPS = 60.0
 EXTRA = tuple(f"scapula_{side}.loc_{axis}" for side in "LR" for axis in "xyz")

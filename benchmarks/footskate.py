@@ -26,8 +26,10 @@ FPS = 60
 
 def run(frames):
     import bpy
-    from gait_analogy_extension.gait_analogy import skeleton, synthetic
+    from gait_analogy_extension.gait_analogy import skeleton
     from gait_analogy_extension.scene import armature, footskate
+
+    from tools.made_up_dogs import synthetic
 
     batch.empty_scene()
     scene = bpy.context.scene

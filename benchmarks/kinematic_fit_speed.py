@@ -25,8 +25,9 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from gait_analogy import kinematic_fit, markers_to_motion, synthetic  # noqa: E402
-from gait_analogy import synthetic_markers as sm  # noqa: E402
+from gait_analogy import kinematic_fit, markers_to_motion  # noqa: E402
+from tools.made_up_dogs import synthetic  # noqa: E402
+from tools.made_up_dogs import synthetic_markers as sm  # noqa: E402
 
 RATE = 100.0
 STRIDE_FRAMES = 60.0  # about a stride of the made-up Labrador at 100 Hz, for the walk's length

@@ -21,8 +21,10 @@ import batch  # noqa: E402
 
 def run(frames, size):
     import bpy
-    from gait_analogy_extension.gait_analogy import skeleton, synthetic
+    from gait_analogy_extension.gait_analogy import skeleton
     from gait_analogy_extension.scene import armature, compare, preview_video
+
+    from tools.made_up_dogs import synthetic
 
     batch.empty_scene()
     scene = bpy.context.scene

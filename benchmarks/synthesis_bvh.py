@@ -42,7 +42,7 @@ def write_inputs(folder, frames):
     import batch
 
     batch.load_extension()
-    from gait_analogy_extension.gait_analogy import synthetic
+    from tools.made_up_dogs import synthetic
 
     for stem, (breed, condition, seed) in INPUTS.items():
         strides = frames / FPS * synthetic.breed(breed).stride_frequency

@@ -42,11 +42,12 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from benchmarks.baseline import plain_analogy  # noqa: E402
-from gait_analogy import markers_to_motion, skeleton, synthetic  # noqa: E402
-from gait_analogy import synthetic_markers as sm  # noqa: E402
+from gait_analogy import markers_to_motion, skeleton  # noqa: E402
 from gait_analogy.timewarp import resample  # noqa: E402
 from tools import bvh_arrays as ba  # noqa: E402
 from tools import conditions as co  # noqa: E402
+from tools.made_up_dogs import synthetic  # noqa: E402
+from tools.made_up_dogs import synthetic_markers as sm  # noqa: E402
 
 SHARED = ROOT.parent / "shared" / "dog-captures"
 SAMPLES = ROOT / "samples"
@@ -259,7 +260,7 @@ def mid_stride_cases(folder):
 def soft_tissue_cases(folder):
     """The made-up dogs as another lab's marker captures: five strides from the left hind
     touchdown, 1 cm of soft-tissue movement on bony landmarks and 2 cm on muscle bellies
-    (``gait_analogy.soft_tissue``: each dog its own), 2 mm noise and eight gaps, A, A' and B
+    (``tools.made_up_dogs.soft_tissue``: each dog its own), 2 mm noise and eight gaps, A, A' and B
     at seeds 0, 1 and 2, with the conditions of ``tools/conditions.py``."""
     dogs = {breed: _walk(breed, 5, 0.0, 100.0) for breed in ("labrador", "german_shepherd")}
     cases = []

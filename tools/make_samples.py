@@ -3,12 +3,12 @@ C3D marker captures with their measurement JSON.
 
     python tools/make_samples.py [FOLDER]
 
-Made-up dogs from ``gait_analogy.synthetic``: three strides of a lateral-sequence walk. BVH at
-60 fps, with 0.3 degree of joint-angle noise, a healthy dog's paw tips then held still through
-their stances (``gait_analogy.planting``; an affected dog's condition is a change of its joint
-curves, which moves its paws); C3D at 100 Hz with the 63 appendix-B markers on the skin
-(``gait_analogy.synthetic_markers``: soft-tissue wobble, 1 mm noise, four short gaps)
-and ``<name>.json`` beside each. Fixed seeds: the files come out the same on every run.
+Made-up dogs from ``tools.made_up_dogs.synthetic``: three strides of a lateral-sequence
+walk. BVH at 60 fps, with 0.3 degree of joint-angle noise, a healthy dog's paw tips then held
+still through their stances (``tools.made_up_dogs.planting``; an affected dog's condition is a
+change of its joint curves, which moves its paws); C3D at 100 Hz with the 63 appendix-B markers
+on the skin (``tools.made_up_dogs.synthetic_markers``: soft-tissue wobble, 1 mm noise, four
+short gaps) and ``<name>.json`` beside each. Fixed seeds: the files come out the same on every run.
 """
 
 import sys
@@ -38,7 +38,9 @@ C3D_RATE = 100.0
 def sample_motion(breed_name, condition_name, seed, *, noise=True, strides=3):
     """The skeleton and motion of one sample (noise-free with ``noise=False``); a healthy
     dog's paws are planted through their stances after the noise."""
-    from gait_analogy_extension.gait_analogy import planting, skeleton, synthetic
+    from gait_analogy_extension.gait_analogy import skeleton
+
+    from tools.made_up_dogs import planting, synthetic
 
     dog = synthetic.breed(breed_name)
     motion = synthetic.walk(dog, strides=strides, fps=FPS)
@@ -61,7 +63,7 @@ def write_bvh(path, skel, motion):
 
 def write_capture(path, breed_name, condition_name, seed):
     """The sample as a C3D marker capture with ``<name>.json`` beside it."""
-    from gait_analogy_extension.gait_analogy import synthetic_markers
+    from tools.made_up_dogs import synthetic_markers
 
     synthetic_markers.write_sample(path, breed_name, condition_name, fps=C3D_RATE, seed=seed)
 

@@ -1,8 +1,10 @@
 """Armatures to and from core motions, and BVH through Blender's own importer and exporter."""
 
 import numpy as np
-from gait_analogy_extension.gait_analogy import skeleton, synthetic
+from gait_analogy_extension.gait_analogy import skeleton
 from gait_analogy_extension.scene import armature, files
+
+from tools.made_up_dogs import synthetic
 
 
 def lab():

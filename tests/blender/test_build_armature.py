@@ -5,9 +5,11 @@ from pathlib import Path
 import bpy
 import numpy as np
 import pytest
-from gait_analogy_extension.gait_analogy import markers_to_motion, skeleton, synthetic
-from gait_analogy_extension.gait_analogy import synthetic_markers as sm
+from gait_analogy_extension.gait_analogy import markers_to_motion, skeleton
 from gait_analogy_extension.scene import animation, armature, keys
+
+from tools.made_up_dogs import synthetic
+from tools.made_up_dogs import synthetic_markers as sm
 
 FPS = 50
 

@@ -5,8 +5,10 @@ from pathlib import Path
 import addon_utils
 import bpy
 import pytest
-from gait_analogy_extension.gait_analogy import GaitAnalogyError, skeleton, synthetic
+from gait_analogy_extension.gait_analogy import GaitAnalogyError, skeleton
 from gait_analogy_extension.scene import armature, captures, files
+
+from tools.made_up_dogs import synthetic
 
 SAMPLES = Path(__file__).resolve().parents[2] / "samples"
 

@@ -9,9 +9,11 @@ import bpy
 import numpy as np
 import pytest
 from gait_analogy_extension.gait_analogy import body as shapes
-from gait_analogy_extension.gait_analogy import skeleton, strides, synthetic
+from gait_analogy_extension.gait_analogy import skeleton, strides
 from gait_analogy_extension.scene import animation, armature, body, compare, gaits
 from mathutils import Matrix
+
+from tools.made_up_dogs import synthetic
 
 ROOT = Path(__file__).resolve().parents[2]
 CAPTURES = ROOT.parent / "shared" / "dog-captures"

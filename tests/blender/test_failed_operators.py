@@ -10,8 +10,10 @@ from pathlib import Path
 import bpy
 import numpy as np
 import pytest
-from gait_analogy_extension.gait_analogy import GaitAnalogyError, skeleton, synthetic
+from gait_analogy_extension.gait_analogy import GaitAnalogyError, skeleton
 from gait_analogy_extension.scene import animation, armature, synthesis
+
+from tools.made_up_dogs import synthetic
 
 SAMPLES = Path(__file__).resolve().parents[2] / "samples"
 KINDS = ("objects", "armatures", "actions", "collections")

@@ -14,13 +14,14 @@ from pathlib import Path
 import bpy
 import numpy as np
 import pytest
-from gait_analogy_extension.gait_analogy import footfalls, footplant, skeleton, synthetic
+from gait_analogy_extension.gait_analogy import footfalls, footplant, skeleton
 from gait_analogy_extension.gait_analogy.paws import PAW_LABELS
 from gait_analogy_extension.scene import animation, armature, files, footskate
 from gait_analogy_extension.scene.keys import FOOTSKATE_KEY, PLANTS_KEY
 from mathutils import Matrix
 
 import batch
+from tools.made_up_dogs import synthetic
 
 FPS = 60
 BREED = synthetic.breed("labrador")

@@ -2,12 +2,13 @@
 
 import bpy
 import pytest
-from gait_analogy_extension.gait_analogy import skeleton, synthetic
+from gait_analogy_extension.gait_analogy import skeleton
 from gait_analogy_extension.properties import chosen
 from gait_analogy_extension.scene import armature
 from gait_analogy_extension.scene.keys import RESULT_KEY
 
 import batch
+from tools.made_up_dogs import synthetic
 
 
 def add_dog(scene, name, condition=None):

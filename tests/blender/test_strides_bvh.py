@@ -4,8 +4,10 @@ import re
 from pathlib import Path
 
 import pytest
-from gait_analogy_extension.gait_analogy import footfall_patterns, metrics, strides, synthetic
+from gait_analogy_extension.gait_analogy import footfall_patterns, metrics, strides
 from gait_analogy_extension.scene import armature, files
+
+from tools.made_up_dogs import synthetic
 
 SAMPLES = Path(__file__).resolve().parents[2] / "samples"
 

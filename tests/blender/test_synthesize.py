@@ -6,12 +6,14 @@ from dataclasses import replace
 import bpy
 import numpy as np
 import pytest
-from gait_analogy_extension.gait_analogy import skeleton, synthetic
+from gait_analogy_extension.gait_analogy import skeleton
 from gait_analogy_extension.gait_analogy.analogy import Weights
 from gait_analogy_extension.gait_analogy.timewarp import resample
 from gait_analogy_extension.operators.synthesize import GAIT_OT_synthesize
 from gait_analogy_extension.scene import animation, armature, synthesis
 from gait_analogy_extension.scene.keys import RESULT_KEY
+
+from tools.made_up_dogs import synthetic
 
 
 def dog(scene, name, breed_name, condition=None, seed=0):

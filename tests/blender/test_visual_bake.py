@@ -6,10 +6,11 @@ from pathlib import Path
 
 import bpy
 import numpy as np
-from gait_analogy_extension.gait_analogy import skeleton, synthetic
+from gait_analogy_extension.gait_analogy import skeleton
 from gait_analogy_extension.scene import animation, armature, files, visual_bake
 
 import batch
+from tools.made_up_dogs import synthetic
 
 SAMPLES = Path(batch.ROOT) / "samples"
 

@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from gait_analogy import synthetic
 from gait_analogy.motion import Motion
+from tools.made_up_dogs import synthetic
 
 
 @pytest.fixture(scope="session")

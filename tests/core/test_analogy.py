@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from gait_analogy import analogy, limb_rhythm, pose_space, skeleton, synthetic, timewarp
+from gait_analogy import analogy, limb_rhythm, pose_space, skeleton, timewarp
 from gait_analogy import paws as pw
 from gait_analogy.motion import Motion, scale_locations
 from gait_analogy.timewarp import resample
+from tools.made_up_dogs import synthetic
 
 
 def rotation_rms(result, truth):

@@ -11,9 +11,10 @@ to B's phase of the stride (``analogy.root_turns_at_phase``, issue 11)."""
 import numpy as np
 import pytest
 
-from gait_analogy import analogy, pose_space, quaternions, skeleton, synthetic, timewarp
+from gait_analogy import analogy, pose_space, quaternions, skeleton, timewarp
 from gait_analogy import paws as pw
 from gait_analogy.motion import pose_features
+from tools.made_up_dogs import synthetic
 
 COLS = [0, 3, 19, 22, 34, 40, 46]  # pelvis.loc_x, pelvis.rot_x, hip, stifle, shoulder, carpus, hip
 PLAIN = dict(

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from gait_analogy import cut_ends
-from gait_analogy import synthetic as sy
 from gait_analogy.motion import Motion
+from tools.made_up_dogs import synthetic as sy
 
 LAB = sy.breed("labrador")
 FPS = 60.0

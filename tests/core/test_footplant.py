@@ -6,8 +6,8 @@ import pytest
 from gait_analogy import footfalls as ff
 from gait_analogy import footplant as fp
 from gait_analogy import skeleton as sk
-from gait_analogy import synthetic as sy
 from gait_analogy.errors import GaitAnalogyError
+from tools.made_up_dogs import synthetic as sy
 
 FPS = 60.0
 DOG = sy.breed("labrador")

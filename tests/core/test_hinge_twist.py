@@ -6,8 +6,8 @@ import pytest
 
 from gait_analogy import markers_to_motion as mm
 from gait_analogy import skeleton as sk
-from gait_analogy import synthetic as sy
-from gait_analogy import synthetic_markers as sm
+from tools.made_up_dogs import synthetic as sy
+from tools.made_up_dogs import synthetic_markers as sm
 
 FPS = 100.0
 

@@ -6,8 +6,8 @@ from scipy.spatial.transform import Rotation
 from gait_analogy import kinematic_fit as kf
 from gait_analogy import markers_to_motion as mm
 from gait_analogy import skeleton as sk
-from gait_analogy import synthetic
-from gait_analogy import synthetic_markers as sm
+from tools.made_up_dogs import synthetic
+from tools.made_up_dogs import synthetic_markers as sm
 
 ANOTHER_LAB = dict(wobble_mm=10.0, noise_mm=2.0, gaps=8)  # as benchmarks/validity.py's
 

@@ -7,12 +7,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from gait_analogy import GaitAnalogyError, c3d, synthetic
+from gait_analogy import GaitAnalogyError, c3d
 from gait_analogy import markers as mk
 from gait_analogy import markers_to_motion as mm
 from gait_analogy import skeleton as sk
-from gait_analogy import synthetic_markers as sm
 from tests.conftest import shared_path
+from tools.made_up_dogs import synthetic
+from tools.made_up_dogs import synthetic_markers as sm
 
 FPS = 100.0
 

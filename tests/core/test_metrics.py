@@ -9,8 +9,8 @@ from gait_analogy import footfalls as ff
 from gait_analogy import metrics
 from gait_analogy import paws as pw
 from gait_analogy import skeleton as sk
-from gait_analogy import synthetic as sy
 from gait_analogy.motion import Motion
+from tools.made_up_dogs import synthetic as sy
 
 
 def figures_of(dog, motion, **kwargs):

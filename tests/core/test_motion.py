@@ -6,9 +6,10 @@ import sys
 import numpy as np
 
 from gait_analogy import motion as mo
-from gait_analogy import skeleton, synthetic
+from gait_analogy import skeleton
 from gait_analogy.standard import standard
 from tests.conftest import ROOT
+from tools.made_up_dogs import synthetic
 
 
 def test_analysis_space_round_trip_and_heading(labrador):
@@ -72,7 +73,7 @@ def test_standard_of_noisy_captures_is_their_clean_mean(labrador):
 
 
 def test_the_core_never_imports_bpy():
-    code = ("import sys; import gait_analogy.analogy, gait_analogy.synthetic, "
+    code = ("import sys; import gait_analogy.analogy, gait_analogy.strides, "
             "gait_analogy.standard; print('bpy' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
                          text=True, check=True)

@@ -8,8 +8,8 @@ import pytest
 from gait_analogy import footfalls as ff
 from gait_analogy import metrics, report
 from gait_analogy import skeleton as sk
-from gait_analogy import synthetic as sy
 from gait_analogy.errors import GaitAnalogyError
+from tools.made_up_dogs import synthetic as sy
 
 LAB, GSD = sy.breed("labrador"), sy.breed("german_shepherd")
 HD = sy.condition("hip_dysplasia")

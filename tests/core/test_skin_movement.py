@@ -7,9 +7,9 @@ import pytest
 
 from gait_analogy import markers as mk
 from gait_analogy import skeleton as sk
-from gait_analogy import soft_tissue as st
-from gait_analogy import synthetic as sy
-from gait_analogy import synthetic_markers as sm
+from tools.made_up_dogs import soft_tissue as st
+from tools.made_up_dogs import synthetic as sy
+from tools.made_up_dogs import synthetic_markers as sm
 
 FPS, STRIDES = 100.0, 5
 LABELS = mk.marker_names()

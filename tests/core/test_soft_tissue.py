@@ -13,9 +13,9 @@ import pytest
 from gait_analogy import markers_to_motion as mm
 from gait_analogy import skeleton as sk
 from gait_analogy import strides as st
-from gait_analogy import synthetic as sy
-from gait_analogy import synthetic_markers as sm
 from gait_analogy.paws import PAW_LABELS
+from tools.made_up_dogs import synthetic as sy
+from tools.made_up_dogs import synthetic_markers as sm
 
 FPS = 100.0
 SOFT_TISSUE = {"wobble_mm": 10.0, "noise_mm": 2.0, "gaps": 8}

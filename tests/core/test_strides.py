@@ -10,8 +10,8 @@ from gait_analogy import footfalls as ff
 from gait_analogy import paws as pw
 from gait_analogy import skeleton as sk
 from gait_analogy import strides as st
-from gait_analogy import synthetic as sy
 from gait_analogy.errors import GaitAnalogyError
+from tools.made_up_dogs import synthetic as sy
 
 LAB = sy.breed("labrador")
 GALLOPER = replace(LAB, speed=3.0, stride_frequency=2.2, duty_factor=0.35)

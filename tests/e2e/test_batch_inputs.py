@@ -5,12 +5,13 @@ from dataclasses import replace
 
 import bpy
 import numpy as np
-from gait_analogy_extension.gait_analogy import c3d, skeleton, synthetic
+from gait_analogy_extension.gait_analogy import c3d, skeleton
 from gait_analogy_extension.scene import armature, files
 
 import batch
 from tests.e2e.conftest import SAMPLES
 from tests.e2e.test_batch_synthesize import position_error_cm, true_positions
+from tools.made_up_dogs import synthetic
 
 CASE = ("--healthy", SAMPLES / "labrador_healthy.c3d",
         "--affected", SAMPLES / "labrador_hip_dysplasia.c3d",

@@ -89,7 +89,8 @@ def test_another_rest_pose_and_euler_order_give_the_same_b_prime(run_batch, tmp_
 
 def noise_free(breed, condition):
     """A made-up dog without capture noise, as a Y-up BVH in metres."""
-    from gait_analogy import skeleton, synthetic
+    from gait_analogy import skeleton
+    from tools.made_up_dogs import synthetic
 
     dog = synthetic.breed(breed)
     motion = synthetic.walk(dog, strides=3)

@@ -10,13 +10,14 @@ import re
 
 import numpy as np
 import pytest
-from gait_analogy_extension.gait_analogy import skeleton, synthetic
-from gait_analogy_extension.gait_analogy import synthetic_markers as sm
+from gait_analogy_extension.gait_analogy import skeleton
 from gait_analogy_extension.gait_analogy.timewarp import resample
 
 from benchmarks import validity as va
 from tools import bvh_arrays as ba
 from tools import conditions as co
+from tools.made_up_dogs import synthetic
+from tools.made_up_dogs import synthetic_markers as sm
 
 FPS = 100.0
 

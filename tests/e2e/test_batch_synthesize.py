@@ -4,12 +4,13 @@
 import bpy
 import numpy as np
 import pytest
-from gait_analogy_extension.gait_analogy import footplant, skeleton, synthetic
+from gait_analogy_extension.gait_analogy import footplant, skeleton
 from gait_analogy_extension.gait_analogy.timewarp import resample
 from gait_analogy_extension.scene import armature, files, gaits
 
 import batch
 from tests.e2e.conftest import SAMPLES
+from tools.made_up_dogs import synthetic
 
 
 def true_positions(breed_name, condition_name):

@@ -18,6 +18,7 @@ from tests.conftest import SHARED
 from tools import blender_session
 
 HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
 CORPUS = SHARED / "c3d-corpus"
 BUNDLED = ("scipy", "ezc3d", "matplotlib", "PIL")  # as imported
 SITE = Path(".local", "lib", f"python{sys.version_info[0]}.{sys.version_info[1]}",
@@ -82,6 +83,9 @@ def test_installs_and_enables_in_the_empty_user_folder(installed):
     files = installed["installed_files"]
     assert {"__init__.py", "blender_manifest.toml", "scene/animation.py"} <= set(files)
     assert not [name for name in files if name.startswith(("tests/", "tools/"))]
+    made_up = {path.name for path in (ROOT / "tools" / "made_up_dogs").glob("*.py")}
+    assert "synthetic.py" in made_up and not set(made_up - {"__init__.py"}) & {
+        name.rsplit("/", 1)[-1] for name in files}  # no made-up dog ships
 
 
 def test_this_pythons_wheels_are_installed_and_enabling_imports_none(installed):

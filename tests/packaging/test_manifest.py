@@ -10,6 +10,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 PLATFORMS = {"linux-x64", "windows-x64", "macos-arm64", "macos-x64"}
+PRODUCT = ("gait_analogy", "scene", "operators", "panels")  # folders of the extension's code
 
 
 def validate(build_tool, path):
@@ -113,6 +114,12 @@ def test_platform_zip_holds_its_wheels_and_no_development_files(
         or "__pycache__" in name
     ]
     assert development == []
+    product = [path.relative_to(ROOT).as_posix() for folder in PRODUCT
+               for path in (ROOT / folder).rglob("*.py")]
+    assert product and set(product) <= set(names)  # no pattern leaves out a module it needs
+    made_up = {path.name for path in (ROOT / "tools" / "made_up_dogs").glob("*.py")}
+    assert {"synthetic.py", "synthetic_markers.py"} <= made_up
+    assert not [name for name in names if name.rsplit("/", 1)[-1] in made_up - {"__init__.py"}]
     result = validate(build_tool, path)
     assert result.returncode == 0, result.stdout + result.stderr
 

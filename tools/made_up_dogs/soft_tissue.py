@@ -41,8 +41,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.signal import butter, sosfiltfilt
 
-from . import skeleton as sk
-from .motion import Motion
+from gait_analogy import skeleton as sk
+from gait_analogy.motion import Motion
 
 EXCURSION_DEG = 35.0  # about a walking dog's hip or stifle flexion from its standing angle
 DRIVEN, DRIVEN_QUADRATIC = 1.0, 0.3  # of the amplitude: the driven part's linear gain, and its

@@ -13,12 +13,13 @@ from pathlib import Path
 
 import numpy as np
 
-from . import markers as mk
-from . import skeleton as sk
+from gait_analogy import markers as mk
+from gait_analogy import skeleton as sk
+from gait_analogy.c3d import write_c3d
+from gait_analogy.errors import GaitAnalogyError
+from gait_analogy.motion import Motion
+
 from . import soft_tissue, synthetic
-from .c3d import write_c3d
-from .errors import GaitAnalogyError
-from .motion import Motion
 
 # Muscle-belly and loose-skin markers move twice as much as those over bone.
 _SOFT = {"MFEM", "MTIB", "MSCAP", "TRIC", "MHUM", "MRAD", "CLAV", "MANU", "ISCH"}
