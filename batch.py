@@ -184,8 +184,10 @@ def configure_synthesize(parser):
     parser.add_argument("--bvh-unit", default="auto", choices=["auto", "m", "cm", "mm", "in"],
                         help="the unit of the BVH inputs (auto: metres unless the skeleton is "
                         "implausible for a dog, then centimetres or millimetres)")
-    parser.add_argument("--wa", type=float, default=2e6, help="smoothness of a(t), unit-free")
-    parser.add_argument("--wb", type=float, default=2.0, help="smoothness of b(t), unit-free")
+    parser.add_argument("--wa", type=float,
+                        help="smoothness of a(t), unit-free (default: gait.synthesize's, 2e6)")
+    parser.add_argument("--wb", type=float,
+                        help="smoothness of b(t), unit-free (default: gait.synthesize's, 2)")
     return run_synthesize
 
 
@@ -207,12 +209,14 @@ def run_synthesize(args):
             roles[role].append(obj.name)
     paws = parse_paws(args.paws) if args.paws.strip() else None
     before = set(bpy.data.objects)
-    run_operator(bpy.ops.gait.synthesize, healthy=",".join(roles["healthy"]),
-                 affected=",".join(roles["affected"]), target=",".join(roles["target"]),
+    weights = {name: value for name, value in (("wa", args.wa), ("wb", args.wb))
+               if value is not None}
+    run_operator(bpy.ops.gait.synthesize,
+                 **{role: [{"name": name} for name in roles[role]] for role in roles},
                  standard_healthy=args.standard_healthy,
-                 standard_affected=args.standard_affected, wa=args.wa, wb=args.wb,
-                 paws=args.paws, healthy_range=args.healthy_frames,
-                 affected_range=args.affected_frames, target_range=args.target_frames)
+                 standard_affected=args.standard_affected, paws=args.paws,
+                 healthy_range=args.healthy_frames, affected_range=args.affected_frames,
+                 target_range=args.target_frames, **weights)
     results = [obj for obj in bpy.data.objects if obj not in before and RESULT_KEY in obj]
     for index, obj in enumerate(results):
         first, last = obj[TARGET_FRAMES_KEY]

@@ -1,15 +1,34 @@
 """The synthesis operator: B' armatures from healthy (A), affected (A') and target (B) armatures.
 
+Run from the Gait panel (``from_panel``) it reads the armatures and every setting from the
+scene's :class:`properties.GaitSettings`; a script or batch.py passes them as the operator's
+properties instead, declared from the same definitions, with each role's armatures as a
+collection of names (``healthy=[{"name": "Dog, left"}]``).
+
 The work is :func:`scene.synthesis.synthesize`, imported when the operator runs (it brings
 scipy), so that registering the extension imports none of it.
 """
 
 import bpy
-from bpy.props import BoolProperty, FloatProperty, IntProperty, IntVectorProperty, StringProperty
+from bpy.props import BoolProperty, CollectionProperty
 
+from ..properties import (
+    ROLE_LABELS,
+    ROLES,
+    SETTINGS,
+    GaitArmatureName,
+    chosen,
+    with_synthesis_settings,
+)
 from .guard import all_or_nothing
 
 
+def _names_property(role):
+    return CollectionProperty(type=GaitArmatureName, name=ROLE_LABELS[role],
+                              description="Armatures, one name each (not used from the panel)")
+
+
+@with_synthesis_settings
 class GAIT_OT_synthesize(bpy.types.Operator):
     """Make B' (a new armature) from healthy A, affected A' and target B armatures"""
 
@@ -17,48 +36,43 @@ class GAIT_OT_synthesize(bpy.types.Operator):
     bl_label = "Synthesize Affected Gait"
     bl_options = {"REGISTER", "UNDO"}
 
-    healthy: StringProperty(name="Healthy (A)", description="Armature names, comma-separated")
-    affected: StringProperty(name="Affected (A')", description="Armature names, comma-separated")
-    target: StringProperty(name="Target (B)", description="Armature names, comma-separated")
-    standard_healthy: BoolProperty(
-        name="Standard of Healthy", description="Average several healthy motions into one"
-    )
-    standard_affected: BoolProperty(
-        name="Standard of Affected", description="Average several affected motions into one"
-    )
-    healthy_range: IntVectorProperty(name="A Frames", size=2, default=(0, 0), min=0,
-                                     description="First and last frame; 0, 0 for all")
-    affected_range: IntVectorProperty(name="A' Frames", size=2, default=(0, 0), min=0,
-                                      description="First and last frame; 0, 0 for all")
-    target_range: IntVectorProperty(name="B Frames", size=2, default=(0, 0), min=0,
-                                    description="First and last frame; 0, 0 for all")
-    wa: FloatProperty(name="Smoothness of a", default=2e6, min=0.0,
-                      description="Unit-free smoothness weight of the scale curve a(t)")
-    wb: FloatProperty(name="Smoothness of b", default=2.0, min=0.0,
-                      description="Unit-free smoothness weight of the offset curve b(t)")
-    max_slope: IntProperty(name="Slope Limit", default=2, min=2, max=4,
-                           description="Largest local speed ratio of the time alignment")
-    paws: StringProperty(name="Paw Bones", description="Optional: LH=bone,LF=bone,RH=bone,"
-                         "RF=bone; by default the four limb-chain ends nearest the ground")
+    healthy: _names_property("healthy")
+    affected: _names_property("affected")
+    target: _names_property("target")
+    from_panel: BoolProperty(
+        name="From the Panel", options={"HIDDEN", "SKIP_SAVE"},
+        description="Read the armatures and settings from the scene's Gait panel")
+
+    def draw(self, context):
+        if self.from_panel:
+            self.layout.label(text="Settings in the Gait panel")
+            return
+        for name in SETTINGS:
+            self.layout.prop(self, name)
 
     @all_or_nothing
     def execute(self, context):
         from ..gait_analogy.analogy import Weights
         from ..scene import synthesis
 
+        if self.from_panel:
+            settings = context.scene.gait_analogy
+            names = {role: chosen(settings, role) for role in ROLES}
+        else:
+            settings = self
+            names = {role: [item.name for item in getattr(self, role)] for role in ROLES}
         notes = []
         window = context.window_manager
         window.progress_begin(0, 1)
         try:
             results = synthesis.synthesize(
-                context.scene.collection,
-                {"healthy": self.healthy, "affected": self.affected, "target": self.target},
-                ranges={"healthy": self.healthy_range, "affected": self.affected_range,
-                        "target": self.target_range},
-                standards={"healthy": self.standard_healthy,
-                           "affected": self.standard_affected},
-                weights=Weights(self.wa, self.wb), max_slope=self.max_slope, paws=self.paws,
-                notes=notes, progress=lambda done, total: window.progress_update(done / total))
+                context.scene.collection, names,
+                ranges={role: tuple(getattr(settings, f"{role}_range")) for role in ROLES},
+                standards={"healthy": settings.standard_healthy,
+                           "affected": settings.standard_affected},
+                weights=Weights(settings.wa, settings.wb), max_slope=settings.max_slope,
+                paws=settings.paws, notes=notes,
+                progress=lambda done, total: window.progress_update(done / total))
         finally:
             window.progress_end()
         for note in dict.fromkeys(notes):

@@ -2,7 +2,7 @@
 
 import bpy
 
-from ..properties import ROLE_LABELS, ROLES, chosen
+from ..properties import ROLE_LABELS, ROLES, SETTINGS, chosen
 
 
 class VIEW3D_PT_gait_analogy(bpy.types.Panel):
@@ -46,21 +46,12 @@ class VIEW3D_PT_gait_analogy(bpy.types.Panel):
                     box.label(text=item.gait)
             box.prop(settings, f"{role}_range")
         options = layout.column(align=True)
-        options.prop(settings, "standard_healthy")
-        options.prop(settings, "standard_affected")
-        options.prop(settings, "wa")
-        options.prop(settings, "wb")
-        names = {role: chosen(settings, role) for role in ROLES}
+        for name in SETTINGS:
+            if not name.endswith("_range"):
+                options.prop(settings, name)
         row = layout.row()
-        row.enabled = all(names.values())
-        op = row.operator("gait.synthesize", icon="ARMATURE_DATA")
-        op.healthy, op.affected, op.target = (",".join(names[r]) for r in ROLES)
-        op.healthy_range, op.affected_range, op.target_range = (
-            getattr(settings, f"{r}_range") for r in ROLES
-        )
-        op.standard_healthy = settings.standard_healthy
-        op.standard_affected = settings.standard_affected
-        op.wa, op.wb = settings.wa, settings.wb
+        row.enabled = all(chosen(settings, role) for role in ROLES)
+        row.operator("gait.synthesize", icon="ARMATURE_DATA").from_panel = True
         if not row.enabled:
             layout.label(text="Choose at least one armature for A, A' and B", icon="INFO")
 

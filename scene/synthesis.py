@@ -26,7 +26,7 @@ def synthesize(collection, names, *, ranges, standards, weights, max_slope=2, pa
     """Make every B' of the analogy; returns the new armature objects, linked into
     ``collection``.
 
-    ``names``: per role of :data:`ROLES`, armature names, comma-separated; ``ranges``: per role,
+    ``names``: per role of :data:`ROLES`, a list of armature names; ``ranges``: per role,
     (first, last) frame or (0, 0) for all; ``standards``: per role "healthy" and "affected",
     whether several motions are averaged into one; ``weights``: :class:`analogy.Weights`;
     ``paws``: "LH=bone,..." or empty. Notes on what was cut or repeated are appended to
@@ -76,11 +76,9 @@ def synthesize(collection, names, *, ranges, standards, weights, max_slope=2, pa
 
 
 def _armatures(names, role):
-    """The armature objects named in a comma-separated list; raises for missing ones."""
+    """The armature objects of a list of names; raises for missing ones."""
     found = []
-    for name in (n.strip() for n in names.split(",")):
-        if not name:
-            continue
+    for name in names:
         obj = bpy.data.objects.get(name)
         if obj is None or obj.type != "ARMATURE":
             raise GaitAnalogyError(f"{role} {name!r} is not an armature in this file")

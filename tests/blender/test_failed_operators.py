@@ -13,6 +13,8 @@ import pytest
 from gait_analogy_extension.gait_analogy import GaitAnalogyError, skeleton, synthetic
 from gait_analogy_extension.scene import animation, armature, synthesis
 
+from tests.blender.roles import armatures
+
 SAMPLES = Path(__file__).resolve().parents[2] / "samples"
 KINDS = ("objects", "armatures", "actions", "collections")
 
@@ -91,7 +93,7 @@ def test_a_synthesis_failing_after_a_first_result_leaves_no_armature(scene, dogs
     calls = fail_on_call(monkeypatch, synthesis, "_write_result", 2,
                          GaitAnalogyError("GSD 2: refused for the test"))
     with pytest.raises(RuntimeError, match="GSD 2: refused for the test"):
-        bpy.ops.gait.synthesize(healthy="Lab", affected="Lab HD", target="GSD, GSD 2")
+        bpy.ops.gait.synthesize(**armatures("Lab", "Lab HD", ["GSD", "GSD 2"]))
     assert len(calls) == 2
     assert file_state(scene) == before  # the first B', its bones and action are gone too
 
@@ -100,7 +102,7 @@ def test_a_synthesis_whose_keyframes_fail_leaves_no_armature(scene, dogs, monkey
     before = file_state(scene)
     fail_on_call(monkeypatch, animation, "write_curve", 5, RuntimeError("no channelbag"))
     with pytest.raises(RuntimeError, match="no channelbag"):
-        bpy.ops.gait.synthesize(healthy="Lab", affected="Lab HD", target="GSD")
+        bpy.ops.gait.synthesize(**armatures("Lab", "Lab HD", "GSD"))
     assert file_state(scene) == before
 
 
@@ -124,7 +126,7 @@ def test_a_refused_synthesis_is_reported_and_adds_nothing(scene, dogs):
     dogs[2].data.bones["head"].name = "skull"
     before = file_state(scene)
     with pytest.raises(RuntimeError, match="do not share their bones"):
-        bpy.ops.gait.synthesize(healthy="Lab", affected="Lab HD", target="GSD")
+        bpy.ops.gait.synthesize(**armatures("Lab", "Lab HD", "GSD"))
     assert file_state(scene) == before
 
 

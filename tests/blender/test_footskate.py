@@ -21,6 +21,7 @@ from gait_analogy_extension.scene import animation, armature, files, footskate
 from mathutils import Matrix
 
 import batch
+from tests.blender.roles import armatures
 
 FPS = 60
 BREED = synthetic.breed("labrador")
@@ -277,8 +278,8 @@ def test_the_last_step_of_a_synthesis_cleans_b_prime_only(scene):
               ("labrador_healthy", "labrador_hip_dysplasia", "german_shepherd_healthy")]
     files.set_scene_rate(scene, FPS)
     before = set(bpy.data.objects)
-    assert bpy.ops.gait.synthesize(healthy=inputs[0].name, affected=inputs[1].name,
-                                   target=inputs[2].name) == {"FINISHED"}
+    names = (obj.name for obj in inputs)
+    assert bpy.ops.gait.synthesize(**armatures(*names)) == {"FINISHED"}
     (b_prime,) = set(bpy.data.objects) - before
     assert bpy.context.active_object == b_prime
     untouched = [snapshot(obj) for obj in inputs]

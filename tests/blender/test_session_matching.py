@@ -47,7 +47,7 @@ def test_the_affected_session_is_cut_at_the_strides_of_the_healthy_cut(scene, se
         import_centimetre_bvh(path)
     notes = []
     (b_prime,) = synthesis.synthesize(
-        scene.collection, {"healthy": "A", "affected": "A2", "target": TARGET},
+        scene.collection, {"healthy": ["A"], "affected": ["A2"], "target": [TARGET]},
         ranges={role: chosen.get(role, (0, 0)) for role in synthesis.ROLES},
         standards={"healthy": False, "affected": False}, weights=Weights(), paws=PAWS,
         notes=notes)

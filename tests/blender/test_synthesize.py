@@ -13,6 +13,8 @@ from gait_analogy_extension.operators.synthesize import GAIT_OT_synthesize
 from gait_analogy_extension.scene import animation, armature, synthesis
 from gait_analogy_extension.scene.keys import RESULT_KEY
 
+from tests.blender.roles import armatures
+
 
 def dog(scene, name, breed_name, condition=None, seed=0):
     breed = synthetic.breed(breed_name)
@@ -47,7 +49,7 @@ def test_b_prime_is_a_new_armature_and_the_inputs_stay_as_they_were(scene):
               dog(scene, "Lab HD", "labrador", "hip_dysplasia", seed=2),
               dog(scene, "GSD", "german_shepherd", seed=3)]
     before = [snapshot(o) for o in inputs]
-    result = bpy.ops.gait.synthesize(healthy="Lab", affected="Lab HD", target="GSD")
+    result = bpy.ops.gait.synthesize(**armatures("Lab", "Lab HD", "GSD"))
     assert result == {"FINISHED"}
     made = [o for o in bpy.data.objects if RESULT_KEY in o]
     assert [o.name for o in made] == ["GSD as Lab HD"]
@@ -68,14 +70,12 @@ def test_every_combination_and_a_standard(scene):
     for i in (1, 2, 3):
         dog(scene, f"Golden MD {i}", "golden_retriever", "muscular_dystrophy", seed=10 + i)
     dog(scene, "Lab", "labrador", seed=20)
-    bpy.ops.gait.synthesize(healthy="Golden 1, Golden 2",
-                            affected="Golden MD 1, Golden MD 2, Golden MD 3", target="Lab")
+    goldens = [f"Golden {i}" for i in (1, 2)], [f"Golden MD {i}" for i in (1, 2, 3)]
+    bpy.ops.gait.synthesize(**armatures(*goldens, "Lab"))
     assert len([o for o in bpy.data.objects if RESULT_KEY in o]) == 6
     for obj in [o for o in bpy.data.objects if RESULT_KEY in o]:
         bpy.data.objects.remove(obj)
-    bpy.ops.gait.synthesize(healthy="Golden 1, Golden 2",
-                            affected="Golden MD 1, Golden MD 2, Golden MD 3", target="Lab",
-                            standard_affected=True)
+    bpy.ops.gait.synthesize(**armatures(*goldens, "Lab"), standard_affected=True)
     made = [o for o in bpy.data.objects if RESULT_KEY in o]
     assert len(made) == 2
     assert "standard(Golden MD 1+Golden MD 2+Golden MD 3)" in made[0][RESULT_KEY]
@@ -87,14 +87,27 @@ def test_armatures_with_other_bones_are_refused_by_name(scene):
     target = dog(scene, "GSD", "german_shepherd")
     target.data.bones["head"].name = "skull"
     with pytest.raises(RuntimeError, match="'GSD' and 'Lab' do not share their bones"):
-        bpy.ops.gait.synthesize(healthy="Lab", affected="Lab HD", target="GSD")
+        bpy.ops.gait.synthesize(**armatures("Lab", "Lab HD", "GSD"))
     assert not [o for o in bpy.data.objects if RESULT_KEY in o]
+
+
+def test_a_script_names_armatures_with_commas_as_items(scene):
+    for name, breed, condition in (("Dog, left", "labrador", None),
+                                   ("Dog, left (HD)", "labrador", "hip_dysplasia"),
+                                   ("GSD, right", "german_shepherd", None)):
+        dog(scene, name, breed, condition)
+    assert bpy.ops.gait.synthesize(**armatures("Dog, left", "Dog, left (HD)", "GSD, right")) == {
+        "FINISHED"}
+    assert [o.name for o in bpy.data.objects if RESULT_KEY in o] == [
+        "GSD, right as Dog, left (HD)"]
+    with pytest.raises(RuntimeError, match="healthy 'Dog' is not an armature"):
+        bpy.ops.gait.synthesize(**armatures(["Dog", " left"], "Dog, left (HD)", "GSD, right"))
 
 
 def test_missing_inputs_are_named(scene):
     dog(scene, "Lab", "labrador")
     with pytest.raises(RuntimeError, match="affected 'Nobody' is not an armature"):
-        bpy.ops.gait.synthesize(healthy="Lab", affected="Nobody", target="Lab")
+        bpy.ops.gait.synthesize(**armatures("Lab", "Nobody", "Lab"))
 
 
 def test_frame_ranges_choose_the_frames_that_correspond(scene):
@@ -103,8 +116,7 @@ def test_frame_ranges_choose_the_frames_that_correspond(scene):
     target = dog(scene, "GSD", "german_shepherd", seed=3)
     stride = round(60 / synthetic.breed("german_shepherd").stride_frequency)
     lab_stride = round(60 / synthetic.breed("labrador").stride_frequency)
-    bpy.ops.gait.synthesize(healthy="Lab", affected="Lab HD", target="GSD",
-                            healthy_range=(1, lab_stride),
+    bpy.ops.gait.synthesize(**armatures("Lab", "Lab HD", "GSD"), healthy_range=(1, lab_stride),
                             affected_range=(1, round(1.1 * lab_stride)),
                             target_range=(1, stride))
     made = next(o for o in bpy.data.objects if RESULT_KEY in o)
@@ -138,7 +150,7 @@ def test_captures_of_any_start_phase_and_length_are_matched_by_strides(scene, a_
     for name, motion, breed in (("A", healthy, lab), ("A'", affected, lab), ("B", target, gsd)):
         armature.create_armature(scene.collection, name, skeleton.canine(breed.proportions),
                                  motion)
-    bpy.ops.gait.synthesize(healthy="A", affected="A'", target="B")
+    bpy.ops.gait.synthesize(**armatures("A", "A'", "B"))
     b_prime = next(o for o in bpy.data.objects if RESULT_KEY in o)
     truth = synthetic.apply_condition(target, hip_dysplasia, gsd)
     frames = armature.read_motion(b_prime).frames
@@ -161,7 +173,7 @@ def test_a_with_fewer_strides_than_b_repeats_the_same_strides_of_a_and_a2(scene)
                                  motion)
     notes = []
     b_prime, = synthesis.synthesize(
-        scene.collection, {"healthy": "A", "affected": "A'", "target": "B"},
+        scene.collection, {"healthy": ["A"], "affected": ["A'"], "target": ["B"]},
         ranges=dict.fromkeys(synthesis.ROLES, (0, 0)),
         standards={"healthy": False, "affected": False}, weights=Weights(), notes=notes)
     assert any("A holds only" in note and "repeated" in note for note in notes), notes
@@ -205,7 +217,7 @@ def test_uncut_sessions_are_matched_by_their_strides(scene, like):
                                  motion)
     notes = []
     (b_prime,) = synthesis.synthesize(
-        scene.collection, {"healthy": "A", "affected": "A'", "target": "B"},
+        scene.collection, {"healthy": ["A"], "affected": ["A'"], "target": ["B"]},
         ranges=dict.fromkeys(synthesis.ROLES, (0, 0)),
         standards={"healthy": False, "affected": False}, weights=Weights(), notes=notes)
     second_walk = {"A": 60 + 5.3 * 60 + 60, "A'": 1.1 * (60 + 5.3 * 60) + 60}  # first frames

@@ -1,6 +1,7 @@
 """batch.py synthesize with C3D captures, C3D and report outputs, and refused inputs."""
 
 import json
+import shutil
 from dataclasses import replace
 
 import bpy
@@ -39,15 +40,21 @@ def test_c3d_captures_in_bvh_c3d_and_report_out(run_batch, tmp_path):
     assert (tmp_path / "gsd_hd.png").stat().st_size > 10_000
 
 
-def test_no_cleanup_leaves_the_synthesized_footskate(run_batch, tmp_path):
-    bvh = [SAMPLES / f"{n}.bvh" for n in
-           ("labrador_healthy", "labrador_hip_dysplasia", "german_shepherd_healthy")]
+def test_no_cleanup_leaves_the_synthesized_footskate_of_captures_named_with_commas(run_batch,
+                                                                                   tmp_path):
+    bvh = []
+    for stem, name in (("labrador_healthy", "Lab, healthy"), ("labrador_hip_dysplasia",
+                       "Lab, hip dysplasia"), ("german_shepherd_healthy", "Dog, left")):
+        bvh.append(tmp_path / f"{name}.bvh")
+        shutil.copy(SAMPLES / f"{stem}.bvh", bvh[-1])
     args = ("synthesize", "--healthy", bvh[0], "--affected", bvh[1], "--target", bvh[2])
     cleaned = run_batch(*args, "--export-bvh", tmp_path / "cleaned.bvh")
     raw = run_batch(*args, "--no-cleanup", "--export-bvh", tmp_path / "raw.bvh")
     assert cleaned.returncode == 0 and raw.returncode == 0, cleaned.stderr + raw.stderr
     summaries = [[line for line in done.stdout.splitlines() if line.startswith("B' ")]
                  for done in (cleaned, raw)]  # not the paths, which may name anything
+    assert [len(lines) for lines in summaries] == [1, 1], summaries  # one B' of one A, A', B
+    assert summaries[0][0].startswith("B' 1: 'Dog, left as Lab, hip dysplasia' ("), summaries
     assert "footskate cleaned" in summaries[0][0] and "footskate" not in summaries[1][0]
     assert (tmp_path / "cleaned.bvh").read_text() != (tmp_path / "raw.bvh").read_text()
 

@@ -35,7 +35,8 @@ OPERATOR_RUNS = [
         for stem in CASE
     ),
     {"operator": "gait.synthesize", "adds": ARMATURE,
-     "args": {"healthy": CASE[0], "affected": CASE[1], "target": CASE[2]}},
+     "args": {role: [{"name": stem}] for role, stem in zip(("healthy", "affected", "target"),
+                                                            CASE, strict=True)}},
 ]  # fmt: skip
 # A real capture of the shared corpus: Eb015pi has 26 markers; one collection with an empty each.
 C3D_RUN = {"operator": "gait.import_c3d", "adds": {"collections": 1, "objects": 26},
