@@ -185,9 +185,9 @@ def configure_synthesize(parser):
                         help="the unit of the BVH inputs (auto: metres unless the skeleton is "
                         "implausible for a dog, then centimetres or millimetres)")
     parser.add_argument("--wa", type=float,
-                        help="smoothness of a(t), unit-free (default: gait.synthesize's, 2e6)")
+                        help="smoothness of a(t), unit-free (default: gait.synthesize's)")
     parser.add_argument("--wb", type=float,
-                        help="smoothness of b(t), unit-free (default: gait.synthesize's, 2)")
+                        help="smoothness of b(t), unit-free (default: gait.synthesize's)")
     return run_synthesize
 
 

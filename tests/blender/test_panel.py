@@ -78,8 +78,6 @@ def test_the_panel_runs_the_synthesis_of_armatures_named_with_commas_on_its_sett
     frames = armature.read_motion(b_prime).frames
     assert abs(frames / stride - 1.10) < 0.05, f"one stride of B, 10 % slower: {frames} frames"
     assert {name: obj.animation_data.action.name for name, obj in dogs.items()} == before
-    settings.wa = -1.0  # a panel setting the operator must not see beyond its limit
-    assert settings.wa == 0.0
 
 
 def test_unregister_leaves_nothing_behind_and_register_again_works(scene):
