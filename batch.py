@@ -91,6 +91,11 @@ class BadInput(Exception):
     """Raised by a subcommand for input it cannot use; its message is the one stderr line."""
 
 
+def warn(line):
+    """Print one warning line (of the core or the scene layer) to stderr, as the user reads it."""
+    print(f"gait-analogy: warning: {line}", file=sys.stderr)
+
+
 def run_operator(operator, **options):
     """Call a ``bpy.ops`` operator; an error it reports becomes :class:`BadInput`."""
     try:
@@ -202,7 +207,8 @@ def run_synthesize(args):
     for role in ("healthy", "affected", "target"):
         roles[role] = []
         for path in getattr(args, role):
-            obj, capture_markers = captures.import_motion_file(path, bvh_unit=args.bvh_unit)
+            obj, capture_markers = captures.import_motion_file(
+                bpy.context, path, bvh_unit=args.bvh_unit, report=warn)
             markers[obj.name] = capture_markers
             roles[role].append(obj.name)
     paws = parse_paws(args.paws) if args.paws.strip() else None
@@ -224,8 +230,8 @@ def run_synthesize(args):
         line += f", {frames} frames at {fps:g} fps"
         inputs = {role: bpy.data.objects.get(obj[key]) for role, key in INPUT_KEYS.items()}
         if args.export_bvh:
-            path = files.export_bvh(obj, _numbered(args.export_bvh, index, len(results)),
-                                    fps, frames)
+            path = files.export_bvh(bpy.context, obj,
+                                    _numbered(args.export_bvh, index, len(results)), fps, frames)
             line += f", BVH {path}"
         if args.export_c3d:
             path = captures.export_c3d(obj, _numbered(args.export_c3d, index, len(results)),
@@ -290,8 +296,7 @@ def _clean_footskate(obj, paws):
     try:
         run_operator(bpy.ops.gait.clean_footskate, paws=paws)
     except BadInput as error:
-        print(f"gait-analogy: warning: {obj.name}: footskate not cleaned: {error}",
-              file=sys.stderr)
+        warn(f"{obj.name}: footskate not cleaned: {error}")
         return "footskate not cleaned"
     return "footskate cleaned"
 

@@ -35,7 +35,7 @@ class GAIT_OT_export_bvh(bpy.types.Operator, ExportHelper):
         obj = context.active_object
         try:
             motion = armature.read_motion(obj)
-            files.export_bvh(obj, self.filepath, motion.fps, motion.frames)
+            files.export_bvh(context, obj, self.filepath, motion.fps, motion.frames)
         except OSError as error:
             raise GaitAnalogyError(f"{self.filepath}: {error}") from None
         self.report({"INFO"}, f"Exported {obj.name} to {self.filepath}")

@@ -42,7 +42,7 @@ class GAIT_OT_import_bvh(bpy.types.Operator, ImportHelper):
         made = []
         try:
             for path in paths:
-                made.append(files.import_bvh(path, unit=self.unit,
+                made.append(files.import_bvh(context, path, unit=self.unit,
                                              report=lambda note: self.report({"INFO"}, note)))
         except GaitAnalogyError as error:
             self.report({"ERROR"}, str(error))

@@ -2,7 +2,6 @@
 
 from pathlib import Path
 
-import bpy
 import numpy as np
 
 from ..gait_analogy.errors import GaitAnalogyError
@@ -10,8 +9,10 @@ from ..gait_analogy.markers import normal_label, segment_of
 from . import armature, files
 
 
-def import_c3d_armature(path):
-    """Rebuild the dog of a C3D capture (appendix-B markers) as an armature in the scene.
+def import_c3d_armature(context, path, *, report):
+    """Rebuild the dog of a C3D capture (appendix-B markers) as an armature in ``context``'s
+    scene; each warning of the reading and the rebuild goes to ``report`` (one line, the file's
+    name first).
 
     Returns ``(obj, markers)``: ``markers`` is ``(labels, positions)``, positions (frames,
     markers, 3) in metres with NaN where a marker is not seen, frame for frame with the
@@ -25,12 +26,12 @@ def import_c3d_armature(path):
     labels, positions, rate, measurements, notes = markers_to_motion.read_markers(path)
     result = markers_to_motion.rebuild(labels, positions, rate, measurements=measurements,
                                        capture_path=path, source=str(path))
-    scene = bpy.context.scene
-    obj = armature.create_armature(scene.collection, path.stem, result.skeleton, result.motion)
+    obj = armature.create_armature(context.scene.collection, path.stem, result.skeleton,
+                                   result.motion)
     obj[armature.FPS_KEY] = result.motion.fps
     kept = positions[result.first : result.first + result.motion.frames]
     for warning in (*notes, *result.warnings):
-        print(f"{path.name}: {warning}")
+        report(f"{path.name}: {warning}")
     return obj, (list(labels), kept)
 
 
@@ -65,15 +66,15 @@ def export_c3d(result_obj, path, *, target_obj, markers=None):
     return Path(path)
 
 
-def import_motion_file(path, *, bvh_unit="auto", report=print):
+def import_motion_file(context, path, *, report, bvh_unit="auto"):
     """An armature from a .bvh (Blender's importer, in metres: ``bvh_unit`` as
-    :func:`files.import_bvh` takes it) or .c3d (markers) file.
+    :func:`files.import_bvh` takes it) or .c3d (markers) file; its notes go to ``report``.
 
     Returns ``(obj, markers)``; markers as :func:`import_c3d_armature` gives, None for BVH.
     """
     suffix = Path(path).suffix.lower()
     if suffix == ".bvh":
-        return files.import_bvh(path, unit=bvh_unit, report=report), None
+        return files.import_bvh(context, path, unit=bvh_unit, report=report), None
     if suffix == ".c3d":
-        return import_c3d_armature(path)
+        return import_c3d_armature(context, path, report=report)
     raise GaitAnalogyError(f"{path}: not a motion file this reads (.bvh or .c3d)")

@@ -45,15 +45,16 @@ def _nice_rate(fps):
     return float(whole) if whole > 0 and abs(fps - whole) < 1e-4 * fps else fps
 
 
-def import_bvh(path, *, unit="auto", report=None):
-    """Import a BVH file with Blender's importer; returns the new armature object.
+def import_bvh(context, path, *, unit="auto", report=None):
+    """Import a BVH file with Blender's importer into ``context``'s scene; returns the new
+    armature object, selected and active as Blender's importer leaves it.
 
     The armature is in metres: ``unit`` (``"auto"``, ``"m"``, ``"cm"``, ``"mm"``, ``"in"``)
     is the file's, and with ``"auto"`` a skeleton implausible for a dog in metres is read in
     centimetres or millimetres (:func:`units.metres_per_unit`), with a note to ``report``
     (a callable taking one line). The armature keeps the file's joint names and hierarchy; its
     frame rate is stored on the object (``gait_analogy_fps``) so motions of different rates can
-    be combined.
+    be combined. The scene's frame rate, range and current frame are left as they were.
     """
     path = Path(path)
     if not path.is_file():
@@ -69,11 +70,12 @@ def import_bvh(path, *, unit="auto", report=None):
         report(f"{path.name}: {note}")
     before = set(bpy.data.objects)
     try:
-        bpy.ops.import_anim.bvh(
-            filepath=str(path), global_scale=scale, frame_start=1, use_fps_scale=False,
-            update_scene_fps=False, update_scene_duration=False, rotate_mode="NATIVE",
-            axis_forward="-Z", axis_up="Y",
-        )
+        with context.temp_override(scene=context.scene, view_layer=context.view_layer):
+            bpy.ops.import_anim.bvh(
+                filepath=str(path), global_scale=scale, frame_start=1, use_fps_scale=False,
+                update_scene_fps=False, update_scene_duration=False, rotate_mode="NATIVE",
+                axis_forward="-Z", axis_up="Y",
+            )
     except (RuntimeError, ValueError, IndexError, KeyError) as error:
         raise GaitAnalogyError(f"{path}: not a readable BVH file ({error})") from None
     new = [obj for obj in bpy.data.objects if obj not in before and obj.type == "ARMATURE"]
@@ -97,22 +99,21 @@ def set_scene_rate(scene, fps):
     scene.render.fps_base = whole / fps
 
 
-def export_bvh(obj, path, fps, frame_count):
+def export_bvh(context, obj, path, fps, frame_count):
     """Export an armature's action with Blender's BVH exporter, Y-up as BVH files are.
 
     The file keeps the armature's bone names, hierarchy and animation; ``fps`` sets its frame
-    time and ``frame_count`` how many frames from the scene's start frame it holds. The
+    time and ``frame_count`` how many frames from ``context``'s scene's start frame it holds. The
     exporter writes armature space as it is, so a temporary copy whose rest pose is turned from
     Blender's Z-up to Y-up is exported (the pose, stored relative to each bone's rest, turns with
     it) and removed again; ``obj`` is not changed. The copy is exported from a scene of its own:
     the exporter steps that scene frame by frame, and the current scene would evaluate every
     other animated object at each step too (what the copy's constraints or parent depend on is
-    evaluated all the same).
+    evaluated all the same). The user's scene keeps its frame rate, current frame, selection,
+    active object and mode.
     """
     _require_addon(path, "export")
-    scene = bpy.context.scene
-    set_scene_rate(scene, fps)
-    start = scene.frame_start
+    start = context.scene.frame_start
     export_scene = bpy.data.scenes.new(f"{obj.name} BVH export")
     set_scene_rate(export_scene, fps)
     export_scene.frame_start = start
@@ -121,7 +122,7 @@ def export_bvh(obj, path, fps, frame_count):
     copy.data = obj.data.copy()
     export_scene.collection.objects.link(copy)
     try:
-        with bpy.context.temp_override(scene=export_scene, view_layer=view_layer,
+        with context.temp_override(scene=export_scene, view_layer=view_layer,
                                        active_object=copy, object=copy,
                                        selected_objects=[copy],
                                        selected_editable_objects=[copy]):

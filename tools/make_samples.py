@@ -56,7 +56,7 @@ def write_bvh(path, skel, motion):
 
     batch.empty_scene()
     obj = armature.create_armature(bpy.context.scene.collection, Path(path).stem, skel, motion)
-    files.export_bvh(obj, path, motion.fps, motion.frames)
+    files.export_bvh(bpy.context, obj, path, motion.fps, motion.frames)
 
 
 def write_capture(path, breed_name, condition_name, seed):

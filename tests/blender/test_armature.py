@@ -1,5 +1,6 @@
 """Armatures to and from core motions, and BVH through Blender's own importer and exporter."""
 
+import bpy
 import numpy as np
 from gait_analogy_extension.gait_analogy import skeleton, synthetic
 from gait_analogy_extension.scene import armature, files
@@ -25,10 +26,10 @@ def test_an_armature_plays_the_motion_it_was_built_from(scene):
 def test_bvh_round_trip_keeps_names_hierarchy_rate_and_motion(scene, tmp_path):
     skel, motion = lab()
     obj = armature.create_armature(scene.collection, "Lab", skel, motion)
-    path = files.export_bvh(obj, tmp_path / "lab.bvh", 60.0, motion.frames)
+    path = files.export_bvh(bpy.context, obj, tmp_path / "lab.bvh", 60.0, motion.frames)
     text = path.read_text()
     assert "ROOT pelvis" in text and "Frame Time: 0.016667" in text
-    imported = files.import_bvh(path)
+    imported = files.import_bvh(bpy.context, path)
     assert [b.name for b in imported.data.bones] == [b.name for b in obj.data.bones]
     assert all((b.parent and b.parent.name) == (obj.data.bones[b.name].parent and
                                                  obj.data.bones[b.name].parent.name)
@@ -43,7 +44,7 @@ def test_a_file_that_is_not_bvh_is_refused_by_name(scene, tmp_path):
     bad = tmp_path / "notes.bvh"
     bad.write_text("HIERARCHY\nthis is not a skeleton\n")
     try:
-        files.import_bvh(bad)
+        files.import_bvh(bpy.context, bad)
     except ValueError as error:
         assert "notes.bvh" in str(error)
     else:
@@ -75,10 +76,12 @@ def test_an_export_keeps_what_constraints_on_other_objects_add(scene, tmp_path):
     for frame, x in ((1, 0.0), (motion.frames, 0.3)):
         empty.location = (x, 0.0, 0.0)
         empty.keyframe_insert("location", frame=frame)
-    plain = _root_positions(files.export_bvh(obj, tmp_path / "plain.bvh", 60.0, motion.frames))
+    plain = _root_positions(
+        files.export_bvh(bpy.context, obj, tmp_path / "plain.bvh", 60.0, motion.frames))
     follow = obj.pose.bones[skel.root].constraints.new("COPY_LOCATION")
     follow.target, follow.use_offset = empty, True
-    led = _root_positions(files.export_bvh(obj, tmp_path / "led.bvh", 60.0, motion.frames))
+    led = _root_positions(
+        files.export_bvh(bpy.context, obj, tmp_path / "led.bvh", 60.0, motion.frames))
     moved = led - plain  # BVH is Y-up: Blender's X stays X
     assert np.abs(moved[0]).max() < 1e-4
     assert abs(moved[-1, 0] - 0.3) < 1e-4 and np.abs(moved[-1, 1:]).max() < 1e-4

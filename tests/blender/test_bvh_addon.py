@@ -22,7 +22,7 @@ def bvh_addon_off(scene):
 def test_importing_a_bvh_names_the_file_and_the_add_on_to_enable(bvh_addon_off):
     path = SAMPLES / "labrador_healthy.bvh"
     with pytest.raises(GaitAnalogyError) as refused:
-        captures.import_motion_file(path)
+        captures.import_motion_file(bpy.context, path, report=print)
     message = str(refused.value)
     assert message.startswith(f"{path}: cannot import it: Blender's BVH add-on (io_anim_bvh)")
     assert "Edit > Preferences > Add-ons" in message
@@ -38,5 +38,5 @@ def test_the_export_button_is_grey_and_says_why(bvh_addon_off, scene, tmp_path):
     with pytest.raises(RuntimeError, match=r"io_anim_bvh\) is disabled: enable"):
         bpy.ops.gait.export_bvh(filepath=str(tmp_path / "lab.bvh"))
     with pytest.raises(GaitAnalogyError, match="cannot export it: Blender's BVH add-on"):
-        files.export_bvh(obj, tmp_path / "lab.bvh", 60.0, 10)
+        files.export_bvh(bpy.context, obj, tmp_path / "lab.bvh", 60.0, 10)
     assert not (tmp_path / "lab.bvh").exists()

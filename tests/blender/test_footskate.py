@@ -273,7 +273,7 @@ def test_a_shared_action_is_copied_not_changed_for_the_others(scene):
 
 def test_the_last_step_of_a_synthesis_cleans_b_prime_only(scene):
     samples = Path(batch.ROOT) / "samples"
-    inputs = [files.import_bvh(samples / f"{stem}.bvh") for stem in
+    inputs = [files.import_bvh(bpy.context, samples / f"{stem}.bvh") for stem in
               ("labrador_healthy", "labrador_hip_dysplasia", "german_shepherd_healthy")]
     files.set_scene_rate(scene, FPS)
     before = set(bpy.data.objects)
@@ -313,10 +313,10 @@ def bvh_dog(scene, tmp_path, name):
     skel = renamed_skeleton()
     made = make_dog(scene, name, renamed_motion(hip_dysplasia(), skel), skel)
     frames = int(made.animation_data.action.frame_range[1])
-    path = files.export_bvh(made, tmp_path / f"{name}.bvh", FPS, frames)
+    path = files.export_bvh(bpy.context, made, tmp_path / f"{name}.bvh", FPS, frames)
     bpy.data.objects.remove(made)
     scene.render.fps = 24  # the capture's own rate (60) is kept on the object
-    obj = files.import_bvh(path)
+    obj = files.import_bvh(bpy.context, path)
     obj.matrix_world = Matrix.Translation((3.0, 1.0, 0.0)) @ Matrix.Rotation(1.0, 4, "Z")
     bpy.context.view_layer.objects.active = obj
     bpy.context.view_layer.update()

@@ -29,13 +29,13 @@ def worst_gap_m(obj, start, end):
 
 @pytest.mark.parametrize("path", SAMPLES, ids=[p.stem for p in SAMPLES])
 def test_sample_bvh_joints_match_blender(scene, path):
-    obj = files.import_bvh(path)
+    obj = files.import_bvh(bpy.context, path)
     assert worst_gap_m(obj, *armature.frame_span(obj)) < 1e-5
 
 
 def test_real_dog_capture_in_centimetres_matches_blender(scene):
     path = shared_path("dog-captures", "D1_008_KAN01_001.bvh")
-    obj = files.import_bvh(path)
+    obj = files.import_bvh(bpy.context, path)
     start, _ = armature.frame_span(obj)
     assert worst_gap_m(obj, start, start + 400) < 1e-5
 

@@ -3,6 +3,7 @@
 import re
 from pathlib import Path
 
+import bpy
 import pytest
 from gait_analogy_extension.gait_analogy import footfall_patterns, metrics, strides, synthetic
 from gait_analogy_extension.scene import armature, files
@@ -26,7 +27,7 @@ def test_paws_of_a_bvh_with_meaningless_bone_names(scene, tmp_path):
                                                                         reverse=True))}
     path = tmp_path / "anonymous.bvh"
     path.write_text(text)
-    gait = gait_of(files.import_bvh(path))
+    gait = gait_of(files.import_bvh(bpy.context, path))
     found = {label: renamed[gait.names[j].removesuffix(".tail")] for label, j in
              gait.paws.items()}
     assert found == {"LH": "rear_paw_L", "LF": "front_paw_L",
@@ -42,7 +43,7 @@ def test_paws_of_a_bvh_with_meaningless_bone_names(scene, tmp_path):
 def test_healthy_and_affected_samples_are_compatible_lateral_walks(scene):
     patterns = []
     for name in ("labrador_healthy", "labrador_hip_dysplasia", "german_shepherd_healthy"):
-        patterns.append(gait_of(files.import_bvh(SAMPLES / f"{name}.bvh")).pattern)
+        patterns.append(gait_of(files.import_bvh(bpy.context, SAMPLES / f"{name}.bvh")).pattern)
     assert {p.name for p in patterns} == {"lateral-sequence walk"}
     footfall_patterns.check_compatible(patterns[0], patterns[2], "A", "B")
     footfall_patterns.check_compatible(patterns[1], patterns[2], "A'", "B")

@@ -1,5 +1,6 @@
 """BVH captures in any unit become armatures in metres: by the skeleton's size, or as told."""
 
+import bpy
 import pytest
 from gait_analogy_extension.gait_analogy import GaitAnalogyError
 from gait_analogy_extension.scene import armature, files
@@ -10,7 +11,7 @@ from tests.e2e.conftest import SAMPLES
 
 def test_the_shared_real_dog_in_centimetres_is_read_in_metres_with_a_note(scene):
     notes = []
-    obj = files.import_bvh(shared_path("dog-captures", "D1_008_KAN01_001.bvh"),
+    obj = files.import_bvh(bpy.context, shared_path("dog-captures", "D1_008_KAN01_001.bvh"),
                            report=notes.append)
     reach = armature.reach(obj)
     assert 0.5 < reach < 1.0, f"the real dog reaches {reach:.2f} m from its hips"
@@ -22,15 +23,15 @@ def test_the_shared_real_dog_in_centimetres_is_read_in_metres_with_a_note(scene)
 def test_a_told_unit_is_taken_as_it_is(scene):
     path = SAMPLES / "labrador_healthy.bvh"
     notes = []
-    metres = armature.reach(files.import_bvh(path, report=notes.append))
-    inches = armature.reach(files.import_bvh(path, unit="in", report=notes.append))
+    metres = armature.reach(files.import_bvh(bpy.context, path, report=notes.append))
+    inches = armature.reach(files.import_bvh(bpy.context, path, unit="in", report=notes.append))
     assert inches == pytest.approx(metres * 0.0254, rel=1e-6)
     assert notes == []
 
 
 def test_an_unknown_unit_is_refused_by_name(scene):
     with pytest.raises(GaitAnalogyError, match="unknown unit 'furlong'"):
-        files.import_bvh(SAMPLES / "labrador_healthy.bvh", unit="furlong")
+        files.import_bvh(bpy.context, SAMPLES / "labrador_healthy.bvh", unit="furlong")
 
 
 def test_the_panel_imports_bvh_in_the_unit_chosen(scene):

@@ -38,7 +38,7 @@ def test_without_constraints_the_keys_stay_as_they_were(scene):
     keyed = armature.create_armature(scene.collection, "Quaternions",
                                      skeleton.canine(dog.proportions),
                                      synthetic.walk(dog, strides=1, fps=60))
-    imported = files.import_bvh(SAMPLES / "german_shepherd_healthy.bvh")  # Euler bones
+    imported = files.import_bvh(bpy.context, SAMPLES / "german_shepherd_healthy.bvh")  # Euler bones
     for obj, modes in ((keyed, {"QUATERNION"}), (imported, {"XYZ", "ZXY", "ZYX", "YXZ"})):
         assert {pose_bone.rotation_mode for pose_bone in obj.pose.bones} <= modes
         before = rotation_keys(obj)

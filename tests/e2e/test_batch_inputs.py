@@ -58,7 +58,7 @@ def write_gait(path, footfall):
     motion = synthetic.walk(dog, strides=3, footfall=footfall)
     obj = armature.create_armature(bpy.context.scene.collection, path.stem,
                                    skeleton.canine(dog.proportions), motion)
-    files.export_bvh(obj, path, motion.fps, motion.frames)
+    files.export_bvh(bpy.context, obj, path, motion.fps, motion.frames)
     return path
 
 

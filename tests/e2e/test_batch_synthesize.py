@@ -26,7 +26,7 @@ def position_error_cm(bvh_path, truth, joints, truth_fps=60.0, *, about_root=Fal
     """RMS joint-position error in cm, and the duration ratio, of a B' BVH against the truth
     (with ``about_root``, of the joints' positions relative to the root: the pose alone)."""
     batch.empty_scene()
-    obj = files.import_bvh(bvh_path)
+    obj = files.import_bvh(bpy.context, bvh_path)
     motion = armature.read_motion(obj)
     names, heads, _ = armature.joint_positions(obj, 1, motion.frames)
     heads = heads[:, [names.index(j) for j in joints]]
@@ -135,7 +135,7 @@ def held_and_stance(bvh_path):
     the fraction of frames in stance; and its sliding in the lowest 10 % of its height
     (cm/s, :func:`footplant.low_sliding`, which needs no contact detector)."""
     batch.empty_scene()
-    gait = gaits.analyse(files.import_bvh(bvh_path))
+    gait = gaits.analyse(files.import_bvh(bpy.context, bvh_path))
     fps = gait.footfalls.fps
     speed = np.linalg.norm(np.diff(gait.tips[:, :, :2], axis=0), axis=2) * fps
     contact = gait.footfalls.contact
