@@ -262,8 +262,9 @@ def _compare(obj, index, count, args, paws):
           f"to {layout.frames[1]}")
     if args.preview:
         path, frames, per_frame = preview_video.render_preview(
-            bpy.context.scene, layout.collection, _numbered(args.preview, index, count),
-            size=_preview_size(args.preview_size), frames=_preview_frames(args.preview_frames))
+            bpy.context, layout.collection, _numbered(args.preview, index, count),
+            size=_preview_size(args.preview_size), frames=_preview_frames(args.preview_frames),
+            report=print)
         print(f"preview video: {path} ({frames} frames, {per_frame:.2f} s a frame, "
               f"{path.stat().st_size / 1e6:.1f} MB)")
 

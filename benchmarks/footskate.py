@@ -36,12 +36,12 @@ def run(frames):
     condition = synthetic.condition("hip_dysplasia")
     strides = frames / condition.duration_scale / FPS * dog.stride_frequency
     motion = synthetic.apply_condition(synthetic.walk(dog, strides=strides, fps=FPS), condition)
-    obj = armature.create_armature(scene.collection, "Lab HD", skeleton.canine(dog.proportions),
-                                   motion)
+    obj = armature.create_armature(bpy.context, scene.collection, "Lab HD",
+                                   skeleton.canine(dog.proportions), motion)
     bpy.context.view_layer.objects.active = obj
     peak_before = _peak_mb()
     started, processor = time.perf_counter(), time.process_time()
-    r = footskate.clean_footskate(obj)
+    r = footskate.clean_footskate(bpy.context, obj)
     seconds = time.perf_counter() - started
     processor = time.process_time() - processor
     count = sum(len(p) for p in r.plants.values())

@@ -35,7 +35,7 @@ def run(frames, size):
         motion = synthetic.walk(dog, strides=strides)
         if condition:
             motion = synthetic.apply_condition(motion, synthetic.condition(condition), dog)
-        obj = armature.create_armature(scene.collection, f"{role} {breed}",
+        obj = armature.create_armature(bpy.context, scene.collection, f"{role} {breed}",
                                        skeleton.canine(dog.proportions), motion)
         obj[armature.FPS_KEY] = motion.fps
         roles[role] = obj
@@ -45,7 +45,7 @@ def run(frames, size):
     first = layout.frames[0]
     with tempfile.TemporaryDirectory() as folder:
         path, count, per_frame = preview_video.render_preview(
-            scene, layout.collection, Path(folder) / "preview.mp4", size=size,
+            bpy.context, layout.collection, Path(folder) / "preview.mp4", size=size,
             frames=(first, first + frames - 1), report=lambda _line: None)
         megabytes = path.stat().st_size / 1e6
     print(f"{count} frames of 2 x {size[0]} x {size[1]}: layout {laid_out:.1f} s, "

@@ -23,6 +23,7 @@ from tests.blender.real_dogs import CAPTURES, import_centimetre_bvh, low_sliding
 
 def main(paths):
     batch.load_extension()
+    import bpy
     from gait_analogy_extension.scene import footskate, gaits
 
     for path in paths:
@@ -35,7 +36,7 @@ def main(paths):
         print(f"  {gait.why}")
         before = low_sliding(obj, bones)
         start, processor = time.perf_counter(), time.process_time()
-        result = footskate.clean_footskate(obj)
+        result = footskate.clean_footskate(bpy.context, obj)
         seconds = time.perf_counter() - start
         processor = time.process_time() - processor
         after = low_sliding(obj, bones)

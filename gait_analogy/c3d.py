@@ -437,19 +437,19 @@ def _capture(path, points, header, parameters, reader):
     )
 
 
-def read_c3d(path, *, report=None, backend="auto", timeout=None):
+def read_c3d(path, *, backend="auto", timeout=None):
     """Read the markers of the C3D file ``path``.
 
     Parameters
     ----------
     path : the .c3d file.
-    report : called with each warning sentence (for example an operator's report), optional.
     backend : "auto" (the own reader, then ezc3d), "python" or "ezc3d".
     timeout : seconds before the ezc3d child is stopped; default 60 s plus 1 s per MB.
 
     Returns
     -------
     MarkerCapture
+        With its ``warnings``: the sentences the caller reports to the user.
 
     Raises
     ------
@@ -461,11 +461,7 @@ def read_c3d(path, *, report=None, backend="auto", timeout=None):
         raise GaitAnalogyError(f"{path}: no such file.")
     if timeout is None:
         timeout = 60.0 + path.stat().st_size / 1e6
-    capture = _capture(path, *_read_points(path, backend, timeout))
-    if report is not None:
-        for sentence in capture.warnings:
-            report(sentence)
-    return capture
+    return _capture(path, *_read_points(path, backend, timeout))
 
 
 def write_c3d(path, labels, positions_m, rate, *, first_frame=1, events=(), measurements=None):

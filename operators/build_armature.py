@@ -41,7 +41,7 @@ class GAIT_OT_build_armature(bpy.types.Operator):
         if not empties:
             raise GaitAnalogyError(f"collection {collection.name!r} holds no marker empties; "
                                    "make a marker collection active")
-        obj, result = build_armature(context.scene, collection.name, empties)
+        obj, result = build_armature(context, collection.name, empties)
         for warning in result.warnings:
             self.report({"WARNING"}, warning)
         self.report({"INFO"}, f"Built {obj.name}: {len(result.skeleton.joints)} bones, "

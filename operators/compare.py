@@ -101,7 +101,7 @@ class GAIT_OT_render_preview(bpy.types.Operator):
 
         try:
             path, count, per_frame = preview_video.render_preview(
-                scene, find_layout(scene), Path(bpy.path.abspath(self.filepath)),
+                context, find_layout(scene), Path(bpy.path.abspath(self.filepath)),
                 size=tuple(self.size), frames=frames, batch=self.batch, report=progress)
         except GaitAnalogyError as error:
             self.report({"ERROR"}, str(error))

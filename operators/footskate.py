@@ -54,7 +54,7 @@ class GAIT_OT_clean_footskate(bpy.types.Operator):
 
         obj = context.active_object
         paws = parse_paws(self.paws) if self.paws.strip() else None
-        result = footskate.clean_footskate(obj, paws=paws, blend=self.blend,
+        result = footskate.clean_footskate(context, obj, paws=paws, blend=self.blend,
                                            keep_helpers=self.keep_helpers)
         summary = result.summary()
         obj[RESULT_KEY] = summary

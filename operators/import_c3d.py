@@ -114,11 +114,13 @@ class GAIT_OT_import_c3d(bpy.types.Operator, ImportHelper):
         captures, failures = [], []
         for path in paths:
             try:
-                captures.append(read_c3d(
-                    path, report=lambda text, name=path.name: self.report(
-                        {"WARNING"}, f"{name}: {text}")))
+                capture = read_c3d(path)
             except GaitAnalogyError as error:
                 failures.append(str(error))
+                continue
+            captures.append(capture)
+            for warning in capture.warnings:
+                self.report({"WARNING"}, f"{path.name}: {warning}")
         if not captures:  # one bad file, or only bad files: an error, nothing changed
             self.report({"ERROR"}, " ".join(failures))
             return {"CANCELLED"}

@@ -51,14 +51,15 @@ class GAIT_OT_synthesize(bpy.types.Operator):
         window.progress_begin(0, 1)
         try:
             results = synthesis.synthesize(
-                context.scene.collection,
+                context,
                 {"healthy": self.healthy, "affected": self.affected, "target": self.target},
                 ranges={"healthy": self.healthy_range, "affected": self.affected_range,
                         "target": self.target_range},
                 standards={"healthy": self.standard_healthy,
                            "affected": self.standard_affected},
                 weights=Weights(self.wa, self.wb), max_slope=self.max_slope, paws=self.paws,
-                notes=notes, progress=lambda done, total: window.progress_update(done / total))
+                report=notes.append,
+                progress=lambda done, total: window.progress_update(done / total))
         finally:
             window.progress_end()
         for note in dict.fromkeys(notes):

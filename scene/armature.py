@@ -24,11 +24,12 @@ FPS_KEY = "gait_analogy_fps"  # object property: a capture's own frame rate, if 
 _TAIL_LENGTH_M = 0.05
 
 
-def create_armature(collection, name, skeleton, motion=None):
+def create_armature(context, collection, name, skeleton, motion=None):
     """An armature object with a bone per joint of ``skeleton``, linked into ``collection``.
 
     With ``motion`` (a Motion of that skeleton), it gets a new action named ``name`` with the
-    motion keyed on every frame. Returns the object.
+    motion keyed on every frame from ``context``'s scene's start frame. Returns the object;
+    the view layer's active object and mode are as they were.
     """
     data = bpy.data.armatures.new(name)
     obj = bpy.data.objects.new(name, data)
@@ -37,7 +38,7 @@ def create_armature(collection, name, skeleton, motion=None):
     children = {}
     for j, parent in enumerate(skeleton.parents):
         children.setdefault(parent, []).append(j)
-    with _edit_mode(obj):
+    with _edit_mode(context, obj):
         bones = []
         for j, joint in enumerate(skeleton.joints):
             bone = data.edit_bones.new(joint)
@@ -47,7 +48,7 @@ def create_armature(collection, name, skeleton, motion=None):
                 bone.parent = bones[skeleton.parents[j]]
             bones.append(bone)
     if motion is not None:
-        write_motion(obj, motion, name)
+        write_motion(obj, motion, name, context.scene.frame_start)
     return obj
 
 
@@ -62,22 +63,26 @@ def _tail(skeleton, rest, j, children):
 
 
 class _edit_mode:
-    """Context manager: ``obj`` active and in edit mode inside, object mode after."""
+    """Context manager: ``obj`` active and in edit mode inside; after, the view layer's
+    active object back in the mode it was in."""
 
-    def __init__(self, obj):
+    def __init__(self, context, obj):
+        self.view_layer = context.view_layer
         self.obj = obj
 
     def __enter__(self):
-        view_layer = bpy.context.view_layer
-        self.previous = view_layer.objects.active
-        if bpy.context.mode != "OBJECT":
+        self.previous = self.view_layer.objects.active
+        self.mode = self.previous.mode if self.previous is not None else "OBJECT"
+        if self.mode != "OBJECT":
             bpy.ops.object.mode_set(mode="OBJECT")
-        view_layer.objects.active = self.obj
+        self.view_layer.objects.active = self.obj
         bpy.ops.object.mode_set(mode="EDIT")
 
     def __exit__(self, *exc):
         bpy.ops.object.mode_set(mode="OBJECT")
-        bpy.context.view_layer.objects.active = self.previous
+        self.view_layer.objects.active = self.previous
+        if self.mode != "OBJECT":
+            bpy.ops.object.mode_set(mode=self.mode)
 
 
 def root_bone(obj):
@@ -127,9 +132,18 @@ def frame_span(obj, frame_start=None, frame_end=None):
 
 
 def frame_rate(obj):
-    """The armature's frames per second: its capture's own, else the scene's."""
-    render = bpy.context.scene.render
-    return float(obj.get(FPS_KEY, render.fps / render.fps_base))
+    """The armature's frames per second: its capture's own, else its scene's."""
+    if FPS_KEY in obj:
+        return float(obj[FPS_KEY])
+    render = scene_of(obj).render
+    return render.fps / render.fps_base
+
+
+def scene_of(obj):
+    """The scene ``obj`` is in (the first, if several); refuses an object in none."""
+    if not obj.users_scene:
+        raise GaitAnalogyError(f"{obj.name!r} is in no scene")
+    return obj.users_scene[0]
 
 
 def read_motion(obj, frame_start=None, frame_end=None, *, sampled=None):
@@ -166,16 +180,15 @@ def read_motion(obj, frame_start=None, frame_end=None, *, sampled=None):
                   joint_parents=joint_parents(obj), size=max(reach(obj), 1e-9))
 
 
-def write_motion(obj, motion, action_name):
+def write_motion(obj, motion, action_name, first):
     """Key ``motion`` (core DOFs, see :func:`read_motion`) onto ``obj`` as a new action.
 
-    Rotations are keyed as quaternions on every frame from the scene's start frame; the root's
+    Rotations are keyed as quaternions on every frame from frame ``first``; the root's
     location too. Returns the action.
     """
     root = root_bone(obj)
     frames_of = bone_rest_frames(obj)
     action = animation.new_action(obj, action_name)
-    first = bpy.context.scene.frame_start
     frames = first + np.arange(motion.frames, dtype=np.float64)
     for bone in obj.data.bones:
         if f"{bone.name}.rot_x" not in motion.dof_names:
@@ -226,7 +239,7 @@ def bone_matrices(obj, frame_start, frame_end, *, sampled=None):
 
 def scene_bone_matrices(obj, frame_start, frame_end):
     """:func:`bone_matrices` by Blender's own evaluation, stepping the scene frame by frame."""
-    scene = bpy.context.scene
+    scene = scene_of(obj)
     current = scene.frame_current
     names = [bone.name for bone in obj.pose.bones]
     matrices = np.empty((frame_end - frame_start + 1, len(names), 4, 4))
@@ -260,14 +273,15 @@ def heads_and_tails(obj, names, matrices):
     return heads, tails
 
 
-def copy_armature(source, name, collection):
-    """A new armature object with a copy of ``source``'s bones and transform, no animation."""
+def copy_armature(context, source, name, collection):
+    """A new armature object with a copy of ``source``'s bones and transform, no animation,
+    linked into ``collection`` (of ``context``'s view layer)."""
     data = source.data.copy()
     data.name = name
     obj = bpy.data.objects.new(name, data)
     obj.matrix_world = Matrix(source.matrix_world)
     collection.objects.link(obj)
-    bpy.context.view_layer.update()  # gives the new object its pose
+    context.view_layer.update()  # gives the new object its pose
     return obj
 
 

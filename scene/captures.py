@@ -26,7 +26,7 @@ def import_c3d_armature(context, path, *, report):
     labels, positions, rate, measurements, notes = markers_to_motion.read_markers(path)
     result = markers_to_motion.rebuild(labels, positions, rate, measurements=measurements,
                                        capture_path=path, source=str(path))
-    obj = armature.create_armature(context.scene.collection, path.stem, result.skeleton,
+    obj = armature.create_armature(context, context.scene.collection, path.stem, result.skeleton,
                                    result.motion)
     obj[armature.FPS_KEY] = result.motion.fps
     kept = positions[result.first : result.first + result.motion.frames]

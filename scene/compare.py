@@ -116,7 +116,7 @@ def build_layout(context, roles: dict, *, paws=None, bodies=True, motion_paths=F
         source = roles[role]
         (start, end), place = placed[role].frames, placed[role].transform
         scale = fps / armature.frame_rate(source)
-        copy = _copy(source, f"{role}: {source.name}", collection, role)
+        copy = _copy(context, source, f"{role}: {source.name}", collection, role)
         lane_y = offset_m + (0.5 * (len(present) - 1) - k) * lane
         copy.matrix_world = Matrix.Translation((0.0, lane_y, 0.0)) @ place @ source.matrix_world
         animation.play_in_nla(copy, source.animation_data.action, source,
@@ -125,7 +125,7 @@ def build_layout(context, roles: dict, *, paws=None, bodies=True, motion_paths=F
         copies[role] = copy
     scene.frame_start, scene.frame_end = first_frame, last_frame
     context.view_layer.update()
-    positions = joint_paths(copies, first_frame, last_frame)
+    positions = joint_paths(scene, copies, first_frame, last_frame)
     ground = min(float(np.min(heads[..., 2])) for _, heads, _ in positions.values())
     for role, copy in copies.items():
         _label(copy, role, collection, lane, ground)
@@ -142,11 +142,10 @@ def build_layout(context, roles: dict, *, paws=None, bodies=True, motion_paths=F
     return Layout(collection, copies, (first_frame, last_frame), lane, positions)
 
 
-def joint_paths(copies: dict, first, last, step=1):
-    """World positions of every bone's head and tail of several armatures at once, every
-    ``step`` frames from ``first`` to ``last``: ``{key: (names, heads, tails)}``, arrays
-    (frames, bones, 3) in metres. The scene's frame is restored."""
-    scene = bpy.context.scene
+def joint_paths(scene, copies: dict, first, last, step=1):
+    """World positions of every bone's head and tail of several armatures of ``scene`` at
+    once, every ``step`` frames from ``first`` to ``last``: ``{key: (names, heads, tails)}``,
+    arrays (frames, bones, 3) in metres. The scene's frame is restored."""
     current = scene.frame_current
     frames = range(first, last + 1, step)
     found = {key: ([b.name for b in obj.pose.bones], [], []) for key, obj in copies.items()}
@@ -171,7 +170,7 @@ def _rgba(role):
     return (*(int(hex_colour[i: i + 2], 16) / 255 for i in (0, 2, 4)), 1.0)
 
 
-def _copy(source, name, collection, role):
+def _copy(context, source, name, collection, role):
     """A new armature object with a copy of ``source``'s bones, coloured for ``role``."""
     data = source.data.copy()
     data.name = name
@@ -179,7 +178,7 @@ def _copy(source, name, collection, role):
     collection.objects.link(obj)
     for bone in data.bones:
         bone.color.palette = PALETTES[role]
-    bpy.context.view_layer.update()  # gives the new object its pose
+    context.view_layer.update()  # gives the new object its pose
     for pose_bone in obj.pose.bones:  # the action's channels need the source's modes
         pose_bone.rotation_mode = source.pose.bones[pose_bone.name].rotation_mode
     obj[ROLE_KEY] = role

@@ -88,8 +88,9 @@ def _mean(values):
     return float(np.mean(values)) if values else 0.0
 
 
-def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup:
-    """Hold the paws of armature ``obj`` still during their plants; see the module docstring.
+def clean_footskate(context, obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup:
+    """Hold the paws of armature ``obj`` (in ``context``'s view layer) still during their
+    plants; see the module docstring. The scene stays on its frame, selection and active object.
 
     ``paws``: ``{"LH": bone, "LF": bone, "RH": bone, "RF": bone}`` (default: found, see
     :func:`paws.find_paws`); ``blend``: seconds over which each hold eases in and out.
@@ -100,8 +101,7 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
     start, end = (int(round(f)) for f in action.frame_range)
     if end - start < 2:
         raise GaitAnalogyError(f"armature {obj.name!r}: its action has fewer than 3 frames")
-    fps = float(obj.get(armature.FPS_KEY, bpy.context.scene.render.fps
-                        / bpy.context.scene.render.fps_base))
+    fps = armature.frame_rate(obj)
     if not blend >= 0:
         raise GaitAnalogyError(f"the blend time must be 0 s or more; got {blend}")
     blend = int(round(blend * fps))
@@ -153,7 +153,7 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
     axes = {paw: (matrices[:, index[chains[paw][0]], :3, 0],
                   matrices[:, index[chains[paw][0]], :3, 2]) for paw in held}
     # Everything is checked: from here on the scene changes.
-    remove_helpers(obj)
+    remove_helpers(context, obj)
     action = _own_action(obj, action, result)
     if drop.any():
         _lower_root(obj, action, start, drop)
@@ -167,7 +167,7 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
                 heads[:, index[chain[0]]], np.where(np.isnan(targets[paw]), tip, targets[paw]),
                 tip, weights[paw].sum(axis=0), reach[paw] * _REACH, _PACE)
             made, held_targets[paw] = _hold(
-                obj, action, paw, chain, weights[paw], heads[:, index[chain[0]]],
+                context, obj, action, paw, chain, weights[paw], heads[:, index[chain[0]]],
                 heads[:, index[chain[middle[paw]]]], tip, paths[paw], bends[paw], axes[paw],
                 reach[paw], start)
             helpers += made
@@ -179,7 +179,7 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
                 helpers += _editable_plants(obj, held_targets[paw], paw, result.plants[paw],
                                             weights[paw], paths[paw], reach[paw], start)
     except BaseException:
-        _remove(obj, action, helpers)
+        _remove(context, obj, action, helpers)
         raise
     if keep_helpers:
         for paw in chains:
@@ -188,7 +188,7 @@ def clean_footskate(obj, *, paws=None, blend=0.1, keep_helpers=False) -> Cleanup
                     constraint.enabled = False
         result.helpers = tuple(h.name for h in helpers)
     else:
-        _remove(obj, action, helpers)
+        _remove(context, obj, action, helpers)
     _, heads_after, tails_after = armature.joint_positions(obj, start, end)
     _figures(result, index, middle, fps, weights, heads, tails, heads_after, tails_after)
     return result
@@ -294,8 +294,8 @@ def _lower_root(obj, action, start, drop):
                               group=root.name)
 
 
-def _hold(obj, action, paw, chain, weights, top, middle, tip, path, bend, axes, reach,
-          start):
+def _hold(context, obj, action, paw, chain, weights, top, middle, tip, path, bend, axes,
+          reach, start):
     """The pole, the target and the IK constraint for one paw: ``(helpers made, target)``.
 
     The IK aims at one target empty per paw, keyed on ``path`` (frames, 3), where the paw is
@@ -303,7 +303,7 @@ def _hold(obj, action, paw, chain, weights, top, middle, tip, path, bend, axes, 
     influence blends the solved chain in and out. (Blender's IK does not leave a
     chain alone at zero influence, so there is one IK constraint per paw, not one per plant.)
     """
-    collection = obj.users_collection[0] if obj.users_collection else bpy.context.collection
+    collection = obj.users_collection[0] if obj.users_collection else context.collection
     frames = start + np.arange(len(tip), dtype=np.float64)
     pole = _helper(collection, obj, f"{obj.name} {paw} pole", "SINGLE_ARROW", reach * 0.2)
     pole_action = animation.new_action(pole, pole.name)
@@ -374,14 +374,14 @@ def _helper(collection, obj, name, display, size):
     return empty
 
 
-def remove_helpers(obj):
+def remove_helpers(context, obj):
     """Remove the footskate helpers a kept cleanup left on ``obj`` (constraints, empties)."""
     action = obj.animation_data.action if obj.animation_data else None
     helpers = [o for o in bpy.data.objects if o.get(HELPER_KEY) == obj.name]
-    _remove(obj, action, helpers)
+    _remove(context, obj, action, helpers)
 
 
-def _remove(obj, action, helpers):
+def _remove(context, obj, action, helpers):
     for pose_bone in obj.pose.bones:
         for constraint in list(pose_bone.constraints):
             if constraint.name == CONSTRAINT_NAME and constraint.type == "IK":
@@ -396,7 +396,7 @@ def _remove(obj, action, helpers):
         bpy.data.objects.remove(helper)
         if helper_action is not None and helper_action.users == 0:
             bpy.data.actions.remove(helper_action)
-    bpy.context.view_layer.update()
+    context.view_layer.update()
 
 
 def _figures(result, index, middle, fps, weights, heads, tails, heads_after, tails_after):

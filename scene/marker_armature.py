@@ -97,13 +97,15 @@ def _capture_file(empties):
     return None
 
 
-def build_armature(scene, name, marker_empties):
-    """A new armature with the dog's skeleton and its motion baked from ``marker_empties``, the
-    empties of the marker collection ``name``; the empties are only read.
+def build_armature(context, name, marker_empties):
+    """A new armature in ``context``'s scene with the dog's skeleton and its motion baked from
+    ``marker_empties``, the empties of the marker collection ``name``; the empties are only
+    read, and the scene's frame range is left as it is.
 
     Returns ``(obj, result)``: the armature and the :class:`markers_to_motion.Reconstruction`,
     with its warnings.
     """
+    scene = context.scene
     labels, positions, first, empties = read_marker_collection(name, marker_empties)
     rate = scene.render.fps / scene.render.fps_base
     path = _capture_file(empties)
@@ -114,12 +116,8 @@ def build_armature(scene, name, marker_empties):
         labels, positions * scene.unit_settings.scale_length, rate,
         measurements=measurements, capture_path=path,
         source=f"marker collection {name!r}", first_frame=first)
-    start = scene.frame_start
-    scene.frame_start = first + result.first  # create_armature keys from frame_start
-    try:
-        obj = armature.create_armature(scene.collection, f"{name} skeleton",
-                                       result.skeleton, result.motion)
-    finally:
-        scene.frame_start = start
+    obj = armature.create_armature(context, scene.collection, f"{name} skeleton",
+                                   result.skeleton)
+    armature.write_motion(obj, result.motion, obj.name, first + result.first)
     obj[armature.FPS_KEY] = rate
     return obj, result

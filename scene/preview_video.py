@@ -31,14 +31,14 @@ def layout_copies(collection):
             if obj.type == "ARMATURE" and ROLE_KEY in obj}
 
 
-def place_cameras(collection, frames, *, size=PREVIEW_SIZE):
+def place_cameras(scene, collection, frames, *, size=PREVIEW_SIZE):
     """Side and top orthographic cameras (new, or the collection's own, moved) that follow the
     dogs along the direction of travel (their mean position, keyed on every frame) and keep
-    every copy of the layout and its label in view over ``frames`` (first, last). Returns
-    ``{"side": cam, "top": cam}``."""
+    every copy of the layout and its label in view over ``frames`` (first, last) of ``scene``
+    (its frame is restored). Returns ``{"side": cam, "top": cam}``."""
     if not layout_copies(collection):
         raise GaitAnalogyError(f"{collection.name!r} holds no compare layout")
-    samples, centres, points = _shown_points(collection, frames)
+    samples, centres, points = _shown_points(scene, collection, frames)
     every = np.arange(frames[0], frames[1] + 1)
     follow = np.interp(every, samples, centres)
     relative = np.concatenate([p - [c, 0.0, 0.0] for c, p in zip(centres, points, strict=True)])
@@ -68,11 +68,10 @@ def place_cameras(collection, frames, *, size=PREVIEW_SIZE):
     return cameras
 
 
-def _shown_points(collection, frames, samples=40):
+def _shown_points(scene, collection, frames, samples=40):
     """What the cameras must show, at about ``samples`` frames from first to last: the frame
     numbers, the copies' mean root X (m) at each, and the points (n, 3) at each: every bone's
     head and tail and the corners of the labels, in world space."""
-    scene = bpy.context.scene
     current = scene.frame_current
     copies = list(layout_copies(collection).values())
     labels = [obj for obj in collection.objects if obj.type == "FONT"]
@@ -106,12 +105,14 @@ def _new_camera(collection, view):
     return camera
 
 
-def render_preview(scene, collection, path, *, size=PREVIEW_SIZE, frames=None, batch=20,
-                   report=print):
-    """Render the layout in ``collection`` (of ``scene``) to the H.264 MP4 ``path``: the side
+def render_preview(context, collection, path, *, report, size=PREVIEW_SIZE, frames=None,
+                   batch=20):
+    """Render the layout in ``collection`` (of ``context``'s scene) to the H.264 MP4 ``path``
+    (the scene's frame, range and rate are left as they were): the side
     view on the left, the top view on the right, each ``size`` (width, height) pixels, over
     ``frames`` (first, last; by default the scene's range). A line goes to ``report`` every
     ``batch`` frames. Returns ``(path, frame count, seconds a frame)``."""
+    scene = context.scene
     path = Path(path).resolve()
     if path.suffix.lower() != ".mp4":
         raise GaitAnalogyError(f"{path}: the preview video must be an .mp4 file")
@@ -122,8 +123,8 @@ def render_preview(scene, collection, path, *, size=PREVIEW_SIZE, frames=None, b
     if width < 16 or height < 16:
         raise GaitAnalogyError(f"preview size {width} x {height}: each view needs 16 pixels")
     width, height = width + width % 2, height + height % 2  # H.264 needs even sizes
-    cameras = place_cameras(collection, (first, last), size=(width, height))
-    views = _views_scene(scene, collection, (first, last), (width, height))
+    cameras = place_cameras(scene, collection, (first, last), size=(width, height))
+    views = _views_scene(context, collection, (first, last), (width, height))
     output = _output_scene(views, cameras, (first, last), (width, height), path)
     path.parent.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
@@ -139,7 +140,7 @@ def render_preview(scene, collection, path, *, size=PREVIEW_SIZE, frames=None, b
 
     bpy.app.handlers.render_write.append(progress)
     try:
-        with bpy.context.temp_override(scene=output):
+        with context.temp_override(scene=output):
             bpy.ops.render.render(animation=True, scene=output.name)
     finally:
         bpy.app.handlers.render_write.remove(progress)
@@ -151,8 +152,10 @@ def render_preview(scene, collection, path, *, size=PREVIEW_SIZE, frames=None, b
     return path, total, per_frame
 
 
-def _views_scene(scene, collection, frames, size):
-    """A scene that shows only the layout, with Workbench's flat studio look."""
+def _views_scene(context, collection, frames, size):
+    """A scene that shows only the layout of ``context``'s scene at its rate, with
+    Workbench's flat studio look."""
+    scene = context.scene
     views = bpy.data.scenes.new("Gait Preview views")
     views.collection.children.link(collection)
     views.render.fps, views.render.fps_base = scene.render.fps, scene.render.fps_base
@@ -163,7 +166,7 @@ def _views_scene(scene, collection, frames, size):
     views.display.render_aa = "FXAA"
     shading = views.display.shading
     shading.light = "STUDIO"
-    lights = {light.name for light in bpy.context.preferences.studio_lights}
+    lights = {light.name for light in context.preferences.studio_lights}
     if "paint.sl" in lights:  # Blender's own soft studio light: a light floor, clear dogs
         shading.studio_light = "paint.sl"
     shading.color_type = "MATERIAL"

@@ -21,18 +21,18 @@ ROLES = ("healthy", "affected", "target")
 _SPARE = 0.15  # strides: frames a source cut from its session gets beyond each end, to spare
 
 
-def synthesize(collection, names, *, ranges, standards, weights, max_slope=2, paws="",
-               notes=None, progress=None):
+def synthesize(context, names, *, ranges, standards, weights, max_slope=2, paws="",
+               report, progress=None):
     """Make every B' of the analogy; returns the new armature objects, linked into
-    ``collection``.
+    ``context``'s scene's collection, keyed from its start frame.
 
     ``names``: per role of :data:`ROLES`, armature names, comma-separated; ``ranges``: per role,
     (first, last) frame or (0, 0) for all; ``standards``: per role "healthy" and "affected",
     whether several motions are averaged into one; ``weights``: :class:`analogy.Weights`;
-    ``paws``: "LH=bone,..." or empty. Notes on what was cut or repeated are appended to
-    ``notes``; ``progress(done, total)`` is called as results are made.
+    ``paws``: "LH=bone,..." or empty. Each note on what was cut or repeated goes to
+    ``report`` (one line; the same note may come again); ``progress(done, total)`` is called as
+    results are made.
     """
-    notes = [] if notes is None else notes
     paw_bones = parse_paws(paws) if paws.strip() else None
     inputs = {role: [_Input(obj, ranges[role], paw_bones)
                      for obj in _armatures(names[role], role)]
@@ -46,7 +46,7 @@ def synthesize(collection, names, *, ranges, standards, weights, max_slope=2, pa
         like = target.like()
         chosen = {}
         for role in ("healthy", "affected"):
-            matched = [_matched(source, target, notes, like) for source in inputs[role]]
+            matched = [_matched(source, target, report, like) for source in inputs[role]]
             like = matched[0][3] or like
             chosen[role] = _normalized([m[:3] + m[4:] for m in matched], size,
                                        standards[role], _dog_size(inputs, role))
@@ -67,9 +67,9 @@ def synthesize(collection, names, *, ranges, standards, weights, max_slope=2, pa
                                        stances=stances)
         for (label, _, _, (*_, origin), *_), used in zip((a, a2), synthesis.used, strict=True):
             if origin is not None:
-                notes.append(f"{label}: frames {origin + used[0]:.1f}-{origin + used[1]:.1f}, "
+                report(f"{label}: frames {origin + used[0]:.1f}-{origin + used[1]:.1f}, "
                              "where its poses meet those of the motion it is aligned to.")
-        results.append(_write_result(collection, target, a[0], a2[0], synthesis.motion))
+        results.append(_write_result(context, target, a[0], a2[0], synthesis.motion))
         if progress is not None:
             progress(done + 1, len(jobs))
     return results
@@ -179,7 +179,7 @@ class _Input:
                 f"{self.gait.pattern.describe()}.")
 
 
-def _matched(source, target, notes, like):
+def _matched(source, target, report, like):
     """(armature, the source's motion cut to the gait phases where the target's frames start
     and end, the cut's stride phase (:meth:`_Input.phase_over` its frames) or None, what a
     source of the same dog is to be like or None, (the cut's frames to spare at its start
@@ -204,15 +204,15 @@ def _matched(source, target, notes, like):
     ``phase``: the stride phase (frames,) that the cut is to cover, that motion's own where
     the user chose its frames, else None (the target's).
     """
-    notes.append(target.used_note())
+    report(target.used_note())
     if source.gait is None or target.gait is None:
         missing = source if source.gait is None else target
-        notes.append(f"{missing.obj.name}: strides not found ({missing.gait_error}); its frames "
+        report(f"{missing.obj.name}: strides not found ({missing.gait_error}); its frames "
                      "are used as they are")
         return source.obj, source.motion, None, None, (0, 0, None), False, None
     check_compatible(source.gait.pattern, target.gait.pattern, source.obj.name,
                      target.obj.name)
-    notes.append(source.used_note())
+    report(source.used_note())
     if source.explicit:
         whole = [(0, source.motion.frames)]
         return source.obj, source.motion, source.phase_over(*whole[0]), \
@@ -231,7 +231,7 @@ def _matched(source, target, notes, like):
         same = _same_strides(source, *like[3])
     if same is not None:
         listed = ", ".join(f"{source.first + a}-{source.first + b - 1}" for a, b in same)
-        notes.append(f"{name}: frames {listed}, the same strides of its session as the same "
+        report(f"{name}: frames {listed}, the same strides of its session as the same "
                      "dog's motion cut before, at the same phases.")
         pieces = same
     elif like is not None and like[0]:
@@ -249,7 +249,7 @@ def _matched(source, target, notes, like):
                 window = None
         if window is not None:
             start, stop = window[0]
-            notes.append(f"{name}: frames {source.first + start}-{source.first + stop - 1}, "
+            report(f"{name}: frames {source.first + start}-{source.first + stop - 1}, "
                          f"{strides.describe_strides(window[1])}: of its steady strides those "
                          f"most like {strides.describe_strides(like[0])}.")
     if same is None:
@@ -257,11 +257,12 @@ def _matched(source, target, notes, like):
             phase, {name: source.gait.phase}, target_name=target.obj.name,
             source_ranges={name: window[0] if window is not None else source.used},
             numbers={name: source.first, target.obj.name: target.first + target.used[0]})
-        notes.extend(cut_notes)
+        for note in cut_notes:
+            report(note)
         pieces = segments[name]
     chosen = window[1] if window is not None else source.gait.strides
     if like is not None and like[2] is not None and len(pieces) == 1:
-        start, end = _posed(source, pieces[0], like[2], notes)
+        start, end = _posed(source, pieces[0], like[2], report)
         first, stop = int(round(start)), int(round(end)) + 1
         (start, end), free = _spared(source, start, end)
         cut = cut_ends.cut_between(source.motion, start, end)
@@ -331,7 +332,7 @@ def _usual(moving):
             float(np.median([s.duration for s in moving])))
 
 
-def _posed(source, piece, placement, notes):
+def _posed(source, piece, placement, report):
     """(start, end) fractional frames, both included, of ``source`` near the (start, stop)
     frames ``piece``, where its poses are those of ``placement`` (see :func:`_matched`) at
     its first and last frame (see :func:`cut_ends.matching_frame`)."""
@@ -341,7 +342,7 @@ def _posed(source, piece, placement, notes):
     end = cut_ends.matching_frame(source.motion, piece[1] - 1, motion, last, period)
     if end - start < 1:
         return float(piece[0]), float(piece[1] - 1)
-    notes.append(f"{source.obj.name}: frames {source.first + start:.1f}-"
+    report(f"{source.obj.name}: frames {source.first + start:.1f}-"
                  f"{source.first + end:.1f}, where its poses are those at the ends of the "
                  "motion of the same dog cut before.")
     return start, end
@@ -401,12 +402,12 @@ def _normalized(matched, target_size, as_standard, source_size=None):
     return scaled
 
 
-def _write_result(collection, target, healthy_label, affected_label, motion):
+def _write_result(context, target, healthy_label, affected_label, motion):
     """A new armature with B's bones and the synthesized motion; the inputs stay as they are."""
     target_obj = target.obj
     name = f"{target_obj.name} as {affected_label}"
-    obj = armature.copy_armature(target_obj, name, collection)
-    armature.write_motion(obj, motion, name)
+    obj = armature.copy_armature(context, target_obj, name, context.scene.collection)
+    armature.write_motion(obj, motion, name, context.scene.frame_start)
     obj[armature.FPS_KEY] = motion.fps
     obj[RESULT_KEY] = f"{healthy_label} : {affected_label} :: {target_obj.name}"
     start, stop = target.used

@@ -55,7 +55,8 @@ def write_bvh(path, skel, motion):
     from gait_analogy_extension.scene import armature, files
 
     batch.empty_scene()
-    obj = armature.create_armature(bpy.context.scene.collection, Path(path).stem, skel, motion)
+    obj = armature.create_armature(bpy.context, bpy.context.scene.collection, Path(path).stem,
+                                   skel, motion)
     files.export_bvh(bpy.context, obj, path, motion.fps, motion.frames)
 
 

@@ -13,7 +13,7 @@ def lab():
 
 def test_an_armature_plays_the_motion_it_was_built_from(scene):
     skel, motion = lab()
-    obj = armature.create_armature(scene.collection, "Lab", skel, motion)
+    obj = armature.create_armature(bpy.context, scene.collection, "Lab", skel, motion)
     names, heads, _ = armature.joint_positions(obj, 1, motion.frames)
     positions, _ = skeleton.forward_kinematics(skel, motion)
     expected = positions[:, [skel.index(n) for n in names]]
@@ -25,7 +25,7 @@ def test_an_armature_plays_the_motion_it_was_built_from(scene):
 
 def test_bvh_round_trip_keeps_names_hierarchy_rate_and_motion(scene, tmp_path):
     skel, motion = lab()
-    obj = armature.create_armature(scene.collection, "Lab", skel, motion)
+    obj = armature.create_armature(bpy.context, scene.collection, "Lab", skel, motion)
     path = files.export_bvh(bpy.context, obj, tmp_path / "lab.bvh", 60.0, motion.frames)
     text = path.read_text()
     assert "ROOT pelvis" in text and "Frame Time: 0.016667" in text
@@ -55,7 +55,7 @@ def test_the_export_operator_writes_the_active_armature(scene, tmp_path):
     import bpy
 
     skel, motion = lab()
-    obj = armature.create_armature(scene.collection, "Lab", skel, motion)
+    obj = armature.create_armature(bpy.context, scene.collection, "Lab", skel, motion)
     bpy.context.view_layer.objects.active = obj
     path = tmp_path / "out.bvh"
     assert bpy.ops.gait.export_bvh(filepath=str(path)) == {"FINISHED"}
@@ -70,7 +70,7 @@ def test_an_export_keeps_what_constraints_on_other_objects_add(scene, tmp_path):
     import bpy
 
     skel, motion = lab()
-    obj = armature.create_armature(scene.collection, "Lab", skel, motion)
+    obj = armature.create_armature(bpy.context, scene.collection, "Lab", skel, motion)
     empty = bpy.data.objects.new("lead", None)
     scene.collection.objects.link(empty)
     for frame, x in ((1, 0.0), (motion.frames, 0.3)):

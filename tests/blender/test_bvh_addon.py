@@ -32,7 +32,8 @@ def test_importing_a_bvh_names_the_file_and_the_add_on_to_enable(bvh_addon_off):
 
 def test_the_export_button_is_grey_and_says_why(bvh_addon_off, scene, tmp_path):
     breed = synthetic.breed("labrador")
-    obj = armature.create_armature(scene.collection, "Lab", skeleton.canine(breed.proportions),
+    obj = armature.create_armature(bpy.context, scene.collection, "Lab",
+                                   skeleton.canine(breed.proportions),
                                    synthetic.walk(breed, strides=1))
     bpy.context.view_layer.objects.active = obj
     with pytest.raises(RuntimeError, match=r"io_anim_bvh\) is disabled: enable"):

@@ -23,8 +23,8 @@ def add_dog(scene, name, breed, *, phase, condition=None):
     motion = synthetic.walk(dog, strides=3, phase=phase)
     if condition:
         motion = synthetic.apply_condition(motion, synthetic.condition(condition), dog)
-    obj = armature.create_armature(scene.collection, name, skeleton.canine(dog.proportions),
-                                   motion)
+    obj = armature.create_armature(bpy.context, scene.collection, name,
+                                   skeleton.canine(dog.proportions), motion)
     obj[armature.FPS_KEY] = motion.fps
     return obj
 

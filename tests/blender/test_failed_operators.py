@@ -56,8 +56,8 @@ def dog(scene, name, condition=None, breed_name="labrador"):
     motion = synthetic.walk(breed, strides=2)
     if condition:
         motion = synthetic.apply_condition(motion, synthetic.condition(condition), breed)
-    return armature.create_armature(scene.collection, name, skeleton.canine(breed.proportions),
-                                    motion)
+    return armature.create_armature(bpy.context, scene.collection, name,
+                                    skeleton.canine(breed.proportions), motion)
 
 
 @pytest.fixture

@@ -30,7 +30,7 @@ BLEND = 6  # frames: the default 0.1 s at 60 fps
 
 def make_dog(scene, name, motion, skel=SKELETON):
     scene.render.fps = FPS
-    obj = armature.create_armature(scene.collection, name, skel, motion)
+    obj = armature.create_armature(bpy.context, scene.collection, name, skel, motion)
     bpy.context.view_layer.objects.active = obj
     return obj
 
@@ -176,7 +176,7 @@ def test_the_root_is_lowered_where_a_plant_is_out_of_reach(scene):
     obj = make_dog(scene, "Lab shaken", motion.with_values(values))
     before = armature.read_motion(obj)
     plants, _, _, _ = measure(obj)
-    result = footskate.clean_footskate(obj)
+    result = footskate.clean_footskate(bpy.context, obj)
     after = armature.read_motion(obj)
     _, sliding, _, tips = measure(obj, plants)
     lowering = before.curve("pelvis.loc_z") - after.curve("pelvis.loc_z")

@@ -15,8 +15,8 @@ def add_dog(scene, name, condition=None):
     motion = synthetic.walk(breed, strides=2)
     if condition:
         motion = synthetic.apply_condition(motion, synthetic.condition(condition), breed)
-    return armature.create_armature(scene.collection, name, skeleton.canine(breed.proportions),
-                                    motion)
+    return armature.create_armature(bpy.context, scene.collection, name,
+                                    skeleton.canine(breed.proportions), motion)
 
 
 def test_the_panel_lives_in_the_gait_tab(scene):

@@ -4,6 +4,7 @@ a real dog, centimetres, a rig with its own names, head and tail hanging low).
 They fail, never skip, when ``../shared/dog-captures`` is missing. Figures are printed (-s).
 """
 
+import bpy
 import numpy as np
 import pytest
 from gait_analogy_extension.gait_analogy import footfall_patterns, footfalls
@@ -57,7 +58,7 @@ def test_the_cleanup_takes_out_most_of_the_sliding_and_keeps_knees_and_elbows_sm
     obj = import_centimetre_bvh(capture(stem))
     bones = list(bones_of(gaits.analyse(obj)).values())
     before = low_sliding(obj, bones)
-    result = footskate.clean_footskate(obj)
+    result = footskate.clean_footskate(bpy.context, obj)
     after = low_sliding(obj, bones)
     steps = ", ".join(f"{paw} {result.steps_before[paw]:.1f} -> {result.steps_after[paw]:.1f}"
                       for paw in bones)

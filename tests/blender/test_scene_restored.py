@@ -4,7 +4,8 @@ selection, active object and mode, after an export or import and after one that 
 import bpy
 import pytest
 from gait_analogy_extension.gait_analogy import GaitAnalogyError, skeleton, synthetic
-from gait_analogy_extension.scene import armature, captures, files
+from gait_analogy_extension.scene import armature, captures, files, footskate
+
 from tests.e2e.conftest import SAMPLES
 
 
@@ -22,7 +23,8 @@ def users_scene(scene):
     """A scene at 25 fps on frame 7, with an armature and an empty of the user's, the empty
     active and both selected."""
     breed = synthetic.breed("labrador")
-    obj = armature.create_armature(scene.collection, "Lab", skeleton.canine(breed.proportions),
+    obj = armature.create_armature(bpy.context, scene.collection, "Lab",
+                                   skeleton.canine(breed.proportions),
                                    synthetic.walk(breed, strides=1))
     empty = bpy.data.objects.new("Marker", None)
     scene.collection.objects.link(empty)
@@ -68,4 +70,27 @@ def test_a_failed_import_leaves_the_scene_as_it_was(users_scene, tmp_path):
     before = settings(bpy.context)
     with pytest.raises(GaitAnalogyError, match="bad.bvh"):
         captures.import_motion_file(bpy.context, bad, report=print)
+    assert settings(bpy.context) == before
+
+
+def test_building_an_armature_keeps_the_users_mode_and_active_object(users_scene):
+    bpy.context.view_layer.objects.active = users_scene
+    bpy.ops.object.mode_set(mode="POSE")
+    before = settings(bpy.context)
+    obj, _ = captures.import_motion_file(bpy.context, SAMPLES / "labrador_healthy.c3d",
+                                         report=lambda _line: None)
+    assert obj.type == "ARMATURE" and len(obj.data.bones) > 10
+    assert settings(bpy.context) == before
+    assert before["mode"] == "POSE" and before["active"] == users_scene
+
+
+def test_the_footskate_cleanup_keeps_the_scene_frame_rate_and_selection(users_scene):
+    breed = synthetic.breed("labrador")
+    motion = synthetic.walk(breed, strides=3, fps=60)
+    dog = armature.create_armature(bpy.context, bpy.context.scene.collection, "Lab walking",
+                                   skeleton.canine(breed.proportions), motion)
+    dog[armature.FPS_KEY] = motion.fps
+    before = settings(bpy.context)
+    result = footskate.clean_footskate(bpy.context, dog)
+    assert len(result.plants) == 4 and all(len(p) >= 2 for p in result.plants.values())
     assert settings(bpy.context) == before

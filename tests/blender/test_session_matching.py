@@ -5,6 +5,7 @@ whose time map says which frames of A' show A's cut."""
 
 import re
 
+import bpy
 import numpy as np
 import pytest
 from gait_analogy_extension.gait_analogy.analogy import Weights
@@ -47,10 +48,10 @@ def test_the_affected_session_is_cut_at_the_strides_of_the_healthy_cut(scene, se
         import_centimetre_bvh(path)
     notes = []
     (b_prime,) = synthesis.synthesize(
-        scene.collection, {"healthy": "A", "affected": "A2", "target": TARGET},
+        bpy.context, {"healthy": "A", "affected": "A2", "target": TARGET},
         ranges={role: chosen.get(role, (0, 0)) for role in synthesis.ROLES},
         standards={"healthy": False, "affected": False}, weights=Weights(), paws=PAWS,
-        notes=notes)
+        report=notes.append)
     ends = np.array(chosen.get("healthy") or cut(notes, "A"))
     shown = np.interp(ends - 1, times, np.arange(len(times))) + 1  # A' frames showing them
     found = np.array(cut(notes, "A2"))

@@ -20,8 +20,8 @@ def dog(scene, name, breed_name, condition=None, seed=0):
     if condition:
         motion = synthetic.apply_condition(motion, synthetic.condition(condition), breed)
     motion = synthetic.add_noise(motion, degrees=0.2, metres=0.0, seed=seed)
-    return armature.create_armature(scene.collection, name, skeleton.canine(breed.proportions),
-                                    motion)
+    return armature.create_armature(bpy.context, scene.collection, name,
+                                    skeleton.canine(breed.proportions), motion)
 
 
 def snapshot(obj):
@@ -136,8 +136,8 @@ def test_captures_of_any_start_phase_and_length_are_matched_by_strides(scene, a_
                                          hip_dysplasia, lab)
     target = synthetic.walk(gsd, strides=2.6, phase=0.7)
     for name, motion, breed in (("A", healthy, lab), ("A'", affected, lab), ("B", target, gsd)):
-        armature.create_armature(scene.collection, name, skeleton.canine(breed.proportions),
-                                 motion)
+        armature.create_armature(bpy.context, scene.collection, name,
+                                 skeleton.canine(breed.proportions), motion)
     bpy.ops.gait.synthesize(healthy="A", affected="A'", target="B")
     b_prime = next(o for o in bpy.data.objects if RESULT_KEY in o)
     truth = synthetic.apply_condition(target, hip_dysplasia, gsd)
@@ -157,13 +157,13 @@ def test_a_with_fewer_strides_than_b_repeats_the_same_strides_of_a_and_a2(scene)
     affected = synthetic.apply_condition(healthy, hip_dysplasia, lab)
     target = synthetic.walk(gsd, strides=5, phase=0.7)
     for name, motion, breed in (("A", healthy, lab), ("A'", affected, lab), ("B", target, gsd)):
-        armature.create_armature(scene.collection, name, skeleton.canine(breed.proportions),
-                                 motion)
+        armature.create_armature(bpy.context, scene.collection, name,
+                                 skeleton.canine(breed.proportions), motion)
     notes = []
     b_prime, = synthesis.synthesize(
-        scene.collection, {"healthy": "A", "affected": "A'", "target": "B"},
+        bpy.context, {"healthy": "A", "affected": "A'", "target": "B"},
         ranges=dict.fromkeys(synthesis.ROLES, (0, 0)),
-        standards={"healthy": False, "affected": False}, weights=Weights(), notes=notes)
+        standards={"healthy": False, "affected": False}, weights=Weights(), report=notes.append)
     assert any("A holds only" in note and "repeated" in note for note in notes), notes
     truth = synthetic.apply_condition(target, hip_dysplasia, gsd)
     frames = armature.read_motion(b_prime).frames
@@ -201,13 +201,13 @@ def test_uncut_sessions_are_matched_by_their_strides(scene, like):
     for name, motion in (("A", uncut_session([(walks[0], 5.3), (walks[1], 5.6)])),
                          ("A'", uncut_session([(walks[0], 5.3), (walks[1], 5.6)], hip_dysplasia)),
                          ("B", target)):
-        armature.create_armature(scene.collection, name, skeleton.canine(lab.proportions),
-                                 motion)
+        armature.create_armature(bpy.context, scene.collection, name,
+                                 skeleton.canine(lab.proportions), motion)
     notes = []
     (b_prime,) = synthesis.synthesize(
-        scene.collection, {"healthy": "A", "affected": "A'", "target": "B"},
+        bpy.context, {"healthy": "A", "affected": "A'", "target": "B"},
         ranges=dict.fromkeys(synthesis.ROLES, (0, 0)),
-        standards={"healthy": False, "affected": False}, weights=Weights(), notes=notes)
+        standards={"healthy": False, "affected": False}, weights=Weights(), report=notes.append)
     second_walk = {"A": 60 + 5.3 * 60 + 60, "A'": 1.1 * (60 + 5.3 * 60) + 60}  # first frames
     for name in ("A", "A'"):
         (first,) = [int(re.match(rf"{name}: frames (\d+)-", n)[1]) for n in notes

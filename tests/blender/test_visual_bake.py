@@ -35,7 +35,7 @@ def bake_every_bone(obj, frames=None):
 
 def test_without_constraints_the_keys_stay_as_they_were(scene):
     dog = synthetic.breed("labrador")
-    keyed = armature.create_armature(scene.collection, "Quaternions",
+    keyed = armature.create_armature(bpy.context, scene.collection, "Quaternions",
                                      skeleton.canine(dog.proportions),
                                      synthetic.walk(dog, strides=1, fps=60))
     imported = files.import_bvh(bpy.context, SAMPLES / "german_shepherd_healthy.bvh")  # Euler bones
@@ -53,7 +53,8 @@ def test_without_constraints_the_keys_stay_as_they_were(scene):
 
 def test_a_constraint_is_baked_on_the_frames_asked_for(scene):
     dog = synthetic.breed("labrador")
-    obj = armature.create_armature(scene.collection, "Lab", skeleton.canine(dog.proportions),
+    obj = armature.create_armature(bpy.context, scene.collection, "Lab",
+                                   skeleton.canine(dog.proportions),
                                    synthetic.walk(dog, strides=1, fps=60))
     before = rotation_keys(obj)
     pose_bone = obj.pose.bones["shin_L"]

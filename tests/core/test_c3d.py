@@ -262,12 +262,13 @@ def test_units_and_prefix_clashes(tmp_path):
     assert any("same label" in w for w in capture.warnings)
 
 
-def test_report_receives_each_warning(tmp_path):
+def test_a_file_without_one_valid_point_is_read_with_one_warning(tmp_path):
     path = tmp_path / "walk.c3d"
     write_c3d(path, ["A"], np.full((5, 1, 3), np.nan), 100.0)
-    said = []
-    capture = read_c3d(path, report=said.append)
-    assert said == list(capture.warnings) and len(said) == 1
+    capture = read_c3d(path)
+    assert capture.labels == ("A",) and np.isnan(capture.positions).all()
+    (warning,) = capture.warnings
+    assert "No point in the file is valid" in warning
 
 
 @pytest.mark.parametrize("content, message", [

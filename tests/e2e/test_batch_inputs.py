@@ -22,6 +22,9 @@ def test_c3d_captures_in_bvh_c3d_and_report_out(run_batch, tmp_path):
                      "--export-c3d", tmp_path / "gsd_hd.c3d", "--report", tmp_path / "gsd_hd.json",
                      "--no-cleanup")  # the true dog's paws slide (see test_batch_synthesize)
     assert done.returncode == 0, done.stderr
+    warned = [line for line in done.stderr.splitlines() if "short gaps" in line]
+    assert warned and all(line.startswith("gait-analogy: warning: ") for line in warned)
+    assert any(": labrador_healthy.c3d: filled short gaps" in line for line in warned), warned
     truth, joints = true_positions("german_shepherd", "hip_dysplasia")
     error, ratio = position_error_cm(tmp_path / "gsd_hd.bvh", truth, joints)
     assert error < 3.0, f"B' from C3D captures is {error:.2f} cm RMS from the true dog"
@@ -56,7 +59,7 @@ def write_gait(path, footfall):
     batch.empty_scene()
     dog = replace(synthetic.breed("labrador"), speed=3.0, stride_frequency=2.2, duty_factor=0.35)
     motion = synthetic.walk(dog, strides=3, footfall=footfall)
-    obj = armature.create_armature(bpy.context.scene.collection, path.stem,
+    obj = armature.create_armature(bpy.context, bpy.context.scene.collection, path.stem,
                                    skeleton.canine(dog.proportions), motion)
     files.export_bvh(bpy.context, obj, path, motion.fps, motion.frames)
     return path
