@@ -91,11 +91,6 @@ class BadInput(Exception):
     """Raised by a subcommand for input it cannot use; its message is the one stderr line."""
 
 
-def warn(line):
-    """Print one warning line (of the core or the scene layer) to stderr, as the user reads it."""
-    print(f"gait-analogy: warning: {line}", file=sys.stderr)
-
-
 def run_operator(operator, **options):
     """Call a ``bpy.ops`` operator; an error it reports becomes :class:`BadInput`."""
     try:
@@ -208,7 +203,7 @@ def run_synthesize(args):
         roles[role] = []
         for path in getattr(args, role):
             obj, capture_markers = captures.import_motion_file(
-                bpy.context, path, bvh_unit=args.bvh_unit, report=warn)
+                bpy.context, path, bvh_unit=args.bvh_unit, report=print)
             markers[obj.name] = capture_markers
             roles[role].append(obj.name)
     paws = parse_paws(args.paws) if args.paws.strip() else None
@@ -297,7 +292,8 @@ def _clean_footskate(obj, paws):
     try:
         run_operator(bpy.ops.gait.clean_footskate, paws=paws)
     except BadInput as error:
-        warn(f"{obj.name}: footskate not cleaned: {error}")
+        print(f"gait-analogy: warning: {obj.name}: footskate not cleaned: {error}",
+              file=sys.stderr)
         return "footskate not cleaned"
     return "footskate cleaned"
 

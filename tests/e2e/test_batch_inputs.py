@@ -22,9 +22,9 @@ def test_c3d_captures_in_bvh_c3d_and_report_out(run_batch, tmp_path):
                      "--export-c3d", tmp_path / "gsd_hd.c3d", "--report", tmp_path / "gsd_hd.json",
                      "--no-cleanup")  # the true dog's paws slide (see test_batch_synthesize)
     assert done.returncode == 0, done.stderr
-    warned = [line for line in done.stderr.splitlines() if "short gaps" in line]
-    assert warned and all(line.startswith("gait-analogy: warning: ") for line in warned)
-    assert any(": labrador_healthy.c3d: filled short gaps" in line for line in warned), warned
+    printed = done.stdout.splitlines()  # the rebuild's warnings, one line each
+    assert any(line.startswith("labrador_healthy.c3d: filled short gaps by cubic spline: ")
+               for line in printed), done.stdout
     truth, joints = true_positions("german_shepherd", "hip_dysplasia")
     error, ratio = position_error_cm(tmp_path / "gsd_hd.bvh", truth, joints)
     assert error < 3.0, f"B' from C3D captures is {error:.2f} cm RMS from the true dog"
