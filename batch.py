@@ -204,7 +204,8 @@ def run_synthesize(args):
     for role in ("healthy", "affected", "target"):
         roles[role] = []
         for path in getattr(args, role):
-            obj, capture_markers = captures.import_motion_file(path, bvh_unit=args.bvh_unit)
+            obj, capture_markers = captures.import_motion_file(
+                bpy.context, path, bvh_unit=args.bvh_unit, report=print)
             markers[obj.name] = capture_markers
             roles[role].append(obj.name)
     paws = parse_paws(args.paws) if args.paws.strip() else None
@@ -229,8 +230,8 @@ def run_synthesize(args):
         inputs = {role: bpy.data.objects.get(keys.read(obj, key))
                   for role, key in INPUT_KEYS.items()}
         if args.export_bvh:
-            path = files.export_bvh(obj, _numbered(args.export_bvh, index, len(results)),
-                                    fps, frames)
+            path = files.export_bvh(bpy.context, obj,
+                                    _numbered(args.export_bvh, index, len(results)), fps, frames)
             line += f", BVH {path}"
         if args.export_c3d:
             path = captures.export_c3d(obj, _numbered(args.export_c3d, index, len(results)),
@@ -261,8 +262,9 @@ def _compare(obj, index, count, args, paws):
           f"to {layout.frames[1]}")
     if args.preview:
         path, frames, per_frame = preview_video.render_preview(
-            bpy.context.scene, layout.collection, _numbered(args.preview, index, count),
-            size=_preview_size(args.preview_size), frames=_preview_frames(args.preview_frames))
+            bpy.context, layout.collection, _numbered(args.preview, index, count),
+            size=_preview_size(args.preview_size), frames=_preview_frames(args.preview_frames),
+            report=print)
         print(f"preview video: {path} ({frames} frames, {per_frame:.2f} s a frame, "
               f"{path.stat().st_size / 1e6:.1f} MB)")
 

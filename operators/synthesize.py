@@ -66,12 +66,12 @@ class GAIT_OT_synthesize(bpy.types.Operator):
         window.progress_begin(0, 1)
         try:
             results = synthesis.synthesize(
-                context.scene.collection, names,
+                context, names,
                 ranges={role: tuple(getattr(settings, f"{role}_range")) for role in ROLES},
                 standards={"healthy": settings.standard_healthy,
                            "affected": settings.standard_affected},
                 weights=Weights(settings.wa, settings.wb), max_slope=settings.max_slope,
-                paws=settings.paws, notes=notes,
+                paws=settings.paws, report=notes.append,
                 progress=lambda done, total: window.progress_update(done / total))
         finally:
             window.progress_end()
