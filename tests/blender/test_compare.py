@@ -277,6 +277,6 @@ def test_a_b_prime_saved_with_the_old_keys_still_compares(scene, dogs):
     assert set(preview_video.layout_copies(layout)) == {"A", "A'", "B", "B'"}
     assert keys.read(b_prime, keys.PLANTS_KEY) is not None  # the cleanup's plants, old name
 
-    footskate.remove_helpers(b_prime)
+    footskate.remove_helpers(bpy.context, b_prime)
     assert not [o for o in bpy.data.objects if keys.holds(o, keys.HELPER_KEY)]
     assert not any(pb.constraints for pb in b_prime.pose.bones)

@@ -3,10 +3,11 @@ selection, active object and mode, after an export or import and after one that 
 
 import bpy
 import pytest
-from gait_analogy_extension.gait_analogy import GaitAnalogyError, skeleton, synthetic
+from gait_analogy_extension.gait_analogy import GaitAnalogyError, skeleton
 from gait_analogy_extension.scene import armature, captures, files, footskate
 
 from tests.e2e.conftest import SAMPLES
+from tools.made_up_dogs import synthetic
 
 
 def settings(context):
