@@ -48,10 +48,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.linalg import solveh_banded
-from scipy.ndimage import gaussian_filter1d
 
 from . import body_turns, cut_ends, limb_rhythm, pose_space, timewarp
 from .errors import GaitAnalogyError
+from .frame_curves import gaussian_smooth
 from .motion import Motion, analysed_together, from_analysis_space, moved
 
 REFERENCE_FPS = 60.0
@@ -242,8 +242,9 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
                          f"motions of {healthy.frames} and {target.frames}")
     apart = (limbs or ()) if sessions_apart else None  # the limbs whose ends are left out
     prepared_target = _prepared_target(target, apart)
+    healthy_alignment = None
     if any(free_ends[0]) or any(free_ends[1]):
-        healthy, affected, phase, used = _trimmed(
+        healthy, affected, phase, used, healthy_alignment = _trimmed(
             healthy, affected, prepared_target, free_ends, max_slope,
             None if stride_phases is None else stride_phases[0], apart)
         if stride_phases is not None:
@@ -253,7 +254,8 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     b_motion, travel, b_reference, _ = prepared_target
     a_motion, a2_motion, (a_shape, b_shape, a_features, a2_features) = _prepared(
         healthy, affected, prepared_target, apart)
-    healthy_alignment = timewarp.align(a_shape, b_shape, max_slope=max_slope)
+    if healthy_alignment is None:
+        healthy_alignment = timewarp.align(a_shape, b_shape, max_slope=max_slope)
     if limbs:
         affected_alignment, limb_times = limb_rhythm.align_limbs(a2_features, a_features,
                                                                  a_motion, limbs, max_slope)
@@ -355,21 +357,23 @@ def _prepared(healthy, affected, prepared_target, apart=None):
 
 def _trimmed(healthy, affected, prepared_target, free_ends, max_slope, healthy_phase,
              apart=None):
-    """(A, A', A's stride phase or None, the frames of each used (see :class:`Synthesis`))
-    without the frames to spare (``free_ends``, see
+    """(A, A', A's stride phase or None, the frames of each used (see :class:`Synthesis`),
+    the cropped A's alignment onto B) without the frames to spare (``free_ends``, see
     :func:`synthesize`) that the alignments leave out: A from the frame where its alignment
     onto B starts to the one where it ends, A' between the (fractional) frames of its
-    alignment onto A that show them (:func:`cut_ends.cut_between`)."""
+    alignment onto A that show them (:func:`cut_ends.cut_between`). A's alignment, cropped
+    to the frames it joins (:func:`timewarp.from_first_source_frame`), is the cropped A's."""
     *_, (a_shape, b_shape, a_features, a2_features) = _prepared(healthy, affected,
                                                                  prepared_target, apart)
-    path = timewarp.align(a_shape, b_shape, max_slope=max_slope, free_ends=free_ends[0]).path
-    first, last = int(path[0, 0]), int(path[-1, 0])
+    healthy_alignment = timewarp.align(a_shape, b_shape, max_slope=max_slope,
+                                       free_ends=free_ends[0])
+    first, last = int(healthy_alignment.path[0, 0]), int(healthy_alignment.path[-1, 0])
     on_healthy = timewarp.refine(a2_features, a_features, timewarp.align(
         a2_features, a_features, max_slope=max_slope, free_ends=free_ends[1]))
     phase = None if healthy_phase is None else healthy_phase[first:last + 1]
     ends = float(on_healthy[first]), float(on_healthy[last])
     return healthy.crop(first, last + 1), cut_ends.cut_between(affected, *ends), phase, \
-        ((first, last), ends)
+        ((first, last), ends), timewarp.from_first_source_frame(healthy_alignment)
 
 
 def session_features(healthy: np.ndarray, affected: np.ndarray, motion: Motion, limbs, /
@@ -624,8 +628,7 @@ def stance_weights(contact: np.ndarray, fps: float, times: np.ndarray | None = N
     (booleans or 0/1) blended over :data:`STANCE_BLEND` seconds at touchdown and lift-off, at
     fractional frames ``times`` (k,) (then (k, 4)) or at every frame."""
     contact = np.asarray(contact, dtype=np.float64)
-    blended = np.clip(gaussian_filter1d(contact, STANCE_BLEND * fps, axis=0, mode="nearest"),
-                      0.0, 1.0)
+    blended = np.clip(gaussian_smooth(contact, STANCE_BLEND * fps), 0.0, 1.0)
     if times is None:
         return blended
     frames = np.arange(contact.shape[0], dtype=np.float64)

@@ -13,9 +13,9 @@ B's body axes. Rotation vectors in degrees, shapes (frames, 3); yaw angles in ra
 """
 
 import numpy as np
-from scipy.ndimage import gaussian_filter1d
 
 from . import quaternions
+from .frame_curves import gaussian_smooth
 from .motion import Motion
 
 TRAVEL_SMOOTHING = 0.25  # seconds: the travel direction's Gaussian smoothing (its sigma)
@@ -36,8 +36,8 @@ def travel_yaw(motion: Motion) -> np.ndarray:
     turning path, by 6 degrees at a turn of 30 degrees a second). Where the dog stands the
     direction it last travelled is kept (0 if it never moves)."""
     columns = [motion.index(f"{motion.root}.loc_{axis}") for axis in "xy"]
-    step = gaussian_filter1d(np.gradient(motion.values[:, columns], axis=0),
-                             TRAVEL_SMOOTHING * motion.fps, axis=0, mode="nearest")
+    step = gaussian_smooth(np.gradient(motion.values[:, columns], axis=0),
+                           TRAVEL_SMOOTHING * motion.fps)
     speed = np.hypot(step[:, 0], step[:, 1])
     moving = speed > 1e-6 * max(float(speed.max(initial=0.0)), 1e-300)
     if not moving.any():

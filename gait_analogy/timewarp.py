@@ -426,6 +426,19 @@ def _backtrack(choice, row_start, last, m, steps):
     return np.vstack([[(i, 0)], (i, 0) + np.cumsum(moves, axis=0)])
 
 
+def from_first_source_frame(alignment: Alignment) -> Alignment:
+    """``alignment`` of the source cropped to the frames its path joins (from its first
+    matched source frame to its last), the source's frames numbered from 0 again.
+
+    A path that left frames out at the source's ends (``free_ends``) is, cropped, the path
+    the search with fixed ends finds on the cropped source (the same steps at the same cost
+    between the same end pairs), so a cut source need not be aligned again.
+    """
+    path = alignment.path - (alignment.path[0, 0], 0)
+    source_time, span = _dense_correspondence(path, alignment.target_frames)
+    return Alignment(path=path, source_time=source_time, span=span)
+
+
 def _dense_correspondence(path, target_frames):
     """Per target frame: the source time and the span of gathered source frames."""
     source_time = np.empty(target_frames)

@@ -247,17 +247,31 @@ def joint_positions(obj, frame_start, frame_end, *, sampled=None):
     Returns ``(names, heads, tails)`` with arrays of shape (frames, bones, 3) in metres.
     ``sampled``: as :func:`read_motion`'s.
     """
-    names, matrices = bone_matrices(obj, frame_start, frame_end, sampled=sampled)
-    return (names, *heads_and_tails(obj, names, matrices))
+    frames = np.arange(frame_start, frame_end + 1, dtype=np.float64)
+    posed = pose_arrays.bone_poses(obj, frames, sampled)
+    if posed is None:
+        names, matrices = scene_bone_matrices(obj, frame_start, frame_end)
+        return (names, *heads_and_tails(obj, names, matrices))
+    names, poses = posed  # in armature space: the object's matrix moves the points and axes
+    world = np.array(obj.matrix_world)
+    heads = np.stack([pose[:, :3, 3] for pose in poses], axis=1)
+    y_axes = np.stack([pose[:, :3, 1] for pose in poses], axis=1)
+    if not np.array_equal(world, np.eye(4)):
+        heads, y_axes = heads @ world[:3, :3].T + world[:3, 3], y_axes @ world[:3, :3].T
+    return (names, *_heads_and_tails_of(obj, names, heads, y_axes))
 
 
 def heads_and_tails(obj, names, matrices):
     """The heads and tails (frames, bones, 3) of the bones ``names`` of ``obj`` from their world
     matrices (frames, bones, 4, 4), as :func:`bone_matrices` gives them."""
+    return _heads_and_tails_of(obj, names, matrices[..., :3, 3], matrices[..., :3, 1])
+
+
+def _heads_and_tails_of(obj, names, heads, y_axes):
+    """Heads and tails (frames, bones, 3) from the heads and the bones' Y axes in the world
+    (frames, bones, 3): a bone points along its Y, as long as its rest length."""
     lengths = np.array([obj.data.bones[name].length for name in names])
-    heads = matrices[..., :3, 3]
-    tails = heads + matrices[..., :3, 1] * lengths[None, :, None]  # a bone points along its Y
-    return heads, tails
+    return heads, heads + y_axes * lengths[None, :, None]
 
 
 def copy_armature(source, name, collection):

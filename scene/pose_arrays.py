@@ -112,6 +112,17 @@ def pose_matrices(obj, frames, sampled=None):
     something this does not reproduce (enabled constraints, drivers, NLA, a moving object, a
     parent, bones with other inheritance, the rest position shown). ``sampled``: see
     :func:`basis_quaternions`."""
+    posed = bone_poses(obj, frames, sampled)
+    if posed is None:
+        return None
+    names, poses = posed
+    return names, np.stack(poses, axis=1)
+
+
+def bone_poses(obj, frames, sampled=None):
+    """:func:`pose_matrices` as ``(names, [(n, 4, 4) per bone])``, each bone's matrices
+    contiguous (stacking them copies every matrix, a tenth of a second for 7,000 frames of
+    46 bones, where the joints' positions need two of their columns)."""
     action = _action_alone(obj)
     if (action is None or obj.parent is not None or len(obj.constraints)
             or obj.data.pose_position != "POSE"
@@ -147,5 +158,4 @@ def pose_matrices(obj, frames, sampled=None):
             posed[b] = pose(index[bone.parent.name]) @ (offset @ basis)
         return posed[b]
 
-    matrices = np.stack([pose(b) for b in range(len(pose_bones))], axis=1)
-    return [pose_bone.name for pose_bone in pose_bones], matrices
+    return [pose_bone.name for pose_bone in pose_bones], [pose(b) for b in range(len(pose_bones))]

@@ -88,6 +88,18 @@ def test_rotation_modes_scale_and_object_transform_match_blender(scene):
     assert worst_gap_m(obj, -5, 50) < 1e-5  # beyond the keys too
 
 
+def test_joint_positions_of_a_turned_scaled_rig_match_blender(scene):
+    # the joints are found from each bone's matrices and the object's, never stacked
+    obj = chain(scene)
+    names, heads, tails = armature.joint_positions(obj, -5, 50)
+    stepped_names, stepped = armature.scene_bone_matrices(obj, -5, 50)
+    assert names == stepped_names
+    for fast, slow in zip((heads, tails), armature.heads_and_tails(obj, names, stepped),
+                          strict=True):
+        assert fast.shape == (56, 4, 3)
+        assert float(np.linalg.norm(fast - slow, axis=-1).max()) < 1e-5
+
+
 def test_motion_and_joints_sampled_once_are_those_read_apart(scene):
     """The motion and the joint positions of one armature sharing their sampled rotations
     (as the synthesis reads its inputs) are those each reads alone, on any frames; a range

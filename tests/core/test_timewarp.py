@@ -56,6 +56,25 @@ def test_free_ends_leave_out_the_source_frames_beyond_the_target(search, ratio):
     assert abs(path[-1, 0] - (source.shape[0] - 1 - after)) <= 1 and path[-1, 1] == 200
 
 
+@pytest.mark.parametrize("search", ["full", "banded"])
+@pytest.mark.parametrize("ratio", [0.8, 1.25])
+def test_a_free_ends_alignment_cropped_is_that_of_the_cropped_source(search, ratio):
+    # the synthesis crops A to the frames its free-ends alignment onto B joins and reuses
+    # that alignment: it must be the one the cropped A gets aligned again with fixed ends
+    noise = np.random.default_rng(7)
+    source = sine(int(round(260 * ratio)), cycles=4.0) + noise.normal(0, 3, (int(round(
+        260 * ratio)), 2))
+    target = sine(220, cycles=3.4) + noise.normal(0, 3, (220, 2))
+    free = timewarp.align(source, target, free_ends=(30, 30), search=search)
+    first, last = free.path[0, 0], free.path[-1, 0]
+    assert first > 0 or last < source.shape[0] - 1, "the case must leave frames out"
+    cropped = timewarp.from_first_source_frame(free)
+    again = timewarp.align(source[first:last + 1], target, search=search)
+    assert np.array_equal(cropped.path, again.path)
+    assert np.array_equal(cropped.source_time, again.source_time)
+    assert np.array_equal(cropped.span, again.span)
+
+
 def test_the_three_warping_cases():
     source = np.arange(10.0)[:, None] ** 2
     # (0,0) copy, (2,1) gathers source 1 and 2, (3,3) skips target 2, then copies.
