@@ -121,8 +121,8 @@ def pose_matrices(obj, frames, sampled=None):
 
 def bone_poses(obj, frames, sampled=None):
     """:func:`pose_matrices` as ``(names, [(n, 4, 4) per bone])``, each bone's matrices
-    contiguous (stacking them copies every matrix, a tenth of a second for 7,000 frames of
-    46 bones, where the joints' positions need two of their columns)."""
+    contiguous (stacking them copies every matrix, about 0.06 s for 7,000 frames of 23
+    bones, where the joints' positions need two of their columns)."""
     action = _action_alone(obj)
     if (action is None or obj.parent is not None or len(obj.constraints)
             or obj.data.pose_position != "POSE"
