@@ -303,43 +303,15 @@ def _clean_footskate(obj, paws):
     return "footskate cleaned"
 
 
-# The datablock collections Blender's empty file keeps (``read_homefile(use_empty=True)``
-# removes every other datablock).
-KEPT_IN_EMPTY_FILE = ("scenes", "screens", "window_managers", "workspaces")
-# True while this process holds the factory startup file as Blender loaded it, unchanged: set
-# where batch.py starts as a script, used by the first empty_scene().
-_factory_startup_as_loaded = False
-
-
 def empty_scene():
     """Start from Blender's empty factory scene, keeping the preferences.
 
     Not ``read_factory_settings``: resetting the preferences makes Blender delete the wheels of
     the extensions they do not enable, which takes scipy, ezc3d and matplotlib away from an
     installed Gait Analogy that this session runs from its folder.
-
-    The first call in a process that batch.py started, on the factory startup file as Blender
-    loaded it (the bpy module, ``blender --factory-startup``), removes that file's datablocks
-    (cube, camera, light, their data, world, collection) instead of reading it again: the same
-    empty scene, in 0.5 ms instead of 9 ms.
     """
-    global _factory_startup_as_loaded
-    if _factory_startup_as_loaded:
-        _factory_startup_as_loaded = False
-        remove_startup_datablocks()
-        return
     bpy.ops.wm.read_homefile(use_factory_startup=True, use_empty=True)
     load_extension_state()
-
-
-def remove_startup_datablocks():
-    """Remove every datablock but the scenes, screens, window managers and workspaces, as
-    ``read_homefile(use_empty=True)`` does after reading the startup file."""
-    bpy.data.batch_remove([
-        block for prop in bpy.data.bl_rna.properties
-        if prop.type == "COLLECTION" and prop.identifier not in KEPT_IN_EMPTY_FILE
-        for block in getattr(bpy.data, prop.identifier) if isinstance(block, bpy.types.ID)
-    ])
 
 
 def load_extension_state():
@@ -433,5 +405,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    _factory_startup_as_loaded = bpy.app.factory_startup and not bpy.data.filepath
     end_process(main())
