@@ -122,13 +122,13 @@ def run_batch(mark, arguments):
 def run_io_anim_c3d(folder, path, out, mark):
     """Import ``path`` with the io_anim_c3d add-on in ``folder`` and save ``out`` (a .blend)
     after :func:`mark_bpy_imported`, into the empty scene that ``batch.py`` starts from (the
-    factory startup file's datablocks removed, as batch.py does)."""
+    factory startup file read again with ``use_empty``, as batch.py does)."""
     import importlib.util
-
-    import batch  # before the span: only its empty scene is used, as batch.py makes it
 
     mark_bpy_imported(mark)
     import bpy
+
+    bpy.ops.wm.read_homefile(use_factory_startup=True, use_empty=True)
 
     spec = importlib.util.spec_from_file_location(
         "io_anim_c3d", Path(folder) / "__init__.py", submodule_search_locations=[str(folder)])
@@ -136,7 +136,6 @@ def run_io_anim_c3d(folder, path, out, mark):
     sys.modules["io_anim_c3d"] = addon
     spec.loader.exec_module(addon)
     addon.register()
-    batch.remove_startup_datablocks()
     bpy.ops.import_anim.c3d(filepath=str(path), perf_mon=False)
     bpy.ops.wm.save_as_mainfile(filepath=str(out), check_existing=False)
 
