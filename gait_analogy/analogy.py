@@ -52,7 +52,7 @@ from scipy.linalg import solveh_banded
 from . import body_turns, cut_ends, limb_rhythm, pose_space, timewarp
 from .errors import GaitAnalogyError
 from .frame_curves import gaussian_smooth
-from .motion import Motion, analysed_together, from_analysis_space, moved
+from .motion import Motion, analysed_together, from_analysis_space, moved, root_rotation_columns
 
 REFERENCE_FPS = 60.0
 _PRIOR_A = 1e-6
@@ -450,10 +450,9 @@ def root_turns_at_phase(spatial: Fit, motion: Motion, healthy_phase: np.ndarray,
     healthy_phase = np.asarray(healthy_phase, dtype=np.float64)
     phase = np.asarray(phase, dtype=np.float64)
     lead = np.angle(np.mean(np.exp(2j * np.pi * (healthy_phase - phase)))) / (2 * np.pi)
-    names = [f"{motion.root}.rot_{axis}" for axis in "xyz"]
-    if abs(lead) <= PHASE_PRECISION or names[0] not in motion.dof_names:
+    columns = root_rotation_columns(motion)
+    if abs(lead) <= PHASE_PRECISION or columns is None:
         return spatial
-    columns = [motion.index(name) for name in names]
     b = spatial.b.copy()
     b[:, columns] += _played_at(b[:, columns], healthy_phase, phase)
     return Fit(a=spatial.a, b=b, source_mean=spatial.source_mean)
@@ -495,7 +494,7 @@ def root_turned_in_body_axes(spatial: Fit, motion: Motion, /) -> np.ndarray:
 
 def _turned_root_columns(spatial, motion):
     """The root's rotation columns where ``spatial`` carries no scale of them, else None."""
-    columns = body_turns.root_rotation_columns(motion)
+    columns = root_rotation_columns(motion)
     return None if columns is None or np.any(spatial.a[:, columns] != 1.0) else columns
 
 

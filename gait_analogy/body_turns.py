@@ -21,12 +21,6 @@ from .motion import Motion
 TRAVEL_SMOOTHING = 0.25  # seconds: the travel direction's Gaussian smoothing (its sigma)
 
 
-def root_rotation_columns(motion: Motion) -> list | None:
-    """The columns of the root's rotation vector (x, y, z), or None for a root without one."""
-    names = [f"{motion.root}.rot_{axis}" for axis in "xyz"]
-    return [motion.index(name) for name in names] if names[0] in motion.dof_names else None
-
-
 def travel_yaw(motion: Motion) -> np.ndarray:
     """Per frame the direction of travel (radians from the heading towards the left,
     (frames,), continuous) of ``motion`` in pose space, whose root's ``loc_x`` and ``loc_y``

@@ -182,7 +182,8 @@ def _horizontal_columns(motion: Motion):
     return motion.index(f"{motion.root}.loc_x"), motion.index(f"{motion.root}.loc_y")
 
 
-def _root_rotation_columns(motion: Motion):
+def root_rotation_columns(motion: Motion) -> list | None:
+    """The columns of the root's rotation vector (x, y, z), or None for a root without one."""
     names = [f"{motion.root}.rot_{axis}" for axis in "xyz"]
     return [motion.index(n) for n in names] if names[0] in motion.dof_names else None
 
@@ -201,7 +202,7 @@ def heading(motion: Motion) -> float:
     displacement = xy[-1] - xy[0]
     if path > 0 and np.hypot(*displacement) >= _STRAIGHT * path:
         return float(np.arctan2(displacement[1], displacement[0]))
-    columns = _root_rotation_columns(motion)
+    columns = root_rotation_columns(motion)
     if path == 0 or columns is None:
         return 0.0
     root = sk.rotations_from_euler(motion.values[:, columns])
@@ -213,7 +214,7 @@ def heading(motion: Motion) -> float:
 
 def _turned_root(motion: Motion, values: np.ndarray, angle: float) -> None:
     """Turn the root's rotation in ``values`` by ``angle`` (radians) about the vertical."""
-    columns = _root_rotation_columns(motion)
+    columns = root_rotation_columns(motion)
     if columns is None or angle == 0.0:
         return
     turn = Rotation.from_rotvec([0.0, 0.0, angle])
