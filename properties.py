@@ -46,9 +46,16 @@ def synthesis_settings():
                             description="Unit-free smoothness weight of the offset curve b(t)"),
         "max_slope": IntProperty(name="Slope Limit", default=2, min=2, max=4,
                                  description="Largest local speed ratio of the time alignment"),
-        "paws": StringProperty(name="Paw Bones", description="Optional: LH=bone,LF=bone,RH=bone,"
-                               "RF=bone; by default the four limb-chain ends nearest the ground"),
+        "paws": paw_bones_property(),
     }
+
+
+def paw_bones_property():
+    """A fresh definition of the optional paw bones override (Blender binds each to one
+    class)."""
+    return StringProperty(name="Paw Bones", description="Optional: LH=bone,LF=bone,RH=bone,"
+                          "RF=bone; by default the four chain ends that are slow when low and "
+                          "fast when lifted, paired at the pelvis and the shoulders")
 
 
 SETTINGS = tuple(synthesis_settings())

@@ -7,6 +7,7 @@ import bpy
 from bpy.props import BoolProperty, IntProperty, IntVectorProperty, StringProperty
 
 from ..gait_analogy.errors import GaitAnalogyError
+from ..properties import paw_bones_property
 from ..scene import keys
 from ..scene.keys import INPUT_KEYS, PREVIEW_SIZE, RESULT_KEY, find_layout
 from .guard import all_or_nothing
@@ -31,8 +32,7 @@ class GAIT_OT_compare(bpy.types.Operator):
                          description="Give each dog a simple body bound to its bones")
     motion_paths: BoolProperty(name="Paw Paths", default=False,
                                description="Draw the path of each paw tip")
-    paws: StringProperty(name="Paw Bones", description="Optional: LH=bone,LF=bone,RH=bone,"
-                         "RF=bone; by default the four limb-chain ends nearest the ground")
+    paws: paw_bones_property()
 
     @classmethod
     def poll(cls, context):

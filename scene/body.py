@@ -13,10 +13,11 @@ from .keys import BODY_KEY
 
 def add_preview_body(obj, collection, colour, *, paws=None, joints=None):
     """A new mesh object in ``collection``: ``obj``'s preview body, parented to it and deformed
-    by it, in ``colour`` (RGBA, 0..1). ``paws`` names the paw bones where they are not the
-    limb-chain ends nearest the ground; ``joints`` ``(names, heads, tails)`` the bone positions
-    over a motion that tells the paws and the head apart, as :func:`armature.joint_positions`
-    gives them (by default over the action's frames). Returns the mesh object."""
+    by it, in ``colour`` (RGBA, 0..1). ``paws`` names the paw bones where the paws found
+    (:func:`gait_analogy.paws.find_paws`) are not; ``joints`` ``(names, heads, tails)`` the
+    bone positions over a motion that tells the paws and the head apart, as
+    :func:`armature.joint_positions` gives them (by default over the action's frames).
+    Returns the mesh object."""
     names, heads, tails = joints or armature.joint_positions(obj, *armature.frame_span(obj))
     points, parents, positions = pw.with_tails(names, gaits.bone_parents(obj, names),
                                                     heads, tails)
