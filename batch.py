@@ -193,7 +193,7 @@ def configure_synthesize(parser):
 
 def run_synthesize(args):
     """Import the inputs, run the synthesis operator, clean up, write what was asked for."""
-    from gait_analogy_extension.gait_analogy.paws import parse_paws
+    from gait_analogy_extension.gait_analogy.gait.paws import parse_paws
     from gait_analogy_extension.scene import armature, captures, files, gaits, keys
     from gait_analogy_extension.scene.keys import INPUT_KEYS, RESULT_KEY, TARGET_FRAMES_KEY
 

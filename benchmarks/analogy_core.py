@@ -40,9 +40,11 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from gait_analogy import analogy, strides, timewarp  # noqa: E402
-from gait_analogy import paws as pw  # noqa: E402
 from gait_analogy import skeleton as sk  # noqa: E402
+from gait_analogy.analogy import timewarp  # noqa: E402
+from gait_analogy.analogy import transfer as analogy  # noqa: E402
+from gait_analogy.gait import paws as pw  # noqa: E402
+from gait_analogy.gait import strides  # noqa: E402
 from gait_analogy.motion import Motion, pose_features  # noqa: E402
 from tools.made_up_dogs import synthetic  # noqa: E402
 

@@ -1,7 +1,7 @@
 """The plain thesis method on BVH files, as the baseline for every accuracy figure.
 
 Playle (2014) sec. 3 as printed, with only the corrections the thesis itself needs to work
-(the fit in the direction A -> A', unit-free weights; ``gait_analogy.analogy.fit``):
+(the fit in the direction A -> A', unit-free weights; ``gait_analogy.analogy.transfer.fit``):
 
 - curves are the file's channels as it has them: the root's position channels (file units,
   scaled by the ratio of the skeletons' sizes, sec. 3.2) and every joint's Euler channels in
@@ -23,7 +23,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from gait_analogy import analogy, timewarp  # noqa: E402
+from gait_analogy.analogy import timewarp
+from gait_analogy.analogy import transfer as analogy  # noqa: E402
 from tools import bvh_arrays as ba  # noqa: E402
 
 THESIS_WEIGHTS = analogy.Weights()

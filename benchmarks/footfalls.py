@@ -17,9 +17,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from gait_analogy import footfall_patterns as fp  # noqa: E402
-from gait_analogy import footfalls as ff  # noqa: E402
 from gait_analogy import skeleton as sk  # noqa: E402
+from gait_analogy.gait import footfall_patterns as fp  # noqa: E402
+from gait_analogy.gait import footfalls as ff  # noqa: E402
 from tools.made_up_dogs import synthetic as sy  # noqa: E402
 
 LIMBS = ("rear_L", "front_L", "rear_R", "front_R")

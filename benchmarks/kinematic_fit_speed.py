@@ -25,7 +25,7 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from gait_analogy import kinematic_fit, markers_to_motion  # noqa: E402
+from gait_analogy.capture import kinematic_fit, markers_to_motion  # noqa: E402
 from tools.made_up_dogs import synthetic  # noqa: E402
 from tools.made_up_dogs import synthetic_markers as sm  # noqa: E402
 

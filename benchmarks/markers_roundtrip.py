@@ -16,8 +16,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from gait_analogy import markers_to_motion  # noqa: E402
 from gait_analogy import skeleton as sk  # noqa: E402
+from gait_analogy.capture import markers_to_motion  # noqa: E402
 from tools.made_up_dogs import synthetic  # noqa: E402
 from tools.made_up_dogs import synthetic_markers as sm  # noqa: E402
 

@@ -42,8 +42,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from benchmarks.baseline import plain_analogy  # noqa: E402
-from gait_analogy import markers_to_motion, skeleton  # noqa: E402
-from gait_analogy.timewarp import resample  # noqa: E402
+from gait_analogy import skeleton  # noqa: E402
+from gait_analogy.analogy.timewarp import resample  # noqa: E402
+from gait_analogy.capture import markers_to_motion  # noqa: E402
 from tools import bvh_arrays as ba  # noqa: E402
 from tools import conditions as co  # noqa: E402
 from tools.made_up_dogs import synthetic  # noqa: E402

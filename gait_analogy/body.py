@@ -10,8 +10,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import paws as pw
 from .errors import GaitAnalogyError
+from .gait import paws as pw
 
 # Capsule radius per kind of bone, as a fraction of the hind leg's length (hip to paw tip).
 RADIUS_OF_LEG = {"trunk": 0.24, "neck": 0.11, "head": 0.12, "upper limb": 0.085,

@@ -44,7 +44,7 @@ class GAIT_OT_compare(bpy.types.Operator):
 
     @all_or_nothing
     def execute(self, context):
-        from ..gait_analogy.paws import parse_paws
+        from ..gait_analogy.gait.paws import parse_paws
         from ..scene import compare
 
         try:

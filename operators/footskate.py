@@ -47,7 +47,7 @@ class GAIT_OT_clean_footskate(bpy.types.Operator):
 
     @all_or_nothing
     def execute(self, context):
-        from ..gait_analogy.paws import parse_paws
+        from ..gait_analogy.gait.paws import parse_paws
         from ..scene import footskate  # brings scipy: imported when first used
 
         obj = context.active_object

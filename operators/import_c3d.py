@@ -1,6 +1,6 @@
 """File > Import > Motion capture markers (.c3d), and drag and drop of .c3d files.
 
-``gait.import_c3d`` reads each file with :func:`gait_analogy.c3d.read_c3d` (its own pure
+``gait.import_c3d`` reads each file with :func:`gait_analogy.capture.c3d.read_c3d` (its own pure
 Python reader, and ezc3d in a child process, so a corrupted file gives an error, never a
 crash) and builds one collection per file with one animated empty per marker
 (:mod:`scene.markers`); events become timeline markers. Warnings about a file (frames declared
@@ -106,7 +106,7 @@ class GAIT_OT_import_c3d(bpy.types.Operator, ImportHelper):
 
     @all_or_nothing
     def execute(self, context):
-        from ..gait_analogy.c3d import read_c3d  # numpy: imported when first used
+        from ..gait_analogy.capture.c3d import read_c3d  # numpy: imported when first used
 
         scene = context.scene
         paths = self.paths()
@@ -152,7 +152,7 @@ class GAIT_OT_import_c3d(bpy.types.Operator, ImportHelper):
 
     def build(self, scene, capture, fps, progress):
         """Build one file's collection and events; returns its (first, last) scene frame."""
-        from ..gait_analogy.c3d import up_axis_rotation
+        from ..gait_analogy.capture.c3d import up_axis_rotation
         from ..scene import markers
 
         up = (capture.up_axis or "+Z") if self.up_axis == "AUTO" else self.up_axis

@@ -5,8 +5,8 @@ import bpy
 import numpy as np
 
 from ..gait_analogy import body
-from ..gait_analogy import paws as pw
-from ..gait_analogy.landmarks import find_trunk
+from ..gait_analogy.gait import paws as pw
+from ..gait_analogy.gait.landmarks import find_trunk
 from . import armature, gaits
 from .keys import BODY_KEY
 
@@ -14,7 +14,7 @@ from .keys import BODY_KEY
 def add_preview_body(obj, collection, colour, *, paws=None, joints=None):
     """A new mesh object in ``collection``: ``obj``'s preview body, parented to it and deformed
     by it, in ``colour`` (RGBA, 0..1). ``paws`` names the paw bones where the paws found
-    (:func:`gait_analogy.paws.find_paws`) are not; ``joints`` ``(names, heads, tails)`` the
+    (:func:`gait_analogy.gait.paws.find_paws`) are not; ``joints`` ``(names, heads, tails)`` the
     bone positions over a motion that tells the paws and the head apart, as
     :func:`armature.joint_positions` gives them (by default over the action's frames).
     Returns the mesh object."""

@@ -4,8 +4,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..gait_analogy.capture.markers import normal_label, segment_of
 from ..gait_analogy.errors import GaitAnalogyError
-from ..gait_analogy.markers import normal_label, segment_of
 from . import armature, files
 
 
@@ -18,7 +18,7 @@ def import_c3d_armature(context, path, *, report):
     markers, 3) in metres with NaN where a marker is not seen, frame for frame with the
     armature's action.
     """
-    from ..gait_analogy import markers_to_motion  # scipy.signal: only C3D inputs need it
+    from ..gait_analogy.capture import markers_to_motion  # scipy.signal: only C3D inputs need it
 
     path = Path(path)
     if not path.is_file():
@@ -42,7 +42,7 @@ def export_c3d(result_obj, path, *, target_obj, markers=None):
     attached to its segment of the target and carried onto B' by forward kinematics; without,
     the markers are B''s joint positions (bone heads, and the tips of chain-ending bones).
     """
-    from ..gait_analogy import c3d, marker_transfer
+    from ..gait_analogy.capture import c3d, marker_transfer
 
     start, end = armature.frame_span(result_obj)
     if markers is None:

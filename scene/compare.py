@@ -14,9 +14,9 @@ import bpy
 import numpy as np
 from mathutils import Matrix
 
-from ..gait_analogy import paws as pw
-from ..gait_analogy import report, strides
 from ..gait_analogy.errors import GaitAnalogyError
+from ..gait_analogy.gait import paws as pw
+from ..gait_analogy.gait import report, strides
 from . import animation, armature, body, files, gaits
 from .keys import LAYOUT_KEY, ROLE_KEY
 

@@ -1,12 +1,12 @@
 """Footskate cleanup with Blender's own IK constraints (Kovar, Schreiner and Gleicher 2002).
 
 For an armature's action: the paws are found by structure and motion
-(:func:`gait_analogy.paws.find_paws`), their plants are their stances as the one contact
-detector finds them (:func:`gait_analogy.footfalls.find_footfalls`, with the frames the paw
+(:func:`gait_analogy.gait.paws.find_paws`), their plants are their stances as the one contact
+detector finds them (:func:`gait_analogy.gait.footfalls.find_footfalls`, with the frames the paw
 touches down and rolls off on, and those it is swept along at its ground level), cut where
 the leg cannot reach them, each with its target, the tip's mean position over the plant.
 Each limb chain (thigh to paw, upper arm to paw) gets one IK constraint on its paw bone,
-aimed at a target empty keyed where the paw is held (:func:`gait_analogy.footplant.held_path`:
+aimed at a target empty keyed where the paw is held (:func:`gait_analogy.gait.footplant.held_path`:
 on each plant, and around it the animated tip shifted by the offset it was held by, eased out;
 raised a little where the leg would otherwise bend or stretch faster than the animated one,
 :func:`footplant.paced_stretch`);
@@ -28,10 +28,10 @@ import bpy
 import numpy as np
 from mathutils import Vector
 
-from ..gait_analogy import footfalls, footplant
-from ..gait_analogy import paws as pw
 from ..gait_analogy.errors import GaitAnalogyError
-from ..gait_analogy.paws import PAW_LABELS
+from ..gait_analogy.gait import footfalls, footplant
+from ..gait_analogy.gait import paws as pw
+from ..gait_analogy.gait.paws import PAW_LABELS
 from . import animation, armature, keys, visual_bake
 from .keys import HELPER_KEY
 

@@ -2,9 +2,9 @@
 
 from pathlib import Path
 
-from ..gait_analogy import footfalls, gait_lab, metrics, report, report_pdf, strides
-from ..gait_analogy import paws as pw
 from ..gait_analogy.errors import GaitAnalogyError
+from ..gait_analogy.gait import footfalls, gait_lab, metrics, report, report_pdf, strides
+from ..gait_analogy.gait import paws as pw
 from . import armature
 
 

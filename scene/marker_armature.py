@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..gait_analogy import markers_to_motion
+from ..gait_analogy.capture import markers_to_motion
 from ..gait_analogy.errors import GaitAnalogyError
 from . import animation, armature, keys
 from .keys import LABEL_KEY, SOURCE_KEY

@@ -19,7 +19,7 @@ hold) and are converted one marker at a time, so memory follows the capture's ow
 import bpy
 import numpy as np
 
-from ..gait_analogy.c3d_points import all_finite
+from ..gait_analogy.capture.c3d_points import all_finite
 from . import animation
 from .keys import LABEL_KEY, SOURCE_KEY
 

@@ -8,12 +8,14 @@ import functools
 import bpy
 import numpy as np
 
-from ..gait_analogy import analogy, cut_ends, strides
+from ..gait_analogy.analogy import cut_ends
+from ..gait_analogy.analogy import transfer as analogy
+from ..gait_analogy.analogy.standard import standard
 from ..gait_analogy.errors import GaitAnalogyError
-from ..gait_analogy.footfall_patterns import check_compatible
+from ..gait_analogy.gait import strides
+from ..gait_analogy.gait.footfall_patterns import check_compatible
+from ..gait_analogy.gait.paws import parse_paws
 from ..gait_analogy.motion import same_dofs, scale_locations
-from ..gait_analogy.paws import parse_paws
-from ..gait_analogy.standard import standard
 from . import armature, gaits
 from .keys import INPUT_KEYS, RESULT_KEY, TARGET_FRAMES_KEY
 

@@ -37,7 +37,7 @@ def import_centimetre_bvh(path):
 
 def low_sliding(obj, bones):
     """Mean over the paw ``bones`` of :func:`footplant.low_sliding` of their tips (m/s)."""
-    from gait_analogy_extension.gait_analogy import footplant
+    from gait_analogy_extension.gait_analogy.gait import footplant
     from gait_analogy_extension.scene import armature
 
     names, _, tails = armature.joint_positions(obj, *armature.frame_span(obj))

@@ -5,7 +5,8 @@ from pathlib import Path
 import bpy
 import numpy as np
 import pytest
-from gait_analogy_extension.gait_analogy import markers_to_motion, skeleton
+from gait_analogy_extension.gait_analogy import skeleton
+from gait_analogy_extension.gait_analogy.capture import markers_to_motion
 from gait_analogy_extension.scene import animation, armature, keys
 
 from tools.made_up_dogs import synthetic
@@ -143,7 +144,7 @@ def test_a_bundled_capture_imported_then_built(scene, frame_rate, scene_fps, key
 
 def test_gaps_of_sampled_markers_are_gaps(scene, tmp_path):
     """Sampled points run across a gap; the keyed visibility marks it, and it stays a gap."""
-    from gait_analogy_extension.gait_analogy import c3d
+    from gait_analogy_extension.gait_analogy.capture import c3d
     from gait_analogy_extension.scene import marker_armature
 
     positions = np.random.default_rng(3).uniform(0, 1, (100, 2, 3))

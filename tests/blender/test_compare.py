@@ -9,7 +9,8 @@ import bpy
 import numpy as np
 import pytest
 from gait_analogy_extension.gait_analogy import body as shapes
-from gait_analogy_extension.gait_analogy import skeleton, strides
+from gait_analogy_extension.gait_analogy import skeleton
+from gait_analogy_extension.gait_analogy.gait import strides
 from gait_analogy_extension.scene import animation, armature, body, compare, gaits
 from mathutils import Matrix
 

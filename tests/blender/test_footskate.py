@@ -14,8 +14,9 @@ from pathlib import Path
 import bpy
 import numpy as np
 import pytest
-from gait_analogy_extension.gait_analogy import footfalls, footplant, skeleton
-from gait_analogy_extension.gait_analogy.paws import PAW_LABELS
+from gait_analogy_extension.gait_analogy import skeleton
+from gait_analogy_extension.gait_analogy.gait import footfalls, footplant
+from gait_analogy_extension.gait_analogy.gait.paws import PAW_LABELS
 from gait_analogy_extension.scene import animation, armature, files, footskate
 from gait_analogy_extension.scene.keys import FOOTSKATE_KEY, PLANTS_KEY
 from mathutils import Matrix

@@ -5,7 +5,7 @@ from pathlib import Path
 import bpy
 import numpy as np
 import pytest
-from gait_analogy_extension.gait_analogy import c3d
+from gait_analogy_extension.gait_analogy.capture import c3d
 from gait_analogy_extension.operators import import_c3d
 from gait_analogy_extension.scene import animation, keys
 

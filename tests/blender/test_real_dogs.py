@@ -7,8 +7,8 @@ They fail, never skip, when ``../shared/dog-captures`` is missing. Figures are p
 import bpy
 import numpy as np
 import pytest
-from gait_analogy_extension.gait_analogy import footfall_patterns, footfalls
-from gait_analogy_extension.gait_analogy.paws import PAW_LABELS
+from gait_analogy_extension.gait_analogy.gait import footfall_patterns, footfalls
+from gait_analogy_extension.gait_analogy.gait.paws import PAW_LABELS
 from gait_analogy_extension.scene import footskate, gaits
 
 from tests.blender.real_dogs import FEET, GAITS, capture, import_centimetre_bvh, low_sliding

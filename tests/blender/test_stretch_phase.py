@@ -5,8 +5,8 @@ stands). B' carries A''s rhythm at B's phase of the stride, so a phase off on B'
 B''s timing off."""
 
 import numpy as np
-from gait_analogy_extension.gait_analogy import footfall_patterns
-from gait_analogy_extension.gait_analogy.paws import parse_paws
+from gait_analogy_extension.gait_analogy.gait import footfall_patterns
+from gait_analogy_extension.gait_analogy.gait.paws import parse_paws
 from gait_analogy_extension.scene import synthesis
 
 from tests.blender.real_dogs import FEET, capture, import_centimetre_bvh

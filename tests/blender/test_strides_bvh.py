@@ -5,7 +5,7 @@ from pathlib import Path
 
 import bpy
 import pytest
-from gait_analogy_extension.gait_analogy import footfall_patterns, metrics, strides
+from gait_analogy_extension.gait_analogy.gait import footfall_patterns, metrics, strides
 from gait_analogy_extension.scene import armature, files
 
 from tools.made_up_dogs import synthetic

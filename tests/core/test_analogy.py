@@ -6,10 +6,12 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from gait_analogy import analogy, limb_rhythm, pose_space, skeleton, timewarp
-from gait_analogy import paws as pw
+from gait_analogy import skeleton
+from gait_analogy.analogy import limb_rhythm, pose_space, timewarp
+from gait_analogy.analogy import transfer as analogy
+from gait_analogy.analogy.timewarp import resample
+from gait_analogy.gait import paws as pw
 from gait_analogy.motion import Motion, scale_locations
-from gait_analogy.timewarp import resample
 from tools.made_up_dogs import synthetic
 
 

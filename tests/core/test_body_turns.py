@@ -1,9 +1,10 @@
-"""The root's change carried as a turn in the body's axes of travel (gait_analogy.body_turns)."""
+"""The root's change carried as a turn in the body's axes of travel
+(gait_analogy.analogy.body_turns)."""
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from gait_analogy import body_turns
+from gait_analogy.analogy import body_turns
 
 FRAMES = 240
 PHASE = 3 * np.arange(FRAMES) / FRAMES  # three strides

@@ -1,4 +1,4 @@
-"""gait_analogy.c3d on the real files of ../shared/c3d-corpus and on files written here."""
+"""gait_analogy.capture.c3d on the real files of ../shared/c3d-corpus and on files written here."""
 
 import struct
 import subprocess
@@ -9,8 +9,9 @@ import ezc3d
 import numpy as np
 import pytest
 
-from gait_analogy import GaitAnalogyError, c3d
-from gait_analogy.c3d import Event, read_c3d, up_axis_rotation, write_c3d
+from gait_analogy import GaitAnalogyError
+from gait_analogy.capture import c3d
+from gait_analogy.capture.c3d import Event, read_c3d, up_axis_rotation, write_c3d
 from tests.conftest import SHARED
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -362,7 +363,7 @@ def test_up_axis_rotation_takes_up_to_z(up):
 
 
 def test_the_core_does_not_import_bpy():
-    code = "import sys, gait_analogy.c3d; print('bpy' in sys.modules)"
+    code = "import sys, gait_analogy.capture.c3d; print('bpy' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "False"
@@ -377,7 +378,8 @@ def test_the_reader_child_keeps_its_bytecode_where_the_host_does(tmp_path, dont_
     env = {"PATH": "/usr/bin:/bin", "PYTHONPYCACHEPREFIX": str(cache)}
     if dont_write:
         env["PYTHONDONTWRITEBYTECODE"] = "1"
-    code = f"from gait_analogy.c3d import read_c3d; print(read_c3d({str(path)!r}).frame_count)"
+    code = ("from gait_analogy.capture.c3d import read_c3d; "
+            f"print(read_c3d({str(path)!r}).frame_count)")
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
                          env=env, check=True)
     assert out.stdout.strip() == "3"

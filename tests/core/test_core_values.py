@@ -11,8 +11,10 @@ to B's phase of the stride (``analogy.root_turns_at_phase``, issue 11)."""
 import numpy as np
 import pytest
 
-from gait_analogy import analogy, pose_space, quaternions, skeleton, timewarp
-from gait_analogy import paws as pw
+from gait_analogy import quaternions, skeleton
+from gait_analogy.analogy import pose_space, timewarp
+from gait_analogy.analogy import transfer as analogy
+from gait_analogy.gait import paws as pw
 from gait_analogy.motion import pose_features
 from tools.made_up_dogs import synthetic
 

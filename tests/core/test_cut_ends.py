@@ -4,7 +4,7 @@ part of a frame, and cuts between frames."""
 import numpy as np
 import pytest
 
-from gait_analogy import cut_ends
+from gait_analogy.analogy import cut_ends
 from gait_analogy.motion import Motion
 from tools.made_up_dogs import synthetic as sy
 

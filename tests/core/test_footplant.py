@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from gait_analogy import footfalls as ff
-from gait_analogy import footplant as fp
 from gait_analogy import skeleton as sk
 from gait_analogy.errors import GaitAnalogyError
+from gait_analogy.gait import footfalls as ff
+from gait_analogy.gait import footplant as fp
 from tools.made_up_dogs import synthetic as sy
 
 FPS = 60.0

@@ -9,10 +9,10 @@ stride with a chosen difference between the two dips and between the two peaks.
 import numpy as np
 import pytest
 
-from gait_analogy import gait_lab, report, report_pdf, symmetry
-from gait_analogy import joint_angles as ja
-from gait_analogy import strides as st
-from gait_analogy.landmarks import Trunk
+from gait_analogy.gait import gait_lab, report, report_pdf, symmetry
+from gait_analogy.gait import joint_angles as ja
+from gait_analogy.gait import strides as st
+from gait_analogy.gait.landmarks import Trunk
 
 FPS, PERIOD, STRIDES, SPEED = 100.0, 1.0, 4, 1.0  # frames/s, s, strides, m/s
 DUTY = {"LH": 0.65, "LF": 0.60, "RH": 0.55, "RF": 0.60}

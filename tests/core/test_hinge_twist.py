@@ -4,8 +4,8 @@ twist about the long axis, which their hinge sets (``joint_centres.hinge_twist``
 import numpy as np
 import pytest
 
-from gait_analogy import markers_to_motion as mm
 from gait_analogy import skeleton as sk
+from gait_analogy.capture import markers_to_motion as mm
 from tools.made_up_dogs import synthetic as sy
 from tools.made_up_dogs import synthetic_markers as sm
 

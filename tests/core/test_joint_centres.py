@@ -3,8 +3,8 @@
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from gait_analogy import gaps
-from gait_analogy import joint_centres as jc
+from gait_analogy.capture import gaps
+from gait_analogy.capture import joint_centres as jc
 
 
 def test_lateral_marker_rule_moves_half_the_width_plus_a_radius_medially():

@@ -3,9 +3,9 @@
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from gait_analogy import kinematic_fit as kf
-from gait_analogy import markers_to_motion as mm
 from gait_analogy import skeleton as sk
+from gait_analogy.capture import kinematic_fit as kf
+from gait_analogy.capture import markers_to_motion as mm
 from tools.made_up_dogs import synthetic
 from tools.made_up_dogs import synthetic_markers as sm
 

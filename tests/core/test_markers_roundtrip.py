@@ -7,10 +7,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from gait_analogy import GaitAnalogyError, c3d
-from gait_analogy import markers as mk
-from gait_analogy import markers_to_motion as mm
+from gait_analogy import GaitAnalogyError
 from gait_analogy import skeleton as sk
+from gait_analogy.capture import c3d
+from gait_analogy.capture import markers as mk
+from gait_analogy.capture import markers_to_motion as mm
 from tests.conftest import shared_path
 from tools.made_up_dogs import synthetic
 from tools.made_up_dogs import synthetic_markers as sm
@@ -279,9 +280,9 @@ def test_two_dogs_in_one_capture_are_refused_by_label():
 def test_case_study_1_from_the_bundled_marker_captures():
     """Labrador : Labrador with hip dysplasia :: German Shepherd, all three rebuilt from C3D,
     against the true German Shepherd with hip dysplasia."""
-    from gait_analogy import analogy
+    from gait_analogy.analogy import transfer as analogy
+    from gait_analogy.analogy.timewarp import resample
     from gait_analogy.motion import scale_locations
-    from gait_analogy.timewarp import resample
 
     folder = Path(__file__).resolve().parents[2] / "samples"
     (lab, healthy, _), (_, affected, _), (gsd, target, _) = (

@@ -5,10 +5,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from gait_analogy import footfalls as ff
-from gait_analogy import metrics
-from gait_analogy import paws as pw
 from gait_analogy import skeleton as sk
+from gait_analogy.gait import footfalls as ff
+from gait_analogy.gait import metrics
+from gait_analogy.gait import paws as pw
 from gait_analogy.motion import Motion
 from tools.made_up_dogs import synthetic as sy
 

@@ -7,7 +7,7 @@ import numpy as np
 
 from gait_analogy import motion as mo
 from gait_analogy import skeleton
-from gait_analogy.standard import standard
+from gait_analogy.analogy.standard import standard
 from tests.conftest import ROOT
 from tools.made_up_dogs import synthetic
 
@@ -73,8 +73,8 @@ def test_standard_of_noisy_captures_is_their_clean_mean(labrador):
 
 
 def test_the_core_never_imports_bpy():
-    code = ("import sys; import gait_analogy.analogy, gait_analogy.strides, "
-            "gait_analogy.standard; print('bpy' in sys.modules)")
+    code = ("import sys; import gait_analogy.analogy.transfer, gait_analogy.gait.strides, "
+            "gait_analogy.analogy.standard; print('bpy' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
                          text=True, check=True)
     assert out.stdout.strip() == "False"

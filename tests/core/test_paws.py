@@ -9,12 +9,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from gait_analogy import footfalls as ff
-from gait_analogy import paws as pw
 from gait_analogy import skeleton as sk
-from gait_analogy import strides as st
 from gait_analogy.errors import GaitAnalogyError
-from gait_analogy.landmarks import find_trunk
+from gait_analogy.gait import footfalls as ff
+from gait_analogy.gait import paws as pw
+from gait_analogy.gait import strides as st
+from gait_analogy.gait.landmarks import find_trunk
 from tests.core.test_strides import canine_points
 from tools.made_up_dogs import synthetic as sy
 

@@ -5,10 +5,10 @@ import json
 import numpy as np
 import pytest
 
-from gait_analogy import footfalls as ff
-from gait_analogy import metrics, report
 from gait_analogy import skeleton as sk
 from gait_analogy.errors import GaitAnalogyError
+from gait_analogy.gait import footfalls as ff
+from gait_analogy.gait import metrics, report
 from tools.made_up_dogs import synthetic as sy
 
 LAB, GSD = sy.breed("labrador"), sy.breed("german_shepherd")

@@ -5,8 +5,8 @@ frequency content as its docstring gives them, on the made-up Labrador walking f
 import numpy as np
 import pytest
 
-from gait_analogy import markers as mk
 from gait_analogy import skeleton as sk
+from gait_analogy.capture import markers as mk
 from tools.made_up_dogs import soft_tissue as st
 from tools.made_up_dogs import synthetic as sy
 from tools.made_up_dogs import synthetic_markers as sm

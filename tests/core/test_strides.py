@@ -5,12 +5,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from gait_analogy import footfall_patterns as fpat
-from gait_analogy import footfalls as ff
-from gait_analogy import paws as pw
 from gait_analogy import skeleton as sk
-from gait_analogy import strides as st
 from gait_analogy.errors import GaitAnalogyError
+from gait_analogy.gait import footfall_patterns as fpat
+from gait_analogy.gait import footfalls as ff
+from gait_analogy.gait import paws as pw
+from gait_analogy.gait import strides as st
 from tools.made_up_dogs import synthetic as sy
 
 LAB = sy.breed("labrador")

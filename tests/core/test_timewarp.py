@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from gait_analogy import timewarp
+from gait_analogy.analogy import timewarp
 from gait_analogy.errors import GaitAnalogyError
 from gait_analogy.motion import analysed_together, pose_features
 from tools.made_up_dogs import synthetic

@@ -6,7 +6,8 @@ from dataclasses import replace
 
 import bpy
 import numpy as np
-from gait_analogy_extension.gait_analogy import c3d, skeleton
+from gait_analogy_extension.gait_analogy import skeleton
+from gait_analogy_extension.gait_analogy.capture import c3d
 from gait_analogy_extension.scene import armature, files
 
 import batch

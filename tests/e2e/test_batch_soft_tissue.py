@@ -11,7 +11,7 @@ import re
 import numpy as np
 import pytest
 from gait_analogy_extension.gait_analogy import skeleton
-from gait_analogy_extension.gait_analogy.timewarp import resample
+from gait_analogy_extension.gait_analogy.analogy.timewarp import resample
 
 from benchmarks import validity as va
 from tools import bvh_arrays as ba

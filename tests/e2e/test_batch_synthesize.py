@@ -4,8 +4,9 @@
 import bpy
 import numpy as np
 import pytest
-from gait_analogy_extension.gait_analogy import footplant, skeleton
-from gait_analogy_extension.gait_analogy.timewarp import resample
+from gait_analogy_extension.gait_analogy import skeleton
+from gait_analogy_extension.gait_analogy.analogy.timewarp import resample
+from gait_analogy_extension.gait_analogy.gait import footplant
 from gait_analogy_extension.scene import armature, files, gaits
 
 import batch

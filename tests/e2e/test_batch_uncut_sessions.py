@@ -7,7 +7,7 @@ benchmark's measure)."""
 import numpy as np
 
 from benchmarks import validity as v
-from gait_analogy.timewarp import resample
+from gait_analogy.analogy.timewarp import resample
 from tests.conftest import shared_path
 from tools import bvh_arrays as ba
 from tools import conditions as co

@@ -13,9 +13,9 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from gait_analogy import skeleton as sk
-from gait_analogy.footfalls import find_footfalls, paw_tips
+from gait_analogy.gait.footfalls import find_footfalls, paw_tips
+from gait_analogy.gait.paws import PAW_LABELS
 from gait_analogy.motion import Motion
-from gait_analogy.paws import PAW_LABELS
 
 _LIMBS = {  # paw label: (upper, lower, distal, paw) joints of the canine skeleton
     "LH": ("thigh_L", "shin_L", "hock_L", "rear_paw_L"),

@@ -21,9 +21,9 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from gait_analogy import skeleton as sk
+from gait_analogy.analogy.timewarp import resample
 from gait_analogy.errors import GaitAnalogyError
 from gait_analogy.motion import Motion, from_analysis_space, to_analysis_space
-from gait_analogy.timewarp import resample
 
 # Footfall patterns: the stride phase (fraction of a stride after the left hind touchdown) at
 # which each paw touches down. A lateral-sequence walk: LH, LF, RH, RF a quarter stride apart.

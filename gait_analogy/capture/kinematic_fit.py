@@ -16,7 +16,7 @@ where the segment is posed as at rest.
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from . import skeleton as sk
+from .. import skeleton as sk
 
 ITERATIONS = 4  # Gauss-Newton steps: from the segment-by-segment frames 3 settle it to 0.1 mm
 HINGES = ("shin", "hock", "rear_paw", "forearm", "metacarpus", "front_paw")

@@ -7,7 +7,7 @@ still. :func:`attach` finds that place from a capture and the skeleton rebuilt f
 
 import numpy as np
 
-from .errors import GaitAnalogyError
+from ..errors import GaitAnalogyError
 
 
 def attach(markers: np.ndarray, bones: np.ndarray, segment: np.ndarray) -> np.ndarray:

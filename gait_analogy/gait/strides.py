@@ -19,12 +19,12 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ..errors import GaitAnalogyError
+from ..motion import Motion
 from . import paws as pw
-from .errors import GaitAnalogyError
 from .footfall_patterns import FootfallPattern, footfall_pattern, landings, reference_strides
 from .footfalls import Footfalls, find_footfalls, stride_period
 from .landmarks import find_trunk
-from .motion import Motion
 from .paws import PAW_LABELS, PAW_NAMES
 
 _EVEN = 0.3  # neighbouring strides of a stretch differ by less than this in duration, speed

@@ -14,9 +14,9 @@ B's body axes. Rotation vectors in degrees, shapes (frames, 3); yaw angles in ra
 
 import numpy as np
 
-from . import quaternions
-from .frame_curves import gaussian_smooth
-from .motion import Motion
+from .. import quaternions
+from ..frame_curves import gaussian_smooth
+from ..motion import Motion
 
 TRAVEL_SMOOTHING = 0.25  # seconds: the travel direction's Gaussian smoothing (its sigma)
 

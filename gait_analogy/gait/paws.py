@@ -15,8 +15,8 @@ import re
 
 import numpy as np
 
-from .errors import GaitAnalogyError
-from .frame_curves import gaussian_smooth
+from ..errors import GaitAnalogyError
+from ..frame_curves import gaussian_smooth
 
 PAW_LABELS = ("LH", "LF", "RH", "RF")
 PAW_NAMES = {"LH": "left hind", "LF": "left fore", "RH": "right hind", "RF": "right fore"}

@@ -34,8 +34,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import GaitAnalogyError
-from .frame_curves import cubic_spline
+from ..errors import GaitAnalogyError
+from ..frame_curves import cubic_spline
 
 _BLOCK_ROWS = 256  # at most this many source frames' distances are computed at once
 _FULL_SEARCH_PAIRS = 1_000_000

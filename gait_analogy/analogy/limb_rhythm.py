@@ -12,8 +12,8 @@ keep the whole-pose alignment.
 
 import numpy as np
 
+from ..motion import Motion
 from . import timewarp
-from .motion import Motion
 
 
 def align_limbs(affected: np.ndarray, healthy: np.ndarray, motion: Motion, limbs,

@@ -10,7 +10,7 @@ one noisy frame does not decide.
 
 import numpy as np
 
-from .motion import Motion, unwrap_rotations
+from ..motion import Motion, unwrap_rotations
 from .timewarp import resample
 
 _NEAR = 0.2  # strides: how far an end may move

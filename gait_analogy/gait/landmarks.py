@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import GaitAnalogyError
 from . import paws as pw
-from .errors import GaitAnalogyError
 
 
 @dataclass(frozen=True)

@@ -8,9 +8,9 @@ corresponding frames occur. The standard therefore has the captures' mean pose a
 
 import numpy as np
 
+from ..errors import GaitAnalogyError
+from ..motion import Motion, analysed_together, from_analysis_space
 from . import pose_space, timewarp
-from .errors import GaitAnalogyError
-from .motion import Motion, analysed_together, from_analysis_space
 
 
 def standard(motions: list, /, *, max_slope: int = 2) -> Motion:

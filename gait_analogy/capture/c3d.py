@@ -25,9 +25,9 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ..errors import GaitAnalogyError
 from .c3d_parameters import Unreadable, data_layout, parameter_section, read_header
 from .c3d_points import all_finite, decode_points
-from .errors import GaitAnalogyError
 
 CHILD = Path(__file__).with_name("c3d_child.py")
 # What the child runs: CHILD imported by name (from its bytecode cache, where running it by path

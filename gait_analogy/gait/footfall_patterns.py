@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import GaitAnalogyError
+from ..errors import GaitAnalogyError
 from .footfalls import Footfalls
 from .paws import PAW_LABELS, PAW_NAMES
 

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import GaitAnalogyError
+from ..errors import GaitAnalogyError
 from .joint_angles import JOINTS
 from .report import ROLE_COLOURS
 from .strides import PAW_LABELS, PAW_NAMES

@@ -39,9 +39,9 @@ The rules, each with its source:
 
 import numpy as np
 
+from ..errors import GaitAnalogyError
+from ..skeleton import canine
 from . import markers as mk
-from .errors import GaitAnalogyError
-from .skeleton import canine
 
 X, Y, Z = np.eye(3)
 _REFERENCE = canine()

@@ -49,10 +49,10 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg import solveh_banded
 
+from ..errors import GaitAnalogyError
+from ..frame_curves import gaussian_smooth
+from ..motion import Motion, analysed_together, from_analysis_space, moved, root_rotation_columns
 from . import body_turns, cut_ends, limb_rhythm, pose_space, timewarp
-from .errors import GaitAnalogyError
-from .frame_curves import gaussian_smooth
-from .motion import Motion, analysed_together, from_analysis_space, moved, root_rotation_columns
 
 REFERENCE_FPS = 60.0
 _PRIOR_A = 1e-6

@@ -11,9 +11,9 @@ skeleton.
 
 import numpy as np
 
+from ..errors import GaitAnalogyError
 from . import paws as pw
 from . import strides as st
-from .errors import GaitAnalogyError
 from .landmarks import Trunk, body_axis
 
 JOINTS = ("hip", "stifle", "hock", "shoulder", "elbow", "carpus")

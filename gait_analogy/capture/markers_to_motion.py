@@ -18,13 +18,13 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from .. import skeleton as sk
+from ..errors import GaitAnalogyError
+from ..motion import Motion
 from . import c3d, kinematic_fit
 from . import gaps as gp
 from . import joint_centres as jc
 from . import markers as mk
-from . import skeleton as sk
-from .errors import GaitAnalogyError
-from .motion import Motion
 
 MAX_GAP_S = 0.1  # s; a spline through a longer gap of a swinging limb errs by degrees
 CUTOFF_HZ = 12.0
@@ -270,8 +270,8 @@ def read_markers(path) -> tuple:
     """Labels, positions (frames, markers, 3) m Z-up with NaN gaps, rate (Hz), measurements
     (mm, from the capture's parameters) and the reader's warnings, from a C3D file.
 
-    Read by :func:`gait_analogy.c3d.read_c3d` (in a child process, so a corrupted file cannot
-    take the host down); positions are turned Z-up when POINT:Y_SCREEN says another axis
+    Read by :func:`gait_analogy.capture.c3d.read_c3d` (in a child process, so a corrupted
+    file cannot take the host down); positions are turned Z-up when POINT:Y_SCREEN says another axis
     points up.
     """
     capture = c3d.read_c3d(path)

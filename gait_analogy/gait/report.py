@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import GaitAnalogyError
+from ..errors import GaitAnalogyError
 
 REPORT_FORMAT = "gait-analogy report"
 FIGURE_DOFS = ("thigh_L.rot_z", "thigh_L.rot_y")

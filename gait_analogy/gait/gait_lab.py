@@ -9,10 +9,10 @@ metres, ``_s`` seconds, ``_deg`` degrees, ``_mm`` millimetres, ``_percent`` perc
 
 import numpy as np
 
+from ..errors import GaitAnalogyError
 from . import joint_angles as ja
 from . import metrics, symmetry
 from . import strides as st
-from .errors import GaitAnalogyError
 from .landmarks import body_axis, find_trunk, head_and_pelvis
 
 FILM_PHASES = 8  # stick figures per stride

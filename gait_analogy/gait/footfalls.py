@@ -10,10 +10,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import skeleton as sk
-from .errors import GaitAnalogyError
-from .frame_curves import gaussian_smooth
-from .motion import Motion
+from .. import skeleton as sk
+from ..errors import GaitAnalogyError
+from ..frame_curves import gaussian_smooth
+from ..motion import Motion
 from .paws import PAW_LABELS, PAW_NAMES
 
 _SMOOTH_S = 0.02  # Gaussian smoothing of paw trajectories before detection (s)

@@ -31,9 +31,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from . import quaternions
-from . import skeleton as sk
-from .motion import Motion
+from .. import quaternions
+from .. import skeleton as sk
+from ..motion import Motion
 
 
 @dataclass(frozen=True)

@@ -21,8 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import GaitAnalogyError
-from .skeleton import Proportions
+from ..errors import GaitAnalogyError
+from ..skeleton import Proportions
 
 MARKER_DIAMETER_MM = 9.5
 MIDLINE = ("EOP", "CRAN", "L_EYE", "R_EYE", "WITH", "TL", "SCRM", "ASYM", "MANU")

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.ndimage import maximum_filter1d, minimum_filter1d
 
-from .errors import GaitAnalogyError
+from ..errors import GaitAnalogyError
 
 CHAIN_BONES = 4  # the paw and three bones above it: thigh..rear_paw, upper_arm..front_paw
 _STRAIGHT = 1e-4  # a limb bent less than this (m off the root-tip line) gives no bend direction

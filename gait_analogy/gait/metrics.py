@@ -8,10 +8,10 @@ over that paw's complete strides, and are None for a paw with fewer than two tou
 
 import numpy as np
 
-from .errors import GaitAnalogyError
+from ..errors import GaitAnalogyError
+from ..motion import Motion
 from .footfall_patterns import footfall_pattern
 from .footfalls import Footfalls, find_footfalls
-from .motion import Motion
 from .paws import PAW_LABELS, limb_chains
 
 # Major joints of the canine skeleton: the bone whose rotation is the joint's motion.
