@@ -188,6 +188,21 @@ def root_rotation_columns(motion: Motion) -> list | None:
     return [motion.index(n) for n in names] if names[0] in motion.dof_names else None
 
 
+def heading_of(travel: np.ndarray, /):
+    """The heading of horizontal travel: radians from +X towards +Y, in (-pi, pi].
+
+    ``travel``: displacements (x, y first) as a (2,) or (3,) vector, or (n, 2 or more) rows;
+    gives a float, or an (n,) array. 0 for no travel. The one heading of the extension: of a
+    motion (:func:`heading`), a stride, a frame's step, a placement in the compare layout.
+
+    >>> round(np.degrees(heading_of(np.array([0.0, 2.0, 0.0]))), 1)
+    90.0
+    """
+    travel = np.asarray(travel, dtype=np.float64)
+    angles = np.arctan2(travel[..., 1], travel[..., 0])
+    return float(angles) if angles.ndim == 0 else angles
+
+
 def heading(motion: Motion) -> float:
     """The direction the dog travelled, radians from +X towards +Y, taken from the root.
 
@@ -201,7 +216,7 @@ def heading(motion: Motion) -> float:
     path = float(np.sum(np.hypot(steps[:, 0], steps[:, 1])))
     displacement = xy[-1] - xy[0]
     if path > 0 and np.hypot(*displacement) >= _STRAIGHT * path:
-        return float(np.arctan2(displacement[1], displacement[0]))
+        return heading_of(displacement)
     columns = root_rotation_columns(motion)
     if path == 0 or columns is None:
         return 0.0
@@ -209,7 +224,7 @@ def heading(motion: Motion) -> float:
     velocity = np.column_stack([steps, np.zeros(len(steps))])
     forward_in_root = root[:-1].inv().apply(velocity).sum(axis=0)
     facing = root.apply(forward_in_root).sum(axis=0)
-    return float(np.arctan2(facing[1], facing[0]))
+    return heading_of(facing)
 
 
 def _turned_root(motion: Motion, values: np.ndarray, angle: float) -> None:

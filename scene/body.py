@@ -5,7 +5,6 @@ import bpy
 import numpy as np
 
 from ..gait_analogy import body
-from ..gait_analogy.gait import paws as pw
 from ..gait_analogy.gait.landmarks import find_trunk
 from . import armature, gaits
 from .keys import BODY_KEY
@@ -19,16 +18,14 @@ def add_preview_body(obj, collection, colour, *, paws=None, joints=None):
     :func:`armature.joint_positions` gives them (by default over the action's frames).
     Returns the mesh object."""
     names, heads, tails = joints or armature.joint_positions(obj, *armature.frame_span(obj))
-    points, parents, positions = pw.with_tails(names, gaits.bone_parents(obj, names),
-                                                    heads, tails)
-    found = pw.find_paws(points, parents, positions, override=paws)
-    bone_count = len(names)
-    paw_bones = {label: p if p < bone_count else parents[p] for label, p in found.items()}
-    head = find_trunk(parents, positions, found).head
+    found = gaits.paw_points(obj, names, heads, tails, paws)
+    parents = found.parents
+    head = find_trunk(parents, found.positions, found.paws).head
     bones = [obj.data.bones[name] for name in names]
     rest_heads = np.array([bone.head_local for bone in bones])
     rest_tails = np.array([bone.tail_local for bone in bones])
-    geometry = body.preview_body(rest_heads, rest_tails, parents[:bone_count], paw_bones, head)
+    geometry = body.preview_body(rest_heads, rest_tails, parents[:found.bones],
+                                 found.paw_bones(), head)
     mesh = bpy.data.meshes.new(f"{obj.name} body")
     mesh.from_pydata(geometry.vertices.tolist(), [], geometry.faces)
     mesh.polygons.foreach_set("use_smooth", [True] * len(mesh.polygons))

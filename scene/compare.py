@@ -15,8 +15,8 @@ import numpy as np
 from mathutils import Matrix
 
 from ..gait_analogy.errors import GaitAnalogyError
-from ..gait_analogy.gait import paws as pw
 from ..gait_analogy.gait import report, strides
+from ..gait_analogy.motion import heading_of
 from . import animation, armature, body, files, gaits
 from .keys import LAYOUT_KEY, ROLE_KEY
 
@@ -76,7 +76,7 @@ def _placement(obj, analysed, fraction):
     root = names.index(armature.root_bone(obj).name)
     path = heads[first:, root]
     travel = path[-1, :2] - path[0, :2]
-    heading = math.atan2(travel[1], travel[0]) if np.hypot(*travel) > 1e-3 else 0.0
+    heading = heading_of(travel) if np.hypot(*travel) > 1e-3 else 0.0
     turn = Matrix.Rotation(-heading, 4, "Z")
     to_start = Matrix.Translation((-path[0, 0], -path[0, 1], 0.0))
     pose = heads[first] @ np.array(turn.to_3x3()).T
@@ -225,12 +225,9 @@ def _touchdown_markers(scene, placed, first_frame, scale):
 def _paw_paths(copy, role, collection, positions, paws):
     """A poly curve along each paw tip's path over the layout's frames."""
     names, heads, tails = positions
-    points, parents, joints = pw.with_tails(names, gaits.bone_parents(copy, names), heads,
-                                                 tails)
-    found = pw.find_paws(points, parents, joints, override=paws)
+    found = gaits.paw_points(copy, names, heads, tails, paws)
     material = body.solid_material(f"{copy.name} path", _rgba(role))
-    for label in strides.PAW_LABELS:
-        track = joints[:, found[label]]
+    for label, track in zip(strides.PAW_LABELS, found.tips.transpose(1, 0, 2), strict=True):
         curve = bpy.data.curves.new(f"{copy.name} {label} path", type="CURVE")
         curve.dimensions = "3D"
         curve.bevel_depth = 0.004

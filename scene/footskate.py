@@ -30,9 +30,8 @@ from mathutils import Vector
 
 from ..gait_analogy.errors import GaitAnalogyError
 from ..gait_analogy.gait import footfalls, footplant
-from ..gait_analogy.gait import paws as pw
 from ..gait_analogy.gait.paws import PAW_LABELS
-from . import animation, armature, keys, visual_bake
+from . import animation, armature, gaits, keys, visual_bake
 from .keys import HELPER_KEY
 
 CONSTRAINT_NAME = "Footplant"  # the IK; "Footplant 1", ... pull its target onto plants
@@ -230,13 +229,11 @@ def limbs(obj, names, heads, tails, paws=None):
     paw) of armature ``obj`` from its bones' world positions (frames, bones, 3) over its action
     (``names`` as :func:`armature.joint_positions` gives); ``paws`` names them, else they are
     found (:func:`paws.find_paws`)."""
-    parents = [names.index(obj.data.bones[n].parent.name) if obj.data.bones[n].parent else -1
-               for n in names]
-    points, point_parents, positions = pw.with_tails(names, parents, heads, tails)
     try:
-        found = pw.find_paws(points, point_parents, positions, override=paws)
-        bones = {label: points[j].removesuffix(".tail") for label, j in found.items()}
-        return bones, footplant.limb_chains(names, parents, [bones[p] for p in PAW_LABELS])
+        found = gaits.paw_points(obj, names, heads, tails, paws)
+        bones = {label: names[j] for label, j in found.paw_bones().items()}
+        return bones, footplant.ik_chains(names, found.parents[:found.bones],
+                                          [bones[p] for p in PAW_LABELS])
     except GaitAnalogyError as error:
         raise GaitAnalogyError(f"armature {obj.name!r}: {error}") from None
 

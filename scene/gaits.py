@@ -40,6 +40,13 @@ def summary(obj):
     return f"{gait.pattern.name}, {strides_held:.1f} strides, {gait.phase.size} frames"
 
 
+def paw_points(obj, names, heads, tails, paws=None):
+    """:func:`paws.paw_points` of armature ``obj``'s bones ``names`` from their world
+    positions (frames, bones, 3) over a motion, as :func:`armature.joint_positions` gives
+    them; ``paws`` names the paw bones (``{"LH": bone, ...}``), else they are found."""
+    return pw.paw_points(names, bone_parents(obj, names), heads, tails, override=paws)
+
+
 def bone_parents(obj, names):
     """Parent index (into ``names``) of each named bone; -1 for a bone without a parent."""
     bones = obj.data.bones
@@ -60,16 +67,15 @@ def write_report(path, roles, *, notes=(), paws=None):
         motion = armature.read_motion(obj, sampled=sampled)
         start, end = armature.frame_span(obj)
         names, heads, tails = armature.joint_positions(obj, start, end, sampled=sampled)
-        points, parents, positions = pw.with_tails(names, bone_parents(obj, names), heads, tails)
-        paw_points = pw.find_paws(points, parents, positions, override=paws)
-        tips = positions[:, [paw_points[label] for label in pw.PAW_LABELS]]
-        found = footfalls.find_footfalls(tips, motion.fps)
+        points = paw_points(obj, names, heads, tails, paws)
+        found = footfalls.find_footfalls(points.tips, motion.fps)
         if joint_dofs is None:
-            joint_dofs = metrics.major_joint_dofs(motion, points, parents, paw_points)
+            joint_dofs = metrics.major_joint_dofs(motion, points.names, points.parents,
+                                                  points.paws)
             dofs = _figure_dofs(motion, joint_dofs)
         _check_dofs(obj, motion, [*joint_dofs.values(), *dofs])
         entries.append(gait_lab.analyse_motion(
-            role, obj.name, positions, parents, paw_points, motion.fps,
+            role, obj.name, points.positions, points.parents, points.paws, motion.fps,
             frames_used=(start, end), footfalls=found,
             extra={"range_of_motion": metrics.range_of_motion(motion, joint_dofs)}))
         label = f"{role}: {obj.name}"

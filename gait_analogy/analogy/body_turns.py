@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import quaternions
 from ..frame_curves import gaussian_smooth
-from ..motion import Motion
+from ..motion import Motion, heading_of
 
 TRAVEL_SMOOTHING = 0.25  # seconds: the travel direction's Gaussian smoothing (its sigma)
 
@@ -36,7 +36,7 @@ def travel_yaw(motion: Motion) -> np.ndarray:
     moving = speed > 1e-6 * max(float(speed.max(initial=0.0)), 1e-300)
     if not moving.any():
         return np.zeros(motion.frames)
-    yaw = np.unwrap(np.arctan2(step[moving, 1], step[moving, 0]))
+    yaw = np.unwrap(heading_of(step[moving]))
     return np.interp(np.arange(motion.frames), np.flatnonzero(moving), yaw)
 
 

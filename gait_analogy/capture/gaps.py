@@ -14,6 +14,8 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 from scipy.signal import butter, filtfilt
 
+from ..runs import runs
+
 
 @dataclass(frozen=True)
 class Gap:
@@ -22,13 +24,6 @@ class Gap:
     marker: str
     start: int
     length: int
-
-
-def runs(missing: np.ndarray) -> list:
-    """(start, length) of each run of True in the boolean (frames,) array ``missing``."""
-    padded = np.concatenate([[False], missing, [False]]).astype(np.int8)
-    edges = np.flatnonzero(np.diff(padded))
-    return [(int(a), int(b - a)) for a, b in zip(edges[::2], edges[1::2], strict=True)]
 
 
 def fill_gaps(markers: dict, max_gap: int) -> tuple:
@@ -44,12 +39,12 @@ def fill_gaps(markers: dict, max_gap: int) -> tuple:
         missing = ~np.isfinite(points).all(axis=1)
         seen = np.flatnonzero(~missing)
         short = []
-        for start, length in runs(missing):
-            interior = start > 0 and start + length < len(points)
-            if interior and length <= max_gap and len(seen) >= 4:
-                short.append(Gap(name, start, length))
+        for start, stop in runs(missing):
+            interior = start > 0 and stop < len(points)
+            if interior and stop - start <= max_gap and len(seen) >= 4:
+                short.append(Gap(name, start, stop - start))
             else:
-                left.append(Gap(name, start, length))
+                left.append(Gap(name, start, stop - start))
         if short:
             frames = np.concatenate([np.arange(g.start, g.start + g.length) for g in short])
             points[frames] = CubicSpline(seen, points[seen], axis=0)(frames)
@@ -70,7 +65,7 @@ def lowpass(points: np.ndarray, rate: float, cutoff: float) -> np.ndarray:
     b, a = butter(2, cutoff / (rate / 2))  # 2nd order run twice (filtfilt): 4th order
     out = points.copy()
     missing = ~np.isfinite(points).all(axis=1)
-    for start, length in runs(~missing):
-        if length >= 16:
-            out[start:start + length] = filtfilt(b, a, points[start:start + length], axis=0)
+    for start, stop in runs(~missing):
+        if stop - start >= 16:
+            out[start:stop] = filtfilt(b, a, points[start:stop], axis=0)
     return out

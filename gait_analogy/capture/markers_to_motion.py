@@ -21,6 +21,7 @@ from scipy.spatial.transform import Rotation
 from .. import skeleton as sk
 from ..errors import GaitAnalogyError
 from ..motion import Motion
+from ..runs import runs
 from . import c3d, kinematic_fit
 from . import gaps as gp
 from . import joint_centres as jc
@@ -166,28 +167,28 @@ def _complete_stretch(centres, left, rate, source, warnings, number):
     incomplete = np.any(list(missing.values()), axis=0)
     if not incomplete.any():
         return 0, frames
-    complete_runs = gp.runs(~incomplete)
+    complete_runs = runs(~incomplete)
     for name, gone in sorted(missing.items()):
         if gone.any():
-            spans = gp.runs(gone)
-            where = ", ".join(f"{number + s}-{number + s + n - 1}" for s, n in spans[:4])
+            spans = runs(gone)
+            where = ", ".join(f"{number + a}-{number + b - 1}" for a, b in spans[:4])
             culprits = sorted({g.marker for g in left
-                               if any(g.start < s + n and s < g.start + g.length
-                                      for s, n in spans)})
+                               if any(g.start < b and a < g.start + g.length
+                                      for a, b in spans)})
             warnings.append(f"joint {name} has no position on {int(gone.sum())} frames "
                             f"({gone.sum() / rate:.2f} s; frames {where}): markers "
                             f"{', '.join(culprits) or 'unknown'} are missing there")
-    if not complete_runs or max(n for _, n in complete_runs) < MIN_FRAMES:
+    if not complete_runs or max(b - a for a, b in complete_runs) < MIN_FRAMES:
         absent = sorted(name for name, gone in missing.items() if gone.mean() > 0.5)
         raise GaitAnalogyError(
             f"{source}: no {MIN_FRAMES} consecutive frames have every joint of the skeleton; "
             f"missing most of the time: {', '.join(absent) or 'several joints in turn'}"
         )
-    start, length = max(complete_runs, key=lambda run: run[1])
-    warnings.append(f"kept frames {number + start}-{number + start + length - 1} of "
+    start, stop = max(complete_runs, key=lambda run: run[1] - run[0])
+    warnings.append(f"kept frames {number + start}-{number + stop - 1} of "
                     f"{number}-{number + frames - 1}, the longest stretch where every joint "
                     f"has a position")
-    return start, start + length
+    return start, stop
 
 
 def _median_length(centres, joint, parent):

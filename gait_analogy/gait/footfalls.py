@@ -14,6 +14,7 @@ from .. import skeleton as sk
 from ..errors import GaitAnalogyError
 from ..frame_curves import gaussian_smooth
 from ..motion import Motion
+from ..runs import run_bounds, runs
 from .paws import PAW_LABELS, PAW_NAMES
 
 _SMOOTH_S = 0.02  # Gaussian smoothing of paw trajectories before detection (s)
@@ -60,7 +61,7 @@ class Footfalls:
 
     def stances(self, paw) -> list:
         """(start, stop) frame ranges of the stances of ``paw``, cut at the motion's ends."""
-        return [(int(a), int(b)) for a, b in _runs(self.contact[:, _paw_index(paw)])]
+        return runs(self.contact[:, _paw_index(paw)])
 
 
 def paw_tips(skeleton: sk.Skeleton, motion: Motion, paws: tuple = sk.PAWS) -> np.ndarray:
@@ -197,9 +198,9 @@ def _wobble(stance, height, core=0.5):
     not a slide, which keeps it on the floor): the 90th percentile of its height's distance
     from a straight line (least squares) over the middle ``core`` share of each ``stance``
     (frames,) bool run; ``height`` (frames,) m. All runs at once."""
-    runs = np.array(_runs(stance), dtype=np.int64).reshape(-1, 2)
-    margins = ((runs[:, 1] - runs[:, 0]) * (1 - core) / 2).astype(np.int64)
-    starts, stops = runs[:, 0] + margins, runs[:, 1] - margins
+    starts, stops = run_bounds(stance)
+    margins = ((stops - starts) * (1 - core) / 2).astype(np.int64)
+    starts, stops = starts + margins, stops - margins
     keep = stops - starts >= 3
     starts, stops = starts[keep], stops[keep]
     if not starts.size:
@@ -217,7 +218,7 @@ def _wobble(stance, height, core=0.5):
 def _while_low(stance, low):
     """Stances (frames,) bool extended over the neighbouring frames that are ``low``."""
     out = stance.copy()
-    for start, stop in _runs(stance):
+    for start, stop in runs(stance):
         while start > 0 and low[start - 1] and not out[start - 1]:
             start -= 1
         while stop < stance.shape[0] and low[stop] and not out[stop]:
@@ -308,13 +309,6 @@ def _hysteresis(height, speed, h_on, h_off, v_on, v_off):
     return contact
 
 
-def _runs(mask):
-    """(start, stop) ranges of the True runs of a boolean array."""
-    padded = np.concatenate([[False], mask, [False]]).astype(np.int8)
-    edges = np.flatnonzero(np.diff(padded))
-    return list(zip(edges[::2], edges[1::2], strict=True))
-
-
 def _refine(coarse, position, speed, tolerance, min_frames, still):
     """Stances whose ends are where the paw leaves its planted position by the tolerance
     (``tolerance``: see :func:`_reach`).
@@ -329,10 +323,10 @@ def _refine(coarse, position, speed, tolerance, min_frames, still):
     """
     frames = coarse.shape[0]
     refined = np.zeros(frames, dtype=bool)
-    runs = _runs(coarse)
+    stances = runs(coarse)
     floor = 0
-    for k, (start, stop) in enumerate(runs):
-        ceiling = runs[k + 1][0] if k + 1 < len(runs) else frames
+    for k, (start, stop) in enumerate(stances):
+        ceiling = stances[k + 1][0] if k + 1 < len(stances) else frames
         start = max(start, floor)
         if stop <= start:
             continue
@@ -396,8 +390,7 @@ def _frames_to_away(away, i, direction, min_frames):
     """Frames from frame ``i`` of a window outwards (``direction`` -1 or 1) before the first
     frame of a run of ``away`` (frames,) bool as long as ``min_frames``, or touching an end of
     the window; all the frames to that end if there is none."""
-    edges = np.flatnonzero(np.diff(np.concatenate(([False], away, [False])).view(np.int8)))
-    starts, stops = edges[::2], edges[1::2]
+    starts, stops = run_bounds(away)
     kept = (stops - starts >= min_frames) | (starts == 0) | (stops == away.size)
     if direction > 0:
         hits = np.flatnonzero(kept & (stops > i + 1))
@@ -424,7 +417,7 @@ def _drop_short(mask, min_frames, *, ends=False):
     """``mask`` without True runs shorter than ``min_frames``; runs touching an end of the
     mask stay unless ``ends``."""
     out = mask.copy()
-    for start, stop in _runs(mask):
+    for start, stop in runs(mask):
         inside = start > 0 and stop < mask.shape[0]
         if stop - start < min_frames and (ends or inside):
             out[start:stop] = False

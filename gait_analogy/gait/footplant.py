@@ -7,7 +7,7 @@ the tip's mean position over the stance: where the cleanup holds the paw. Paw-ti
 
 The rest of the module gives what the cleanup needs around the plants, without Blender: the
 influence of each plant's constraint blended in and out (:func:`influence`), the limb chains of
-an arbitrary armature (:func:`limb_chains`) and their knees and elbows (:func:`knee_or_elbow`),
+an arbitrary armature (:func:`ik_chains`) and their knees and elbows (:func:`knee_or_elbow`),
 holds paced so that a held leg bends and stretches no faster than the animated one
 (:func:`paced_stretch`), the direction a knee or elbow bends
 (:func:`bend_directions`), how far to lower the root so every target is in reach
@@ -21,6 +21,7 @@ import numpy as np
 from scipy.ndimage import maximum_filter1d, minimum_filter1d
 
 from ..errors import GaitAnalogyError
+from .paws import limb_chains
 
 CHAIN_BONES = 4  # the paw and three bones above it: thigh..rear_paw, upper_arm..front_paw
 _STRAIGHT = 1e-4  # a limb bent less than this (m off the root-tip line) gives no bend direction
@@ -239,12 +240,13 @@ def low_sliding(tip: np.ndarray, fps: float, fraction: float = 0.1) -> float:
     return float(steps.mean() * fps) if steps.size else float("nan")
 
 
-def limb_chains(names, parents, paws, *, bones: int = CHAIN_BONES) -> dict:
-    """The limb chains to hold down, paw bone -> chain of bone names from the top to the paw.
+def ik_chains(names, parents, paws, *, bones: int = CHAIN_BONES) -> dict:
+    """The chains the cleanup's IK holds down, paw bone -> bone names from the top to the paw:
+    the lowest bones of each paw's limb (:func:`paws.limb_chains`).
 
     ``names``, ``parents``: the bones (parent index, -1 for a top bone); ``paws``: the four paw
     bones (as :func:`paws.find_paws` finds them); ``bones``: the chain length, the paw
-    included, shorter where the chain above the paw branches or ends (a bone with several
+    included, shorter where the limb above the paw branches or ends (a bone with several
     children is shared by limbs and never included).
     """
     names = list(names)
@@ -257,18 +259,17 @@ def limb_chains(names, parents, paws, *, bones: int = CHAIN_BONES) -> dict:
             f"no bone named {', '.join(map(repr, unknown))}; the bones are: "
             f"{', '.join(names[:30])}"
         )
-    children = [[] for _ in names]
-    for i, p in enumerate(parents):
-        if p >= 0:
-            children[p].append(i)
+    children = np.bincount(np.array([p for p in parents if p >= 0], dtype=np.int64),
+                           minlength=len(names))
+    limbs = limb_chains(parents, {paw: names.index(paw) for paw in paws})
     chains = {}
     for paw in paws:
-        chain = [names.index(paw)]
-        while len(chain) < bones:
-            parent = parents[chain[-1]]
-            if parent < 0 or len(children[parent]) > 1:
+        limb = limbs[paw][::-1]  # from the paw up
+        chain = limb[:1]
+        for bone in limb[1:bones]:
+            if children[bone] > 1:
                 break
-            chain.append(parent)
+            chain.append(bone)
         if len(chain) < 2:
             raise GaitAnalogyError(
                 f"paw bone {paw!r} has no parent of its own to bend; IK needs a chain of 2 bones "
@@ -283,7 +284,7 @@ def limb_chains(names, parents, paws, *, bones: int = CHAIN_BONES) -> dict:
 
 def knee_or_elbow(chains: dict) -> dict:
     """Per paw label, the position in its limb chain (bone names, top to paw, as
-    :func:`limb_chains` gives them keyed by ``"LH"``, ``"LF"``, ...) of the bone whose head is
+    :func:`ik_chains` gives them keyed by ``"LH"``, ``"LF"``, ...) of the bone whose head is
     the stifle (hind) or the elbow (fore): the second bone, or the third of a fore chain longer
     than the hind chain of its side, which starts with a scapula (as
     :func:`joint_angles.major_joints` tells them)."""

@@ -12,6 +12,7 @@ points, 3) in any length unit.
 """
 
 import re
+from typing import NamedTuple
 
 import numpy as np
 
@@ -48,6 +49,40 @@ def with_tails(names, parents, heads: np.ndarray, tails: np.ndarray) -> tuple:
     ends = chain_ends(parents)
     points = np.concatenate([np.asarray(heads), np.asarray(tails)[:, ends]], axis=1)
     return names + [f"{names[b]}.tail" for b in ends], parents + ends, points
+
+
+class PawPoints(NamedTuple):
+    """An armature's points over a motion with its paws found (:func:`paw_points`).
+
+    ``names``, ``parents``, ``positions`` (frames, points, 3): the points as :func:`with_tails`
+    gives them (the ``bones`` bone heads, then the tails of chain-ending bones); ``paws``:
+    ``{"LH": point index, ...}`` as :func:`find_paws` gives them.
+    """
+
+    names: list
+    parents: list
+    positions: np.ndarray
+    paws: dict
+    bones: int
+
+    @property
+    def tips(self) -> np.ndarray:
+        """The paws' positions (frames, 4, 3), in the order of ``PAW_LABELS``."""
+        return self.positions[:, [self.paws[label] for label in PAW_LABELS]]
+
+    def paw_bones(self) -> dict:
+        """``{"LH": bone index, ...}``: the bone of each paw (a tail's bone for a tail)."""
+        return {label: p if p < self.bones else self.parents[p] for label, p in self.paws.items()}
+
+
+def paw_points(names, parents, heads: np.ndarray, tails: np.ndarray, *,
+               up=(0.0, 0.0, 1.0), override: dict | None = None) -> PawPoints:
+    """The points of an armature's bones (:func:`with_tails`) and its paws among them
+    (:func:`find_paws`, with ``up`` and ``override``), from the bones' ``names`` and
+    ``parents`` and their ``heads`` and ``tails`` (frames, bones, 3) over a motion."""
+    points, point_parents, positions = with_tails(names, parents, heads, tails)
+    paws = find_paws(points, point_parents, positions, up=up, override=override)
+    return PawPoints(points, point_parents, positions, paws, len(names))
 
 
 def find_paws(names, parents, positions: np.ndarray, *, up=(0.0, 0.0, 1.0),

@@ -20,7 +20,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import GaitAnalogyError
-from ..motion import Motion
+from ..motion import Motion, heading_of
 from . import paws as pw
 from .footfall_patterns import FootfallPattern, footfall_pattern, landings, reference_strides
 from .footfalls import Footfalls, find_footfalls, stride_period
@@ -107,22 +107,18 @@ def moving_strides(footfalls: Footfalls, body: np.ndarray, size: float) -> list:
         speed = float(np.linalg.norm(travel)) * footfalls.fps / (b - a)
         once = all(landed[p][k] is not None for p in PAW_LABELS)
         if once and b - a <= _LONGEST * usual and speed >= _MOVING * size and np.isfinite(speed):
-            strides.append(Stride(a, b, speed, _heading(travel),
+            strides.append(Stride(a, b, speed, float(np.degrees(heading_of(travel))),
                                   float(footfalls.contact[a:b].mean()), (b - a) / footfalls.fps,
                                   _turn(_heading_at(body, b, b - a)
                                         - _heading_at(body, a, b - a))))
     return strides
 
 
-def _heading(travel):
-    return float(np.degrees(np.arctan2(travel[1], travel[0])))
-
-
 def _heading_at(body, frame, period):
     """The heading (degrees) of the body's travel over the stride ``period`` (frames) centred
     on ``frame`` (cut at the motion's ends): over a whole stride the body's sway cancels."""
     a, b = max(frame - period // 2, 0), min(frame + period // 2, len(body) - 1)
-    return _heading(body[b, :2] - body[a, :2])
+    return float(np.degrees(heading_of(body[b, :2] - body[a, :2])))
 
 
 def _continues(previous, stride):
@@ -178,11 +174,10 @@ def analyse(names, parents, heads, tails, fps: float, *, override: dict | None =
     paw bones (see :func:`paws.find_paws`). Raises GaitAnalogyError when the motion has too
     few footfalls to tell its pattern or phase.
     """
-    names, parents, points = pw.with_tails(names, parents, heads, tails)
-    paws = pw.find_paws(names, parents, points, up=up, override=override)
-    trunk = find_trunk(parents, points, paws)
+    found = pw.paw_points(names, parents, heads, tails, up=up, override=override)
+    points, paws, tips = found.positions, found.paws, found.tips
+    trunk = find_trunk(found.parents, points, paws)
     marks = {"pelvis": trunk.pelvis, "shoulders": trunk.thorax, "head": trunk.nose}
-    tips = points[:, [paws[label] for label in PAW_LABELS]]
     footfalls = find_footfalls(tips, fps)
     length = float(np.median(np.linalg.norm(points[:, trunk.thorax] - points[:, trunk.pelvis],
                                             axis=1)))
@@ -191,7 +186,7 @@ def analyse(names, parents, heads, tails, fps: float, *, override: dict | None =
     stretches = _stretches(moving)
     used, why = _used(footfalls, stretches, moving, pelvis)
     pattern = footfall_pattern(footfalls, [used])
-    return Gait(paws, marks, names, tips, footfalls, stretches, used, why, pattern,
+    return Gait(paws, marks, found.names, tips, footfalls, stretches, used, why, pattern,
                 stride_phase(footfalls), moving, length)
 
 

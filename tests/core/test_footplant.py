@@ -197,8 +197,8 @@ def test_a_held_leg_bends_no_faster_than_the_animated_one():
         0.5 * fastest + 1e-9)
 
 
-def test_the_knee_and_the_elbow_in_limb_chains_with_and_without_a_scapula():
-    made_up = fp.limb_chains(SKELETON.joints, SKELETON.parents, list(sk.PAWS))
+def test_the_knee_and_the_elbow_in_ik_chains_with_and_without_a_scapula():
+    made_up = fp.ik_chains(SKELETON.joints, SKELETON.parents, list(sk.PAWS))
     labels = dict(zip(ff.PAW_LABELS, sk.PAWS, strict=True))
     middle = fp.knee_or_elbow({label: made_up[paw] for label, paw in labels.items()})
     assert {made_up[labels[label]][at] for label, at in middle.items()} == {
@@ -230,14 +230,14 @@ def test_sliding_without_a_contact_detector():
     assert fp.low_sliding(tip * 100, FPS) == pytest.approx(12.0)  # any unit
 
 
-def test_limb_chains_of_any_armature():
-    chains = fp.limb_chains(SKELETON.joints, SKELETON.parents, list(sk.PAWS))
+def test_ik_chains_of_any_armature():
+    chains = fp.ik_chains(SKELETON.joints, SKELETON.parents, list(sk.PAWS))
     assert chains["rear_paw_L"] == ("thigh_L", "shin_L", "hock_L", "rear_paw_L")
     assert chains["front_paw_R"] == ("upper_arm_R", "forearm_R", "metacarpus_R", "front_paw_R")
-    short = fp.limb_chains(SKELETON.joints, SKELETON.parents, ["hock_L"], bones=4)
+    short = fp.ik_chains(SKELETON.joints, SKELETON.parents, ["hock_L"], bones=4)
     assert short == {"hock_L": ("thigh_L", "shin_L", "hock_L")}  # stops under the pelvis
     with pytest.raises(GaitAnalogyError, match="no bone named 'paw_X'"):
-        fp.limb_chains(SKELETON.joints, SKELETON.parents, ["paw_X"])
+        fp.ik_chains(SKELETON.joints, SKELETON.parents, ["paw_X"])
 
 
 def test_knees_bend_forward_and_elbows_backward():
