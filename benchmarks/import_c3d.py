@@ -1,7 +1,7 @@
 """C3D import figures: 63 markers at 200 Hz, 300, 1,000, 3,000 and 10,000 frames of capture.
 
 For each length (``--frames``, or ``--seconds`` for long captures: 1,000 s is 200,000 frames),
-a file is written with ``gait_analogy.capture.c3d.write_c3d`` in a temporary folder, then each
+a file is written with ``gait_analogy.capture.c3d_file.write_c3d`` in a temporary folder, then each
 measurement runs in a fresh process (so peak memory is its own):
 
 - ezc3d alone: ``ezc3d.c3d(path)`` in-process, as a plain script would;
@@ -61,7 +61,7 @@ def peak_mb():
 def write_file(path, frames):
     import numpy as np
 
-    from gait_analogy.capture.c3d import write_c3d
+    from gait_analogy.capture.c3d_file import write_c3d
 
     rng = np.random.default_rng(0)
     t = np.arange(frames)[:, None] / RATE
@@ -187,8 +187,8 @@ def stages(path, keys):
     batch._factory_startup_as_loaded = bpy.app.factory_startup and not bpy.data.filepath
     batch.empty_scene()
     done("empty scene")
-    from gait_analogy_extension.gait_analogy.capture.c3d import read_c3d
-    from gait_analogy_extension.scene import markers
+    from gait_analogy_extension.gait_analogy.capture.c3d_file import read_c3d
+    from gait_analogy_extension.scene import marker_empties
 
     child = cpu_seconds(resource.RUSAGE_CHILDREN)
     capture = read_c3d(path)
@@ -196,8 +196,8 @@ def stages(path, keys):
     done("read")
     scene = bpy.context.scene
     scene.render.fps = int(RATE)
-    markers.build_markers(scene, capture, "bench", frames=markers.scene_frames(capture, RATE),
-                          keys=keys)
+    marker_empties.build_markers(scene, capture, "bench",
+                                 frames=marker_empties.scene_frames(capture, RATE), keys=keys)
     done("empties and curves")
     bpy.context.view_layer.update()
     done("depsgraph")
@@ -230,7 +230,7 @@ def measure(kind, path, io_anim_c3d=None):
         return {"seconds": seconds, "frames": int(capture["data"]["points"].shape[2]),
                 "peak_mb": peak_mb()}
     if kind == "read":
-        from gait_analogy.capture.c3d import read_c3d
+        from gait_analogy.capture.c3d_file import read_c3d
 
         start = time.perf_counter()
         capture = read_c3d(path)
@@ -248,15 +248,15 @@ def measure(kind, path, io_anim_c3d=None):
         start = time.perf_counter()
         bpy.ops.gait.import_c3d(filepath=str(path), frame_rate="SET")
         return {"seconds": time.perf_counter() - start, "peak_mb": peak_mb()}
-    from gait_analogy_extension.gait_analogy.capture.c3d import read_c3d
-    from gait_analogy_extension.scene import markers
+    from gait_analogy_extension.gait_analogy.capture.c3d_file import read_c3d
+    from gait_analogy_extension.scene import marker_empties
 
     start = time.perf_counter()
     capture = read_c3d(path)
     read_seconds = time.perf_counter() - start
     start = time.perf_counter()
-    frames = markers.scene_frames(capture, RATE)
-    markers.build_markers(scene, capture, "bench", frames=frames)
+    frames = marker_empties.scene_frames(capture, RATE)
+    marker_empties.build_markers(scene, capture, "bench", frames=frames)
     return {"read_seconds": read_seconds, "build_seconds": time.perf_counter() - start,
             "keys": int(capture.valid.sum()) * 3, "peak_mb": peak_mb()}
 

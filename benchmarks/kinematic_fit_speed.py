@@ -5,7 +5,7 @@
 
 The made-up Labrador walks (100 Hz) as the 63 appendix-B markers with 1 cm of soft-tissue
 movement on bony landmarks (2 cm on muscle bellies), 2 mm noise and eight gaps; each
-capture is rebuilt by ``markers_to_motion.rebuild`` and the benchmark prints the rebuild's
+capture is rebuilt by ``skeleton_from_markers.rebuild`` and the benchmark prints the rebuild's
 processor seconds per 1,000 frames and those of ``kinematic_fit.fit_pose`` inside it (one
 BLAS thread, as the product runs beside Blender). ``--save`` keeps the fitted joint
 positions; ``--compare`` prints the largest distance (mm) from those of an earlier run,
@@ -25,7 +25,7 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from gait_analogy.capture import kinematic_fit, markers_to_motion  # noqa: E402
+from gait_analogy.capture import kinematic_fit, skeleton_from_markers  # noqa: E402
 from tools.made_up_dogs import synthetic  # noqa: E402
 from tools.made_up_dogs import synthetic_markers as sm  # noqa: E402
 
@@ -61,7 +61,7 @@ def timed_rebuild(labels, positions, measurements):
     kinematic_fit.fit_pose = measured
     try:
         start = time.process_time()
-        markers_to_motion.rebuild(labels, positions, RATE, measurements=measurements)
+        skeleton_from_markers.rebuild(labels, positions, RATE, measurements=measurements)
         total = time.process_time() - start
     finally:
         kinematic_fit.fit_pose = fit

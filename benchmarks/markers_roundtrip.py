@@ -17,7 +17,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from gait_analogy import skeleton as sk  # noqa: E402
-from gait_analogy.capture import markers_to_motion  # noqa: E402
+from gait_analogy.capture import skeleton_from_markers  # noqa: E402
 from tools.made_up_dogs import synthetic  # noqa: E402
 from tools.made_up_dogs import synthetic_markers as sm  # noqa: E402
 
@@ -36,7 +36,7 @@ def figures(breed_name, condition_name, noise, wobble, strides):
     labels, positions = sm.place_markers(dog.proportions, truth, measurements, seed=1,
                                          noise_mm=noise, wobble_mm=wobble)
     start = time.perf_counter()
-    result = markers_to_motion.rebuild(labels, positions, RATE, measurements=measurements)
+    result = skeleton_from_markers.rebuild(labels, positions, RATE, measurements=measurements)
     seconds = time.perf_counter() - start
     reference = truth.values[result.first:result.first + result.motion.frames]
     error = result.motion.values - reference

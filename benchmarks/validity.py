@@ -44,7 +44,7 @@ sys.path.insert(0, str(ROOT))
 from benchmarks.baseline import plain_analogy  # noqa: E402
 from gait_analogy import skeleton  # noqa: E402
 from gait_analogy.analogy.timewarp import resample  # noqa: E402
-from gait_analogy.capture import markers_to_motion  # noqa: E402
+from gait_analogy.capture import skeleton_from_markers  # noqa: E402
 from tools import bvh_arrays as ba  # noqa: E402
 from tools import conditions as co  # noqa: E402
 from tools.made_up_dogs import synthetic  # noqa: E402
@@ -229,7 +229,7 @@ def marker_cases():
     """The made-up dogs as C3D marker captures, rebuilt into skeletons."""
     files = tuple(SAMPLES / f"{n}.c3d" for n in ("labrador_healthy", "labrador_hip_dysplasia",
                                                  "german_shepherd_healthy"))
-    arrays = tuple(ba.from_motion(*markers_to_motion.motion_from_c3d(f)[:2]) for f in files)
+    arrays = tuple(ba.from_motion(*skeleton_from_markers.motion_from_c3d(f)[:2]) for f in files)
     truth = _synthetic_truth("hip_dysplasia", y_up=False)
     return [Case("markers, own hip dysplasia", files, arrays, truth, y_up=False)]
 
@@ -275,7 +275,7 @@ def soft_tissue_cases(folder):
         files = tuple(sm.write_capture(folder / f"soft_{cond_name}_{role}.c3d", dog,
                                        ba.to_motion(bvh, motion), seed=seed, **SOFT_TISSUE)
                       for seed, (role, (dog, motion, _), bvh) in enumerate(captures))
-        arrays = tuple(ba.from_motion(*markers_to_motion.motion_from_c3d(f)[:2]) for f in files)
+        arrays = tuple(ba.from_motion(*skeleton_from_markers.motion_from_c3d(f)[:2]) for f in files)
         cases.append(Case(f"soft-tissue markers, {cond_name}", files, arrays, truth,
                           truth_times=times, y_up=False))
     return cases

@@ -1,6 +1,6 @@
 """Build armature: the canine skeleton and its baked motion from a marker collection.
 
-The work is :func:`scene.marker_armature.build_armature`, imported when the operator runs (it
+The work is :func:`scene.marker_collection.build_armature`, imported when the operator runs (it
 brings scipy), so that registering the extension imports none of it.
 """
 
@@ -31,7 +31,7 @@ class GAIT_OT_build_armature(bpy.types.Operator):
 
     @all_or_nothing
     def execute(self, context):
-        from ..scene.marker_armature import build_armature
+        from ..scene.marker_collection import build_armature
 
         collection = (bpy.data.collections.get(self.collection) if self.collection
                       else context.collection)

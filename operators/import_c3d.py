@@ -1,10 +1,10 @@
 """File > Import > Motion capture markers (.c3d), and drag and drop of .c3d files.
 
-``gait.import_c3d`` reads each file with :func:`gait_analogy.capture.c3d.read_c3d` (its own pure
-Python reader, and ezc3d in a child process, so a corrupted file gives an error, never a
-crash) and builds one collection per file with one animated empty per marker
-(:mod:`scene.markers`); events become timeline markers. Warnings about a file (frames declared
-and found, markers never seen, missing units) are reported, not hidden.
+``gait.import_c3d`` reads each file with :func:`gait_analogy.capture.c3d_file.read_c3d`
+(its own pure Python reader, and ezc3d in a child process, so a corrupted file gives an error,
+never a crash) and builds one collection per file with one animated empty per marker
+(:mod:`scene.marker_empties`); events become timeline markers. Warnings about a file (frames
+declared and found, markers never seen, missing units) are reported, not hidden.
 """
 
 import math
@@ -106,7 +106,7 @@ class GAIT_OT_import_c3d(bpy.types.Operator, ImportHelper):
 
     @all_or_nothing
     def execute(self, context):
-        from ..gait_analogy.capture.c3d import read_c3d  # numpy: imported when first used
+        from ..gait_analogy.capture.c3d_file import read_c3d  # numpy: imported when first used
 
         scene = context.scene
         paths = self.paths()
@@ -152,17 +152,17 @@ class GAIT_OT_import_c3d(bpy.types.Operator, ImportHelper):
 
     def build(self, scene, capture, fps, progress):
         """Build one file's collection and events; returns its (first, last) scene frame."""
-        from ..gait_analogy.capture.c3d import up_axis_rotation
-        from ..scene import markers
+        from ..gait_analogy.capture.c3d_file import up_axis_rotation
+        from ..scene import marker_empties
 
         up = (capture.up_axis or "+Z") if self.up_axis == "AUTO" else self.up_axis
         start = scene.frame_start if self.frame_start == "SCENE" else None
-        frames = markers.scene_frames(capture, fps, start=start)
-        markers.build_markers(scene, capture, Path(capture.source).stem, frames=frames,
-                              rotation=up_axis_rotation(up), scale=self.scale,
-                              keys=self.keys, progress=progress)
-        markers.add_events(scene, capture,
-                           lambda t: markers.time_to_frame(capture, t, fps, start=start))
+        frames = marker_empties.scene_frames(capture, fps, start=start)
+        marker_empties.build_markers(scene, capture, Path(capture.source).stem, frames=frames,
+                                     rotation=up_axis_rotation(up), scale=self.scale,
+                                     keys=self.keys, progress=progress)
+        marker_empties.add_events(
+            scene, capture, lambda t: marker_empties.time_to_frame(capture, t, fps, start=start))
         return (frames[0], frames[-1]) if len(frames) else None
 
     def draw(self, context):

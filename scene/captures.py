@@ -4,7 +4,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..gait_analogy.capture.markers import normal_label, segment_of
+from ..gait_analogy.capture.protocol import normal_label, segment_of
 from ..gait_analogy.errors import GaitAnalogyError
 from . import armature, files
 
@@ -18,13 +18,15 @@ def import_c3d_armature(context, path, *, report):
     markers, 3) in metres with NaN where a marker is not seen, frame for frame with the
     armature's action.
     """
-    from ..gait_analogy.capture import markers_to_motion  # scipy.signal: only C3D inputs need it
+    from ..gait_analogy.capture import (
+        skeleton_from_markers,  # scipy.signal: only C3D inputs need it
+    )
 
     path = Path(path)
     if not path.is_file():
         raise GaitAnalogyError(f"{path}: no such file")
-    labels, positions, rate, measurements, notes = markers_to_motion.read_markers(path)
-    result = markers_to_motion.rebuild(labels, positions, rate, measurements=measurements,
+    labels, positions, rate, measurements, notes = skeleton_from_markers.read_markers(path)
+    result = skeleton_from_markers.rebuild(labels, positions, rate, measurements=measurements,
                                        capture_path=path, source=str(path))
     obj = armature.create_armature(context, context.scene.collection, path.stem, result.skeleton,
                                    result.motion)
@@ -42,7 +44,7 @@ def export_c3d(result_obj, path, *, target_obj, markers=None):
     attached to its segment of the target and carried onto B' by forward kinematics; without,
     the markers are B''s joint positions (bone heads, and the tips of chain-ending bones).
     """
-    from ..gait_analogy.capture import c3d, marker_transfer
+    from ..gait_analogy.capture import attached_markers, c3d_file
 
     start, end = armature.frame_span(result_obj)
     if markers is None:
@@ -57,12 +59,12 @@ def export_c3d(result_obj, path, *, target_obj, markers=None):
         bone_names, target_bones = armature.bone_matrices(
             target_obj, *armature.frame_span(target_obj))
         segment = np.array([bone_names.index(joint_of[normal_label(labels[i])]) for i in kept])
-        local = marker_transfer.attach(captured[:, kept], target_bones, segment)
+        local = attached_markers.attach(captured[:, kept], target_bones, segment)
         _, result_bones = armature.bone_matrices(result_obj, start, end)
         labels = [labels[i] for i in kept]
-        positions = marker_transfer.place(local, result_bones, segment)
+        positions = attached_markers.place(local, result_bones, segment)
     Path(path).parent.mkdir(parents=True, exist_ok=True)
-    c3d.write_c3d(path, labels, positions, armature.frame_rate(result_obj))
+    c3d_file.write_c3d(path, labels, positions, armature.frame_rate(result_obj))
     return Path(path)
 
 

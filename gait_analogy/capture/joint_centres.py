@@ -41,7 +41,7 @@ import numpy as np
 
 from ..errors import GaitAnalogyError
 from ..skeleton import canine
-from . import markers as mk
+from . import protocol as mk
 
 X, Y, Z = np.eye(3)
 _REFERENCE = canine()

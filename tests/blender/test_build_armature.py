@@ -6,7 +6,7 @@ import bpy
 import numpy as np
 import pytest
 from gait_analogy_extension.gait_analogy import skeleton
-from gait_analogy_extension.gait_analogy.capture import markers_to_motion
+from gait_analogy_extension.gait_analogy.capture import skeleton_from_markers
 from gait_analogy_extension.scene import animation, armature, keys
 
 from tools.made_up_dogs import synthetic
@@ -88,8 +88,8 @@ def test_measurements_come_from_the_json_beside_the_imported_file(scene, tmp_pat
     scene.render.fps = 100
     path = tmp_path / "lab.c3d"
     sm.write_sample(path, "labrador", strides=1.5, seed=7)
-    reference, _, _ = markers_to_motion.motion_from_c3d(path)
-    labels, positions, _, _, _ = markers_to_motion.read_markers(path)
+    reference, _, _ = skeleton_from_markers.motion_from_c3d(path)
+    labels, positions, _, _, _ = skeleton_from_markers.read_markers(path)
     collection = marker_collection(scene, "lab", labels, positions)
     for obj in collection.objects:
         obj[keys.SOURCE_KEY] = str(path)
@@ -144,16 +144,16 @@ def test_a_bundled_capture_imported_then_built(scene, frame_rate, scene_fps, key
 
 def test_gaps_of_sampled_markers_are_gaps(scene, tmp_path):
     """Sampled points run across a gap; the keyed visibility marks it, and it stays a gap."""
-    from gait_analogy_extension.gait_analogy.capture import c3d
-    from gait_analogy_extension.scene import marker_armature
+    from gait_analogy_extension.gait_analogy.capture import c3d_file
+    from gait_analogy_extension.scene import marker_collection
 
     positions = np.random.default_rng(3).uniform(0, 1, (100, 2, 3))
     positions[40:60, 1] = np.nan
-    c3d.write_c3d(tmp_path / "gap.c3d", ["L_GRTRO", "R_GRTRO"], positions, 50.0)
+    c3d_file.write_c3d(tmp_path / "gap.c3d", ["L_GRTRO", "R_GRTRO"], positions, 50.0)
     scene.render.fps = 50
     bpy.ops.gait.import_c3d(filepath=str(tmp_path / "gap.c3d"), keys="SAMPLES")
     collection = bpy.data.collections["gap"]
-    labels, read, first, _ = marker_armature.read_marker_collection(
+    labels, read, first, _ = marker_collection.read_marker_collection(
         collection.name, list(collection.objects))
     assert labels == ["L_GRTRO", "R_GRTRO"] and first == 1
     assert np.isnan(read[40:60, 1]).all() and np.isfinite(read[:40, 1]).all()

@@ -5,7 +5,7 @@ from pathlib import Path
 import bpy
 import numpy as np
 import pytest
-from gait_analogy_extension.gait_analogy.capture import c3d
+from gait_analogy_extension.gait_analogy.capture import c3d_file
 from gait_analogy_extension.operators import import_c3d
 from gait_analogy_extension.scene import animation, keys
 
@@ -30,7 +30,7 @@ def key_frames(fcurve):
 @needs_corpus
 def test_eb015pi_markers_as_empties_with_gaps(scene):
     path = CORPUS / "c3d-org" / "Eb015pi.c3d"
-    capture = c3d.read_c3d(path)
+    capture = c3d_file.read_c3d(path)
     assert bpy.ops.gait.import_c3d(filepath=str(path), frame_rate="SET",
                                    keys="CAPTURE") == {"FINISHED"}
     assert scene.render.fps == 50 and scene.render.fps_base == 1.0
@@ -83,7 +83,7 @@ def test_keep_scene_rate_places_keys_at_capture_times(scene):
 @needs_corpus
 def test_y_up_file_and_scale(scene):
     path = CORPUS / "ezc3d-testfiles" / "BTS.c3d"
-    capture = c3d.read_c3d(path)
+    capture = c3d_file.read_c3d(path)
     bpy.ops.gait.import_c3d(filepath=str(path), frame_rate="SET", scale=10.0, keys="CAPTURE")
     index = int(np.argmax(capture.valid.sum(axis=0)))  # the marker seen most
     seen = capture.valid[:, index]
@@ -146,8 +146,8 @@ def test_dropped_files_import_even_if_one_of_them_is_bad(scene):
 def test_events_become_timeline_markers(scene, tmp_path):
     path = tmp_path / "trot.c3d"
     positions = np.random.default_rng(1).uniform(0, 1, (200, 2, 3))
-    events = [c3d.Event("Foot Strike", "Left", 0.5), c3d.Event("Foot Off", "Right", 1.25)]
-    c3d.write_c3d(path, ["A", "B"], positions, 100.0, events=events)
+    events = [c3d_file.Event("Foot Strike", "Left", 0.5), c3d_file.Event("Foot Off", "Right", 1.25)]
+    c3d_file.write_c3d(path, ["A", "B"], positions, 100.0, events=events)
     scene.render.fps = 25
     bpy.ops.gait.import_c3d(filepath=str(path))
     markers = scene.timeline_markers
@@ -157,7 +157,7 @@ def test_events_become_timeline_markers(scene, tmp_path):
 
 def test_several_files_at_once_and_undo(scene, tmp_path):
     for name in ("one", "two"):
-        c3d.write_c3d(tmp_path / f"{name}.c3d", ["A", "B", "C"], np.zeros((10, 3, 3)), 100.0)
+        c3d_file.write_c3d(tmp_path / f"{name}.c3d", ["A", "B", "C"], np.zeros((10, 3, 3)), 100.0)
     bpy.ops.ed.undo_push(message="before import")
     bpy.ops.gait.import_c3d(directory=str(tmp_path), files=[{"name": "one.c3d"},
                                                              {"name": "two.c3d"}])
@@ -184,7 +184,7 @@ def gapped_capture(path):
     positions = np.stack([np.stack([t, np.sin(3 * t), 0.2 + 0.1 * np.cos(5 * t)], axis=1),
                           np.stack([1 - t, np.cos(2 * t), 0.4 + t ** 2], axis=1)], axis=1)
     positions[100:180, 1] = np.nan
-    c3d.write_c3d(path, ["A", "B"], positions, 200.0)
+    c3d_file.write_c3d(path, ["A", "B"], positions, 200.0)
     return positions
 
 
@@ -246,7 +246,7 @@ def test_sampled_points_instead_of_keys(scene, tmp_path):
 def test_sampled_points_at_the_capture_rate_are_the_capture(scene, tmp_path):
     path = tmp_path / "walk.c3d"
     gapped_capture(path)
-    capture = c3d.read_c3d(path)
+    capture = c3d_file.read_c3d(path)
     bpy.ops.gait.import_c3d(filepath=str(path), keys="SAMPLES", frame_rate="SET")
     samples = sample_frames(curves(bpy.data.objects["A"])[("location", 1)])
     assert list(samples[:, 0]) == list(range(1, 401))
@@ -256,7 +256,7 @@ def test_sampled_points_at_the_capture_rate_are_the_capture(scene, tmp_path):
 @needs_corpus
 def test_sampled_points_are_the_default(scene):
     path = CORPUS / "c3d-org" / "Eb015pi.c3d"
-    capture = c3d.read_c3d(path)
+    capture = c3d_file.read_c3d(path)
     bpy.ops.gait.import_c3d(filepath=str(path), frame_rate="SET")
     index = int(np.argmax(capture.valid.sum(axis=0)))  # the marker seen most
     seen = capture.valid[:, index]

@@ -29,7 +29,7 @@ def test_the_scene_layer_hands_warnings_to_its_report_and_prints_none(scene, cap
 
 
 def test_a_warning_of_the_c3d_reading_reaches_the_import_report(scene, tmp_path, capfd):
-    from gait_analogy_extension.gait_analogy.capture.c3d import write_c3d
+    from gait_analogy_extension.gait_analogy.capture.c3d_file import write_c3d
 
     path = tmp_path / "blank.c3d"
     write_c3d(path, ["LASI"], [[[float("nan")] * 3]] * 5, 100.0)

@@ -1,4 +1,5 @@
-"""gait_analogy.capture.c3d on the real files of ../shared/c3d-corpus and on files written here."""
+"""gait_analogy.capture.c3d_file on the real files of ../shared/c3d-corpus and on files written
+here."""
 
 import struct
 import subprocess
@@ -10,8 +11,8 @@ import numpy as np
 import pytest
 
 from gait_analogy import GaitAnalogyError
-from gait_analogy.capture import c3d
-from gait_analogy.capture.c3d import Event, read_c3d, up_axis_rotation, write_c3d
+from gait_analogy.capture import c3d_file
+from gait_analogy.capture.c3d_file import Event, read_c3d, up_axis_rotation, write_c3d
 from tests.conftest import SHARED
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -322,7 +323,7 @@ def with_fake_reader(tmp_path, monkeypatch, code):
     ``code``."""
     script = tmp_path / "reader.py"
     script.write_text(code)
-    monkeypatch.setattr(c3d, "CHILD", script)
+    monkeypatch.setattr(c3d_file, "CHILD", script)
     return refused_by_the_own_reader(tmp_path / "walk.c3d")
 
 
@@ -363,7 +364,7 @@ def test_up_axis_rotation_takes_up_to_z(up):
 
 
 def test_the_core_does_not_import_bpy():
-    code = "import sys, gait_analogy.capture.c3d; print('bpy' in sys.modules)"
+    code = "import sys, gait_analogy.capture.c3d_file; print('bpy' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "False"
@@ -378,7 +379,7 @@ def test_the_reader_child_keeps_its_bytecode_where_the_host_does(tmp_path, dont_
     env = {"PATH": "/usr/bin:/bin", "PYTHONPYCACHEPREFIX": str(cache)}
     if dont_write:
         env["PYTHONDONTWRITEBYTECODE"] = "1"
-    code = ("from gait_analogy.capture.c3d import read_c3d; "
+    code = ("from gait_analogy.capture.c3d_file import read_c3d; "
             f"print(read_c3d({str(path)!r}).frame_count)")
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
                          env=env, check=True)

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from gait_analogy import GaitAnalogyError
-from gait_analogy.capture.c3d import MarkerCapture, read_c3d
+from gait_analogy.capture.c3d_file import MarkerCapture, read_c3d
 from tests.conftest import SHARED
 
 CORPUS = SHARED / "c3d-corpus"

@@ -9,9 +9,9 @@ import pytest
 
 from gait_analogy import GaitAnalogyError
 from gait_analogy import skeleton as sk
-from gait_analogy.capture import c3d
-from gait_analogy.capture import markers as mk
-from gait_analogy.capture import markers_to_motion as mm
+from gait_analogy.capture import c3d_file
+from gait_analogy.capture import protocol as mk
+from gait_analogy.capture import skeleton_from_markers as mm
 from tests.conftest import shared_path
 from tools.made_up_dogs import synthetic
 from tools.made_up_dogs import synthetic_markers as sm
@@ -121,7 +121,7 @@ def test_a_capture_missing_everywhere_fails_with_the_joints_named():
 def test_measurements_from_json_beside_from_parameters_or_estimated(tmp_path):
     labels, positions, measurements = _capture()
     path = tmp_path / "rex.c3d"
-    c3d.write_c3d(path, labels, positions, FPS)
+    c3d_file.write_c3d(path, labels, positions, FPS)
     with pytest.raises(GaitAnalogyError) as missing:
         mk.read_measurements_json(path.with_suffix(".json"))
     assert "rex.json" in str(missing.value)
@@ -135,7 +135,7 @@ def test_measurements_from_json_beside_from_parameters_or_estimated(tmp_path):
     assert not any("estimated" in w for w in mm.motion_from_c3d(path)[2])
 
     wider = {**measurements, "stifle_width": 90.0}
-    c3d.write_c3d(path, labels, positions, FPS, measurements=wider)
+    c3d_file.write_c3d(path, labels, positions, FPS, measurements=wider)
     assert mm.read_markers(path)[3]["stifle_width"] == 90.0
     labels_read, positions_read, rate, from_file, _ = mm.read_markers(path)
     result = mm.rebuild(labels_read, positions_read, rate, measurements=from_file,

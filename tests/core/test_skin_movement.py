@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from gait_analogy import skeleton as sk
-from gait_analogy.capture import markers as mk
+from gait_analogy.capture import protocol as mk
 from tools.made_up_dogs import soft_tissue as st
 from tools.made_up_dogs import synthetic as sy
 from tools.made_up_dogs import synthetic_markers as sm

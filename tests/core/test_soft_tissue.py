@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from gait_analogy import skeleton as sk
-from gait_analogy.capture import markers_to_motion as mm
+from gait_analogy.capture import skeleton_from_markers as mm
 from gait_analogy.gait import strides as st
 from gait_analogy.gait.paws import PAW_LABELS
 from tools.made_up_dogs import synthetic as sy

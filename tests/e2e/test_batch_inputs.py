@@ -7,7 +7,7 @@ from dataclasses import replace
 import bpy
 import numpy as np
 from gait_analogy_extension.gait_analogy import skeleton
-from gait_analogy_extension.gait_analogy.capture import c3d
+from gait_analogy_extension.gait_analogy.capture import c3d_file
 from gait_analogy_extension.scene import armature, files
 
 import batch
@@ -32,8 +32,8 @@ def test_c3d_captures_in_bvh_c3d_and_report_out(run_batch, tmp_path):
     error, ratio = position_error_cm(tmp_path / "gsd_hd.bvh", truth, joints)
     assert error < 3.0, f"B' from C3D captures is {error:.2f} cm RMS from the true dog"
     assert abs(ratio - 1) < 0.03, f"duration off by {100 * (ratio - 1):+.1f} %"
-    target = c3d.read_c3d(SAMPLES / "german_shepherd_healthy.c3d")
-    written = c3d.read_c3d(tmp_path / "gsd_hd.c3d")
+    target = c3d_file.read_c3d(SAMPLES / "german_shepherd_healthy.c3d")
+    written = c3d_file.read_c3d(tmp_path / "gsd_hd.c3d")
     assert set(written.labels) == set(target.labels), "B' carries the target's marker set"
     assert written.rate == target.rate
     assert abs(written.positions.shape[0] / target.positions.shape[0] - 1.1) < 0.04

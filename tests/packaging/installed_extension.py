@@ -47,7 +47,7 @@ def read_corpus(corpus):
 
     integer_trial = ezc3d.c3d(str(corpus / "c3d-org" / "Eb015pi.c3d"))
     points = integer_trial["data"]["points"]  # (4, markers, frames), mm
-    reader = importlib.import_module(f"{MODULE}.gait_analogy.capture.c3d")
+    reader = importlib.import_module(f"{MODULE}.gait_analogy.capture.c3d_file")
     mips = reader.read_c3d(corpus / "c3d-org" / "Eb015sr.c3d")  # MIPS: ezc3d refuses it
     return {
         "ezc3d_points_shape": list(points.shape),

@@ -14,8 +14,8 @@ from pathlib import Path
 import numpy as np
 
 from gait_analogy import skeleton as sk
-from gait_analogy.capture import markers as mk
-from gait_analogy.capture.c3d import write_c3d
+from gait_analogy.capture import protocol as mk
+from gait_analogy.capture.c3d_file import write_c3d
 from gait_analogy.errors import GaitAnalogyError
 from gait_analogy.motion import Motion
 

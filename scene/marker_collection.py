@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..gait_analogy.capture import markers_to_motion
+from ..gait_analogy.capture import skeleton_from_markers
 from ..gait_analogy.errors import GaitAnalogyError
 from . import animation, armature, keys
 from .keys import LABEL_KEY, SOURCE_KEY
@@ -103,7 +103,7 @@ def build_armature(context, name, marker_empties):
     ``marker_empties``, the empties of the marker collection ``name``; the empties are only
     read, and the scene's frame range is left as it is.
 
-    Returns ``(obj, result)``: the armature and the :class:`markers_to_motion.Reconstruction`,
+    Returns ``(obj, result)``: the armature and the :class:`skeleton_from_markers.Reconstruction`,
     with its warnings.
     """
     scene = context.scene
@@ -112,8 +112,8 @@ def build_armature(context, name, marker_empties):
     path = _capture_file(empties)
     measurements = {}
     if path is not None and path.suffix.lower() == ".c3d":
-        measurements = markers_to_motion.read_markers(path)[3]
-    result = markers_to_motion.rebuild(
+        measurements = skeleton_from_markers.read_markers(path)[3]
+    result = skeleton_from_markers.rebuild(
         labels, positions * scene.unit_settings.scale_length, rate,
         measurements=measurements, capture_path=path,
         source=f"marker collection {name!r}", first_frame=first)

@@ -22,10 +22,10 @@ from .. import skeleton as sk
 from ..errors import GaitAnalogyError
 from ..motion import Motion
 from ..runs import runs
-from . import c3d, kinematic_fit
+from . import c3d_file, kinematic_fit
 from . import gaps as gp
 from . import joint_centres as jc
-from . import markers as mk
+from . import protocol as mk
 
 MAX_GAP_S = 0.1  # s; a spline through a longer gap of a swinging limb errs by degrees
 CUTOFF_HZ = 12.0
@@ -271,14 +271,14 @@ def read_markers(path) -> tuple:
     """Labels, positions (frames, markers, 3) m Z-up with NaN gaps, rate (Hz), measurements
     (mm, from the capture's parameters) and the reader's warnings, from a C3D file.
 
-    Read by :func:`gait_analogy.capture.c3d.read_c3d` (in a child process, so a corrupted
+    Read by :func:`gait_analogy.capture.c3d_file.read_c3d` (in a child process, so a corrupted
     file cannot take the host down); positions are turned Z-up when POINT:Y_SCREEN says another axis
     points up.
     """
-    capture = c3d.read_c3d(path)
+    capture = c3d_file.read_c3d(path)
     positions = capture.positions.astype(np.float64)  # the analysis works in float64
     if capture.up_axis not in (None, "+Z"):
-        positions = positions @ c3d.up_axis_rotation(capture.up_axis).T
+        positions = positions @ c3d_file.up_axis_rotation(capture.up_axis).T
     return (list(capture.labels), positions, capture.rate, dict(capture.measurements),
             tuple(capture.warnings))
 
