@@ -44,7 +44,7 @@ from gait_analogy import skeleton as sk  # noqa: E402
 from gait_analogy.analogy import timewarp  # noqa: E402
 from gait_analogy.analogy import transfer as analogy  # noqa: E402
 from gait_analogy.gait import paws as pw  # noqa: E402
-from gait_analogy.gait import strides  # noqa: E402
+from gait_analogy.gait import stride_phase, strides  # noqa: E402
 from gait_analogy.motion import Motion, pose_features  # noqa: E402
 from tools.made_up_dogs import synthetic  # noqa: E402
 
@@ -76,7 +76,7 @@ def stride_phase_and_limbs(motion, name):
             for label, point in gait.paws.items()}
     chains = pw.limb_chains(skeleton.parents, paws)
     limbs = tuple(tuple(skeleton.joints[j] for j in chains[label]) for label in pw.PAW_LABELS)
-    return strides.stretch_phase(gait.footfalls, *gait.used), limbs
+    return stride_phase.stretch_phase(gait.footfalls, *gait.used), limbs
 
 
 def measure(function, repeat=3):

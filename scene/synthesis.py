@@ -12,7 +12,7 @@ from ..gait_analogy.analogy import cut_ends
 from ..gait_analogy.analogy import transfer as analogy
 from ..gait_analogy.analogy.standard import standard
 from ..gait_analogy.errors import GaitAnalogyError
-from ..gait_analogy.gait import strides
+from ..gait_analogy.gait import phase_ranges, stride_matching, stride_phase
 from ..gait_analogy.gait.footfall_patterns import check_compatible
 from ..gait_analogy.gait.paws import parse_paws
 from ..gait_analogy.motion import same_dofs, scale_locations
@@ -144,7 +144,7 @@ class _Input:
 
     def phase_over(self, start, stop):
         """The stride phase of ``motion``'s frames (frames,) as the footfalls of its frames
-        ``start`` to ``stop - 1`` give it (:func:`strides.stretch_phase`), or None where the
+        ``start`` to ``stop - 1`` give it (:func:`stride_phase.stretch_phase`), or None where the
         strides were not found. Of chosen frames, their session's footfalls where they are
         known: inside a capture the footfalls before and after a chosen range tell its first
         and last strides' course, which the range alone cannot."""
@@ -152,9 +152,9 @@ class _Input:
             return None
         if self.explicit and self.session is not None:
             whole, offset = self.session
-            return strides.stretch_phase(whole.footfalls, offset + start,
+            return stride_phase.stretch_phase(whole.footfalls, offset + start,
                                          offset + stop)[offset:offset + self.motion.frames]
-        return strides.stretch_phase(self.gait.footfalls, start, stop)
+        return stride_phase.stretch_phase(self.gait.footfalls, start, stop)
 
     def used_phase(self):
         return None if self.gait is None else \
@@ -190,8 +190,8 @@ def _matched(source, target, report, like):
     Refuses a source whose gait is not the target's. Frames the user chose, or motions whose
     strides cannot be found, are taken as they are; otherwise the source is cut from the
     frames of its session that show the same dog's motion cut before (the same strides at
-    the same phases, see :func:`strides.session_frames`), else from the whole strides of
-    its steady stretches most like ``like`` (see :func:`strides.matching_strides`), or from
+    the same phases, see :func:`stride_matching.session_frames`), else from the whole strides of
+    its steady stretches most like ``like`` (see :func:`stride_matching.matching_strides`), or from
     its longest steady stretch where none holds enough strides; the target's frames are
     those of its steady stretch. A cut from the session gets a few more frames of it at each
     end (:func:`_spared`), which the analogy's alignments may leave out. ``like`` is
@@ -239,21 +239,21 @@ def _matched(source, target, report, like):
         # capture used whole, partial strides at its ends); else the most alike of the
         # stretches holding the most strides, unless the frames used hold more.
         usual = _usual(session.strides) if session is not None else None
-        window = strides.matching_strides(source.gait, *like[:2], begin, span,
-                                          like_usual=usual)
+        window = stride_matching.matching_strides(source.gait, *like[:2], begin, span,
+                                                  like_usual=usual)
         used = source.gait.phase[slice(*source.used)]
-        if window is None and not strides.holds(used, begin, span):
-            window = strides.matching_strides(source.gait, *like[:2], begin, span, fewer=True,
-                                              like_usual=usual)
+        if window is None and not phase_ranges.holds(used, begin, span):
+            window = stride_matching.matching_strides(source.gait, *like[:2], begin, span,
+                                                      fewer=True, like_usual=usual)
             if window is not None and len(window[1]) < used[-1] - used[0]:
                 window = None
         if window is not None:
             start, stop = window[0]
             report(f"{name}: frames {source.first + start}-{source.first + stop - 1}, "
-                         f"{strides.describe_strides(window[1])}: of its steady strides those "
-                         f"most like {strides.describe_strides(like[0])}.")
+                   f"{stride_matching.describe_strides(window[1])}: of its steady strides "
+                   f"those most like {stride_matching.describe_strides(like[0])}.")
     if same is None:
-        _, segments, cut_notes = strides.match_ranges(
+        _, segments, cut_notes = phase_ranges.match_ranges(
             phase, {name: source.gait.phase}, target_name=target.obj.name,
             source_ranges={name: window[0] if window is not None else source.used},
             numbers={name: source.first, target.obj.name: target.first + target.used[0]})
@@ -283,9 +283,9 @@ def _matched(source, target, report, like):
     (first, last), free = _spared(source, pieces[0][0], pieces[-1][1] - 1)
     joined = [(int(first), pieces[0][1]), *pieces[1:-1], (pieces[-1][0], int(last) + 1)]
     own_joins = like is not None and like[3] is not None and same is None
-    return source.obj, strides.take(source.motion, joined), \
-        strides.joined_phase(source.phase_over(min(a for a, _ in joined),
-                                               max(b for _, b in joined)), joined), \
+    return source.obj, phase_ranges.take(source.motion, joined), \
+        stride_phase.joined_phase(source.phase_over(min(a for a, _ in joined),
+                                                    max(b for _, b in joined)), joined), \
         _like(source, chosen, pieces, None), \
         (*free, None), own_joins, \
         np.concatenate([source.gait.footfalls.contact[a:b] for a, b in joined])
@@ -302,12 +302,12 @@ def _contact_at(source, times):
 def _same_strides(source, before, pieces):
     """(the (start, stop) frame ranges of ``source`` that show the ranges ``pieces`` of
     ``before`` (an :class:`_Input` of the same dog cut before): the same strides of its
-    session at the same phases (:func:`strides.session_frames`), so that where strides are
+    session at the same phases (:func:`stride_matching.session_frames`), so that where strides are
     repeated the joins fall at the same strides and phases of both), or None."""
     if before.session is None:
         return None
     whole, offset = before.session
-    same = [strides.session_frames(source.gait, whole, (a + offset, b + offset))
+    same = [stride_matching.session_frames(source.gait, whole, (a + offset, b + offset))
             for a, b in pieces]
     return None if None in same else same
 

@@ -218,7 +218,7 @@ def synthesize(healthy: Motion, affected: Motion, target: Motion, /, *,
     the shapes of their curves (:func:`pose_space.matched_spreads`), A' to A as they are.
 
     ``stride_phases``: optionally the stride phase of A's and of B's frames, (frames_A,) and
-    (frames_B,) (:func:`strides.stretch_phase`, from their footfalls). With them, the
+    (frames_B,) (:func:`stride_phase.stretch_phase`, from their footfalls). With them, the
     timing carries A''s rhythm over to B at the same phase of the stride
     (:func:`phase_timing`); without, at the frames the pose alignment of A onto B matched.
     ``limbs``: optionally the joint names of the four limbs, each top to paw; with them, A''s

@@ -17,8 +17,8 @@ import numpy as np
 
 from ..errors import GaitAnalogyError
 from .joint_angles import JOINTS
+from .paws import PAW_LABELS, PAW_NAMES
 from .report import ROLE_COLOURS
-from .strides import PAW_LABELS, PAW_NAMES
 
 A4 = (8.27, 11.69)  # inches, portrait
 ROLES = ("A", "A'", "B", "B'")

@@ -13,6 +13,9 @@ from gait_analogy import skeleton as sk
 from gait_analogy.errors import GaitAnalogyError
 from gait_analogy.gait import footfalls as ff
 from gait_analogy.gait import paws as pw
+from gait_analogy.gait import phase_ranges as pr
+from gait_analogy.gait import stride_matching as sm
+from gait_analogy.gait import stride_phase as sp
 from gait_analogy.gait import strides as st
 from gait_analogy.gait.landmarks import find_trunk
 from tests.core.test_strides import canine_points
@@ -167,8 +170,8 @@ def test_the_source_is_cut_from_its_own_steady_stretch():
     motion, long_walk = session()
     skeleton, heads, tails = bone_positions(motion)
     source = st.analyse(skeleton.joints, skeleton.parents, heads, tails, FPS)
-    target = st.stride_phase(source.footfalls)[source.used[0]: source.used[0] + 100]
-    _, segments, notes = st.match_ranges(target, {"A": source.phase},
+    target = sp.stride_phase(source.footfalls)[source.used[0]: source.used[0] + 100]
+    _, segments, notes = pr.match_ranges(target, {"A": source.phase},
                                          source_ranges={"A": source.used})
     (a, b), = segments["A"]
     assert source.used[0] <= a < b <= source.used[1]
@@ -189,7 +192,7 @@ def test_a_source_is_cut_from_the_strides_most_like_the_target(walk, speed):
     dog = LAB if walk == "slow" else replace(LAB, speed=0.9, stride_frequency=1.15)
     target = analysed(sy.walk(dog, strides=3.3, fps=FPS, phase=0.4))
     like = target.strides_within(target.used)
-    (start, stop), chosen = st.matching_strides(source, like, target.size, 0.4, 1.6)
+    (start, stop), chosen = sm.matching_strides(source, like, target.size, 0.4, 1.6)
     assert len(chosen) == 2
     assert (start >= long_walk) == (walk == "fast")
     assert all(s.speed == pytest.approx(speed, rel=0.05) for s in chosen)
@@ -201,13 +204,13 @@ def test_a_source_holding_fewer_strides_gives_its_most_alike_stretch_whole():
     motion, _ = session()
     source = analysed(motion)
     like = source.strides_within(source.used)
-    assert st.matching_strides(source, like, source.size, 0.0, 5.5) is None
-    (start, stop), chosen = st.matching_strides(source, like, source.size, 0.0, 5.5,
+    assert sm.matching_strides(source, like, source.size, 0.0, 5.5) is None
+    (start, stop), chosen = sm.matching_strides(source, like, source.size, 0.0, 5.5,
                                                 fewer=True)
     assert (start, stop - 1) == (source.used[0], source.used[1])  # all 5 of the 6 needed
-    assert st.holds(source.phase[slice(*source.used)], 0.0, 4.9)
-    assert not st.holds(source.phase[slice(*source.used)], 0.0, 5.5)
-    assert st.describe_strides(like[:2]) == (
+    assert pr.holds(source.phase[slice(*source.used)], 0.0, 4.9)
+    assert not pr.holds(source.phase[slice(*source.used)], 0.0, 5.5)
+    assert sm.describe_strides(like[:2]) == (
         f"2 strides at 0.90 m/s, {like[0].duration:.2f} s each, turning 0 degrees a stride")
 
 

@@ -10,6 +10,8 @@ from gait_analogy.errors import GaitAnalogyError
 from gait_analogy.gait import footfall_patterns as fpat
 from gait_analogy.gait import footfalls as ff
 from gait_analogy.gait import paws as pw
+from gait_analogy.gait import phase_ranges as pr
+from gait_analogy.gait import stride_phase as sp
 from gait_analogy.gait import strides as st
 from tools.made_up_dogs import synthetic as sy
 
@@ -261,7 +263,7 @@ def test_limb_chains_of_the_canine_skeleton():
 def test_stride_phase_counts_strides_from_the_left_hind_touchdown(phase):
     fps = 60.0
     footfalls = ff.find_footfalls(tips(LAB, strides=2.5, fps=fps, phase=phase), fps)
-    stride_phase = st.stride_phase(footfalls)
+    stride_phase = sp.stride_phase(footfalls)
     touchdowns = footfalls.touchdowns("LH")
     np.testing.assert_allclose(stride_phase[touchdowns], np.arange(touchdowns.size))
     assert fpat.circular(stride_phase[0] - phase) < 0.02
@@ -279,12 +281,12 @@ def test_the_stride_phase_from_every_paw_is_steadier_than_from_one():
     late = footfalls.touchdowns("LH")[1]
     contact[late: late + 2, 0] = False
     moved = ff.Footfalls(contact, fps)
-    even = st.mean_stride_phase(footfalls)
+    even = sp.mean_stride_phase(footfalls)
     assert np.all(np.diff(even) > 0)
-    np.testing.assert_allclose(even[footfalls.touchdowns("LH")], st.stride_phase(footfalls)[
+    np.testing.assert_allclose(even[footfalls.touchdowns("LH")], sp.stride_phase(footfalls)[
         footfalls.touchdowns("LH")], atol=0.03)
-    one = np.abs(st.stride_phase(moved) - st.stride_phase(footfalls)).max()
-    every = np.abs(st.mean_stride_phase(moved) - even).max()
+    one = np.abs(sp.stride_phase(moved) - sp.stride_phase(footfalls)).max()
+    every = np.abs(sp.mean_stride_phase(moved) - even).max()
     assert one > 0.03 and every < 0.5 * one
 
 
@@ -302,8 +304,8 @@ def test_the_phase_of_a_stretch_keeps_its_count_where_a_paw_is_missed_elsewhere(
     left_hind = missed.touchdowns("LH")
     start, stop = int(left_hind[2]), int(left_hind[4]) + 1
     inside = left_hind[2:5]
-    whole_session = st.mean_stride_phase(missed)[inside]
-    stretch = st.stretch_phase(missed, start, stop)
+    whole_session = sp.mean_stride_phase(missed)[inside]
+    stretch = sp.stretch_phase(missed, start, stop)
     assert np.abs(fpat.circular(whole_session)).min() > 0.05
     np.testing.assert_allclose(stretch[inside], [2, 3, 4], atol=0.01)
     assert np.all(np.diff(stretch) > 0)
@@ -322,7 +324,7 @@ def test_a_paw_that_keeps_no_steady_stride_bends_the_phase_of_a_stretch_little()
         contact[late:late + 12, column] = False
     uneven = ff.Footfalls(contact, fps)
     left_hind = uneven.touchdowns("LH")
-    phase = st.stretch_phase(uneven, int(left_hind[0]), int(left_hind[-1]) + 1)
+    phase = sp.stretch_phase(uneven, int(left_hind[0]), int(left_hind[-1]) + 1)
     frames_per_stride = fps / LAB.stride_frequency
     assert np.abs(phase[left_hind] - np.arange(left_hind.size)).max() * frames_per_stride < 0.15
 
@@ -330,14 +332,14 @@ def test_a_paw_that_keeps_no_steady_stride_bends_the_phase_of_a_stretch_little()
 def phase_of(dog, **walk):
     motion = sy.walk(dog, **walk)
     skeleton = sk.canine(dog.proportions)
-    return motion, st.stride_phase(ff.find_footfalls(ff.paw_tips(skeleton, motion), motion.fps))
+    return motion, sp.stride_phase(ff.find_footfalls(ff.paw_tips(skeleton, motion), motion.fps))
 
 
 def test_sources_are_cut_to_the_phases_where_the_target_starts_and_ends():
     _, target = phase_of(sy.breed("german_shepherd"), strides=2.6, phase=0.3)
     _, a = phase_of(LAB, strides=4.0, phase=0.65)
     _, a2 = phase_of(replace(LAB, stride_frequency=0.8), strides=3.5, phase=0.1)
-    b_range, segments, notes = st.match_ranges(target, {"A": a, "A'": a2})
+    b_range, segments, notes = pr.match_ranges(target, {"A": a, "A'": a2})
     assert b_range == (0, len(target))
     span = target[-1] - target[0]
     for name, phase in (("A", a), ("A'", a2)):
@@ -351,7 +353,7 @@ def test_sources_are_cut_to_the_phases_where_the_target_starts_and_ends():
 def test_a_short_source_repeats_whole_strides_or_is_refused():
     _, target = phase_of(LAB, strides=3.0, phase=0.5)
     motion, short = phase_of(LAB, strides=2.2, phase=0.2)
-    _, segments, notes = st.match_ranges(target, {"A": short})
+    _, segments, notes = pr.match_ranges(target, {"A": short})
     pieces = segments["A"]
     assert len(pieces) >= 2
     assert fpat.circular(short[pieces[0][0]] - target[0]) < 0.02
@@ -360,12 +362,12 @@ def test_a_short_source_repeats_whole_strides_or_is_refused():
     frames = np.concatenate([np.arange(a, b) for a, b in pieces])
     assert len(frames) == pytest.approx(len(target), abs=2)
     assert any("repeated" in note for note in notes)
-    joined = st.take(motion, pieces)
+    joined = pr.take(motion, pieces)
     assert joined.frames == len(frames)
     step = np.diff(joined.curve("pelvis.loc_x"))
     assert step.max() < 2 * step.mean()  # travel continues across the join
     with pytest.raises(GaitAnalogyError, match="A holds 1.[0-9]+ strides .* B spans 2.9"):
-        st.match_ranges(target, {"A": short}, repeat=False)
+        pr.match_ranges(target, {"A": short}, repeat=False)
 
 
 def test_the_stride_phase_of_repeated_strides_counts_on_across_the_joins():
@@ -374,8 +376,8 @@ def test_the_stride_phase_of_repeated_strides_counts_on_across_the_joins():
     joins."""
     _, target = phase_of(LAB, strides=3.0, phase=0.5)
     _, short = phase_of(LAB, strides=2.2, phase=0.2)
-    _, segments, _ = st.match_ranges(target, {"A": short})
-    phase = st.joined_phase(short, segments["A"])
+    _, segments, _ = pr.match_ranges(target, {"A": short})
+    phase = sp.joined_phase(short, segments["A"])
     assert phase.size == sum(b - a for a, b in segments["A"])
     step = np.median(np.diff(short))
     assert np.all(np.abs(np.diff(phase) - step) < 1.5 * step)  # no stride lost or gained
@@ -385,13 +387,13 @@ def test_the_stride_phase_of_repeated_strides_counts_on_across_the_joins():
 def test_a_target_range_chosen_by_the_user():
     _, target = phase_of(LAB, strides=3.0)
     _, a = phase_of(LAB, strides=3.0, phase=0.5)
-    b_range, segments, _ = st.match_ranges(target, {"A": a}, target_range=(30, 120))
+    b_range, segments, _ = pr.match_ranges(target, {"A": a}, target_range=(30, 120))
     assert b_range == (30, 120)
     [(start, stop)] = segments["A"]
     assert fpat.circular(a[start] - target[30]) < 0.02
     assert stop - start == pytest.approx(90, abs=1)
     with pytest.raises(GaitAnalogyError, match="frame range 120..30"):
-        st.match_ranges(target, {"A": a}, target_range=(120, 30))
+        pr.match_ranges(target, {"A": a}, target_range=(120, 30))
 
 
 def test_bone_tails_become_the_chain_ends():
@@ -407,13 +409,13 @@ def test_stride_phase_of_a_motion_with_one_or_no_reference_touchdown():
     fps = 60.0
     footfalls = ff.find_footfalls(tips(LAB, strides=1.3, fps=fps, phase=0.5), fps)
     assert footfalls.touchdowns("LH").size == 1
-    phase = st.stride_phase(footfalls)
+    phase = sp.stride_phase(footfalls)
     assert phase[-1] - phase[0] == pytest.approx((footfalls.frames - 1) / fps, abs=0.03)
     assert fpat.circular(phase[0] - 0.5) < 0.02
     contact = footfalls.contact.copy()
     contact[:, 0] = True  # the left hind never lifts
     with pytest.raises(GaitAnalogyError, match="left hind paw never touches down"):
-        st.stride_phase(st.Footfalls(contact, fps))
+        sp.stride_phase(st.Footfalls(contact, fps))
 
 
 def test_synthetic_footfall_patterns_are_checked():
