@@ -73,8 +73,12 @@ def test_standard_of_noisy_captures_is_their_clean_mean(labrador):
 
 
 def test_the_core_never_imports_bpy():
-    code = ("import sys; import gait_analogy.analogy.transfer, gait_analogy.gait.strides, "
-            "gait_analogy.analogy.standard; print('bpy' in sys.modules)")
+    """Every module of every sub-package of the core, imported in a fresh Python."""
+    code = ("import importlib, pkgutil, sys, gait_analogy as core\n"
+            "names = [m.name for m in pkgutil.walk_packages(core.__path__, 'gait_analogy.')]\n"
+            "for name in names: importlib.import_module(name)\n"
+            "print(len(names), 'bpy' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
                          text=True, check=True)
-    assert out.stdout.strip() == "False"
+    count, bpy_loaded = out.stdout.split()
+    assert int(count) >= 40 and bpy_loaded == "False"
