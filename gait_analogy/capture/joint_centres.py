@@ -17,7 +17,7 @@ The rules, each with its source:
   and the front toe tip from LFDIG with the front paw width.
 - Hip and shoulder from the pelvic and scapular markers (:func:`paired_centres`): medial of
   the greater trochanter (GRTRO) and acromion (ACRO) markers by a fixed fraction
-  (``markers.PAIRED_CENTRE_FRACTION``, this project's assumption, the regression idea of
+  (``protocol.PAIRED_CENTRE_FRACTION``, this project's assumption, the regression idea of
   Davis et al. 1991) of the distance between the left and right markers, first along the
   line between them, then, once the segment frames are known, along the thigh's and the
   scapula's lateral axes (which stays right when the limb is abducted); then held rigid in
@@ -319,7 +319,7 @@ def refine_frames(rotations: dict, centres: dict, markers: dict) -> dict:
     calibration, Soderkvist & Wedin 1993 least-squares fit).
 
     The points of a segment are its joint centre, its child centres and end site, and the
-    markers it carries (``markers.segment_of``). Their positions in the segment's frame are
+    markers it carries (``protocol.segment_of``). Their positions in the segment's frame are
     calibrated as medians over the trial with ``rotations``; each frame's rotation is then the
     rigid fit of those positions to the points, which averages the noise of every marker
     instead of resting on one. Segments with fewer than 3 points keep their rotation.

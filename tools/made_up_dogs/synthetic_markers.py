@@ -1,6 +1,6 @@
 """Sample captures of the made-up dogs: the appendix-B markers on their skin, as C3D + JSON.
 
-Each marker moves with its segment (``markers.skin_layout``), plus soft-tissue movement over
+Each marker moves with its segment (``protocol.skin_layout``), plus soft-tissue movement over
 the bone (``soft_tissue``: driven by the joints' angles, a ringing after each footfall, a part
 that repeats in no stride and where the marker was stuck this session; larger on muscle
 bellies than on bony landmarks), plus Gaussian measurement noise, with a few short gaps where
