@@ -139,8 +139,9 @@ STAGES = (  # (label, module file, functions) of the product's synthesis
     ("pose space there (pose_space._to_pose_space)", "pose_space.py", ("_to_pose_space",)),
     ("pose space references (pose_space._reference)", "pose_space.py", ("_reference",)),
     ("pose space back (pose_space.from_pose_space)", "pose_space.py", ("from_pose_space",)),
-    ("a(t), b(t) fits (analogy.fit)", "analogy.py", ("fit",)),
-    ("pose change over strides (change_over_strides)", "analogy.py", ("change_over_strides",)),
+    ("a(t), b(t) fits (transfer.fit)", "analogy/transfer.py", ("fit",)),
+    ("pose change over strides (change_over_strides)", "analogy/transfer.py",
+     ("change_over_strides",)),
     ("analysis space (motion.analysed_together)", "motion.py", ("analysed_together",)),
 )
 
