@@ -12,15 +12,17 @@ import numpy as np
 from ..errors import GaitAnalogyError
 from . import joint_angles as ja
 from . import metrics, symmetry
-from . import strides as st
+from .footfall_patterns import footfall_pattern
+from .footfalls import Footfalls, find_footfalls
 from .landmarks import body_axis, find_trunk, head_and_pelvis
+from .paws import PAW_LABELS
 
 FILM_PHASES = 8  # stick figures per stride
 DIAGRAM_STRIDES = 2  # strides in the footfall diagram
 
 
 def analyse_motion(role: str, name: str, positions: np.ndarray, parents, paws: dict,
-                   fps: float, *, frames_used: tuple, footfalls: st.Footfalls | None = None,
+                   fps: float, *, frames_used: tuple, footfalls: Footfalls | None = None,
                    head: np.ndarray | None = None, pelvis: np.ndarray | None = None,
                    extra: dict | None = None) -> dict:
     """The report entry of one motion.
@@ -48,16 +50,16 @@ def analyse_motion(role: str, name: str, positions: np.ndarray, parents, paws: d
         More entries for the report (e.g. ``range_of_motion`` of rotation DOFs).
     """
     positions = np.asarray(positions, dtype=np.float64)
-    tips = positions[:, [paws[label] for label in st.PAW_LABELS]]
+    tips = positions[:, [paws[label] for label in PAW_LABELS]]
     if footfalls is None:
-        footfalls = st.find_footfalls(tips, fps)
+        footfalls = find_footfalls(tips, fps)
     trunk = find_trunk(parents, positions, paws)
     if head is None or pelvis is None:
         head, pelvis = head_and_pelvis(parents, positions, paws)
     axis = body_axis(positions[:, trunk.pelvis], positions[:, trunk.thorax])
     figures = metrics.gait_figures(tips, fps, footfalls, body=pelvis)
     try:
-        symmetric = st.footfall_pattern(footfalls).symmetric
+        symmetric = footfall_pattern(footfalls).symmetric
     except GaitAnalogyError:
         symmetric = False
     angles = ja.sagittal_angles(positions, ja.major_joints(parents, paws, trunk), trunk)
@@ -76,7 +78,7 @@ def analyse_motion(role: str, name: str, positions: np.ndarray, parents, paws: d
     }
 
 
-def footfall_diagram(footfalls: st.Footfalls, strides: int = DIAGRAM_STRIDES) -> dict:
+def footfall_diagram(footfalls: Footfalls, strides: int = DIAGRAM_STRIDES) -> dict:
     """Each paw's stances over ``strides`` strides from a left hind touchdown, as
     ``[start, end]`` in percent of the stride (0..100 * strides): ``{"start_frame",
     "stride_s", "strides", "stances_percent": {paw: [[start, end], ...]}}``; None where the
@@ -92,7 +94,7 @@ def footfall_diagram(footfalls: st.Footfalls, strides: int = DIAGRAM_STRIDES) ->
     start = float(fits[0]) if fits.size else max(float(down[-1]) - wanted, 0.0)
     span = 100.0 * min(wanted, footfalls.frames - 1 - start) / period
     stances = {}
-    for paw in st.PAW_LABELS:
+    for paw in PAW_LABELS:
         bars = []
         for a, b in footfalls.stances(paw):
             a, b = 100.0 * (a - start) / period, 100.0 * (b - start) / period
@@ -103,7 +105,7 @@ def footfall_diagram(footfalls: st.Footfalls, strides: int = DIAGRAM_STRIDES) ->
             "strides": float(span / 100.0), "stances_percent": stances}
 
 
-def stick_figure(positions: np.ndarray, parents, footfalls: st.Footfalls, axis: np.ndarray,
+def stick_figure(positions: np.ndarray, parents, footfalls: Footfalls, axis: np.ndarray,
                  pelvis: np.ndarray, phases: int = FILM_PHASES) -> dict:
     """The skeleton seen from its left side at ``phases`` even phases of its first complete
     left hind stride: ``{"phases_percent", "frames", "parents", "points_m": (phases, points, 2)

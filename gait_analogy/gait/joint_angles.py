@@ -13,7 +13,7 @@ import numpy as np
 
 from ..errors import GaitAnalogyError
 from . import paws as pw
-from . import strides as st
+from .footfalls import Footfalls
 from .landmarks import Trunk, body_axis
 
 JOINTS = ("hip", "stifle", "hock", "shoulder", "elbow", "carpus")
@@ -86,7 +86,7 @@ def cycles(curve: np.ndarray, touchdowns: np.ndarray, samples: int = CYCLE_SAMPL
     return out
 
 
-def gait_cycle_summary(angles: dict, footfalls: st.Footfalls) -> dict:
+def gait_cycle_summary(angles: dict, footfalls: Footfalls) -> dict:
     """Per joint: ``{"paw", "strides", "mean_deg" (101,), "sd_deg" (101,), "min_deg",
     "max_deg", "range_deg"}`` over the complete strides of its limb's paw; the range is that of
     the mean cycle (None without a complete stride)."""

@@ -17,7 +17,8 @@ a lameness on the left.
 
 import numpy as np
 
-from . import strides as st
+from .footfalls import Footfalls
+from .paws import PAW_LABELS
 
 PAIRS = {"hind": ("LH", "RH"), "fore": ("LF", "RF")}
 
@@ -31,7 +32,7 @@ def symmetry_index(left, right):
     return None if mean == 0 else float(100.0 * (left - right) / mean)
 
 
-def stance_times(footfalls: st.Footfalls, paw: str) -> np.ndarray:
+def stance_times(footfalls: Footfalls, paw: str) -> np.ndarray:
     """Durations (s) of the paw's stances that begin and end inside the motion."""
     return np.array([(stop - start) / footfalls.fps for start, stop in footfalls.stances(paw)
                      if start > 0 and stop < footfalls.frames])
@@ -42,7 +43,7 @@ def _next_after(times, frame):
     return int(later[0]) if later.size else None
 
 
-def steps(footfalls: st.Footfalls, paw: str, other: str) -> list:
+def steps(footfalls: Footfalls, paw: str, other: str) -> list:
     """``(other's touchdown, paw's next touchdown)`` frame pairs: the steps that end on ``paw``,
     each taken before ``other`` lands again."""
     mine, theirs = footfalls.touchdowns(paw), footfalls.touchdowns(other)
@@ -60,7 +61,7 @@ def _mean(values):
     return float(values.mean()) if values.size else None
 
 
-def pair_symmetry(footfalls: st.Footfalls, paw_tips: np.ndarray, axis: np.ndarray) -> dict:
+def pair_symmetry(footfalls: Footfalls, paw_tips: np.ndarray, axis: np.ndarray) -> dict:
     """Stance time, step time and step length of each pair, left, right and their SI.
 
     ``paw_tips`` (frames, 4, 3) metres, LH, LF, RH, RF; ``axis`` (frames, 3) the unit
@@ -77,7 +78,7 @@ def pair_symmetry(footfalls: st.Footfalls, paw_tips: np.ndarray, axis: np.ndarra
         times, lengths = {}, {}
         for side, paw, other in (("left", left, right), ("right", right, left)):
             found = steps(footfalls, paw, other)
-            p, o = st.PAW_LABELS.index(paw), st.PAW_LABELS.index(other)
+            p, o = PAW_LABELS.index(paw), PAW_LABELS.index(other)
             times[side] = _mean([(end - start) / footfalls.fps for start, end in found])
             lengths[side] = _mean([float((tips[end, p] - tips[start, o]) @ axis[end])
                                    for start, end in found])
@@ -103,7 +104,7 @@ def range_of_motion_symmetry(cycle_summary: dict) -> dict:
     return result
 
 
-def vertical_asymmetry(height: np.ndarray, footfalls: st.Footfalls, left: str,
+def vertical_asymmetry(height: np.ndarray, footfalls: Footfalls, left: str,
                        right: str) -> dict:
     """MinDiff and MaxDiff (mm) of a height curve (frames,) in metres, per stride of ``left``
     split at ``right``'s touchdown, and their means: ``{"strides", "min_diff_mm",
@@ -133,7 +134,7 @@ def vertical_asymmetry(height: np.ndarray, footfalls: st.Footfalls, left: str,
     }
 
 
-def gait_symmetry(footfalls: st.Footfalls, paw_tips: np.ndarray, axis: np.ndarray,
+def gait_symmetry(footfalls: Footfalls, paw_tips: np.ndarray, axis: np.ndarray,
                   cycle_summary: dict, *, head: np.ndarray, pelvis: np.ndarray,
                   symmetric: bool) -> dict:
     """The symmetry of one motion: ``{"pairs": pair_symmetry, "range_of_motion":
