@@ -47,11 +47,10 @@ import functools
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.linalg import solveh_banded
 
 from . import body_turns, cut_ends, limb_rhythm, pose_space, timewarp
 from .errors import GaitAnalogyError
-from .frame_curves import gaussian_smooth
+from .frame_curves import gaussian_smooth, solve_tridiagonal
 from .motion import Motion, analysed_together, from_analysis_space, moved, root_rotation_columns
 
 REFERENCE_FPS = 60.0
@@ -153,33 +152,30 @@ def scale_share(healthy: np.ndarray, affected: np.ndarray, /) -> np.ndarray:
 def _smooth(y, w):
     """argmin_b ||b - y||^2 + w ||D b||^2 for each column of y (frames, k)."""
     n = y.shape[0]
-    band = np.zeros((2, n))
-    band[1] = 1.0 + w * np.r_[1.0, np.full(n - 2, 2.0), 1.0]
-    band[0, 1:] = -w
-    return solveh_banded(band, y, check_finite=False) if y.shape[1] else y.copy()
+    if not y.shape[1]:
+        return y.copy()
+    diagonal = 1.0 + w * np.r_[1.0, np.full(n - 2, 2.0), 1.0]
+    return solve_tridiagonal(np.full(n - 1, -w), diagonal, np.full(n - 1, -w), y)
 
 
 def _solve(x, y, wa, wb):
-    """Banded solve of the normal equations for all DOFs; x, y (frames, dofs) -> a, b."""
+    """The normal equations of every DOF solved at once; x, y (frames, dofs) -> a, b.
+
+    Per frame i the unknowns (a_i, b_i) of each DOF are a block of two, coupled to the next
+    frame's by the smoothness weights: a block-tridiagonal system per DOF.
+    """
     n, dofs = x.shape
-    # Unknowns interleaved as (a0, b0, a1, b1, ...); upper band storage, bandwidth 2.
     second = np.ones(n)
     second[1:-1] = 2.0  # diagonal of D^T D
-    a_out, b_out = np.empty((n, dofs)), np.empty((n, dofs))
-    for d in range(dofs):
-        xd, yd = x[:, d], y[:, d]
-        band = np.zeros((3, 2 * n))
-        band[2, 0::2] = xd**2 + wa * second + _PRIOR_A
-        band[2, 1::2] = 1.0 + wb * second
-        band[1, 1::2] = xd  # a_i -- b_i
-        band[0, 2::2] = -wa  # a_i -- a_{i+1}
-        band[0, 3::2] = -wb  # b_i -- b_{i+1}
-        rhs = np.empty(2 * n)
-        rhs[0::2] = xd * yd + _PRIOR_A
-        rhs[1::2] = yd
-        solution = solveh_banded(band, rhs, check_finite=False)
-        a_out[:, d], b_out[:, d] = solution[0::2], solution[1::2]
-    return a_out, b_out
+    diagonal = np.empty((n, dofs, 2, 2))
+    diagonal[..., 0, 0] = x**2 + (wa * second + _PRIOR_A)[:, None]
+    diagonal[..., 0, 1] = diagonal[..., 1, 0] = x
+    diagonal[..., 1, 1] = (1.0 + wb * second)[:, None]
+    beside = np.zeros((n - 1, dofs, 2, 2))  # a_i -- a_{i+1} and b_i -- b_{i+1}
+    beside[..., 0, 0], beside[..., 1, 1] = -wa, -wb
+    rhs = np.stack([x * y + _PRIOR_A, y], axis=-1)[..., None]
+    solution = solve_tridiagonal(beside, diagonal, beside, rhs)[..., 0]
+    return solution[..., 0], solution[..., 1]
 
 
 @dataclass(frozen=True)

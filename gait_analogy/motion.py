@@ -21,7 +21,6 @@ Conventions used throughout the core:
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from . import quaternions
 from . import skeleton as sk
@@ -205,10 +204,10 @@ def heading(motion: Motion) -> float:
     columns = root_rotation_columns(motion)
     if path == 0 or columns is None:
         return 0.0
-    root = sk.rotations_from_euler(motion.values[:, columns])
+    root = sk.quaternions_from_euler(motion.values[:, columns])
     velocity = np.column_stack([steps, np.zeros(len(steps))])
-    forward_in_root = root[:-1].inv().apply(velocity).sum(axis=0)
-    facing = root.apply(forward_in_root).sum(axis=0)
+    forward_in_root = quaternions.rotate(quaternions.inverse(root[:-1]), velocity).sum(axis=0)
+    facing = quaternions.rotate(root, forward_in_root).sum(axis=0)
     return float(np.arctan2(facing[1], facing[0]))
 
 
@@ -217,9 +216,9 @@ def _turned_root(motion: Motion, values: np.ndarray, angle: float) -> None:
     columns = root_rotation_columns(motion)
     if columns is None or angle == 0.0:
         return
-    turn = Rotation.from_rotvec([0.0, 0.0, angle])
-    values[:, columns] = sk.euler_from_rotations(
-        quaternions.compose(turn, sk.rotations_from_euler(values[:, columns])))
+    turn = quaternions.about_axis("z", [angle])
+    values[:, columns] = sk.euler_from_quaternions(
+        quaternions.product(turn, sk.quaternions_from_euler(values[:, columns])))
 
 
 def to_analysis_space(motion: Motion) -> tuple:

@@ -29,7 +29,6 @@ the condition changed shows as a change of v; B has its own.
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from . import quaternions
 from . import skeleton as sk
@@ -41,8 +40,8 @@ class Reference:
     """A subject's mean pose: per joint the mean rotation and the mean body-frame orientation."""
 
     joints: tuple
-    mean: dict  # joint -> Rotation (single)
-    body: dict  # joint -> Rotation (single)
+    mean: dict  # joint -> unit quaternion (4,), scalar last
+    body: dict  # joint -> unit quaternion (4,), scalar last
 
 
 def joints_of(motion: Motion) -> tuple:
@@ -87,8 +86,8 @@ def _reference(motion, local):
     """:func:`reference` from the joints' rotations, ``local`` (joint -> (frames, 4))."""
     world = _world(motion, local)
     return Reference(joints=tuple(local),
-                     mean={j: Rotation.from_quat(local[j]).mean() for j in local},
-                     body={j: Rotation.from_quat(world[j]).mean() for j in local})
+                     mean={j: quaternions.mean(local[j]) for j in local},
+                     body={j: quaternions.mean(world[j]) for j in local})
 
 
 def to_own_pose_space(motion: Motion) -> tuple:
@@ -117,10 +116,10 @@ def _to_pose_space(motion, ref, local):
     values[:, travel] = _distance(values[:, travel], motion.fps)
     for joint in ref.joints:
         rotations = local[joint] if joint in local else _quaternions(motion, joint)
-        deviation = quaternions.product(ref.mean[joint].inv().as_quat(), rotations)
+        deviation = quaternions.product(quaternions.inverse(ref.mean[joint]), rotations)
         vector = _continuous(quaternions.rotation_vectors(deviation))
         columns = [motion.index(f"{joint}.rot_{axis}") for axis in "xyz"]
-        values[:, columns] = np.degrees(ref.body[joint].apply(vector))
+        values[:, columns] = np.degrees(quaternions.rotate(ref.body[joint], vector))
     return motion.with_values(values)
 
 
@@ -132,9 +131,10 @@ def from_pose_space(motion: Motion, ref: Reference) -> Motion:
     values[:, travel] = _speed(distance, motion.fps)
     for joint in ref.joints:
         columns = [motion.index(f"{joint}.rot_{axis}") for axis in "xyz"]
-        vector = ref.body[joint].inv().apply(np.radians(values[:, columns]))
-        values[:, columns] = sk.euler_from_rotations(Rotation.from_quat(quaternions.product(
-            ref.mean[joint].as_quat(), quaternions.from_rotation_vectors(vector))))
+        vector = quaternions.rotate(quaternions.inverse(ref.body[joint]),
+                                    np.radians(values[:, columns]))
+        values[:, columns] = sk.euler_from_quaternions(quaternions.product(
+            ref.mean[joint], quaternions.from_rotation_vectors(vector)))
     return motion.with_values(values)
 
 

@@ -1,13 +1,17 @@
 """Unit quaternions over many frames at once, as numpy arrays in scipy's (x, y, z, w) order.
 
 scipy's ``Rotation`` takes milliseconds per call for some operations on 10,000 rotations
-(products, ``from_euler``, ``as_rotvec``), which a long capture pays per joint; these are the
-same operations elementwise in numpy. Shapes: (n, 4) or (4,) quaternions, broadcast as numpy
-does; angles in radians.
+(products, ``from_euler``, ``as_rotvec``), which a long capture pays per joint, and importing
+it takes about 0.14 s (with scipy.linalg); these are the same operations elementwise in numpy,
+to rounding. Shapes: (n, 4) or (4,) quaternions, broadcast as numpy does; angles in radians.
 """
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-from scipy.spatial.transform import Rotation
+
+if TYPE_CHECKING:
+    from scipy.spatial.transform import Rotation
 
 _AXES = "xyz"
 
@@ -110,6 +114,69 @@ def matrices(quat):
     return out
 
 
-def compose(a: Rotation, b: Rotation) -> Rotation:
+def to_euler(order, quat):
+    """Euler angles (n, 3) in radians, each within [-pi, pi], of unit quaternions (n, 4) about
+    fixed axes (extrinsic; ``order`` of three different axes, as scipy's lower-case
+    ``order`` such as "zxy"): undoes :func:`from_euler` as scipy's ``as_euler`` does
+    (Bernardes and Viollet's method), the third angle 0 where the second is within 1e-7 of
+    0 or pi (gimbal lock)."""
+    i, j, k = (_AXES.index(axis) for axis in order)
+    sign = (i - j) * (j - k) * (k - i) // 2
+    q = _components(quat)
+    a, b = q[3] - q[j], q[i] + q[k] * sign
+    c, d = q[j] + q[3], q[k] * sign - q[i]
+    half_sum, half_diff = np.arctan2(b, a), np.arctan2(d, c)
+    middle = 2 * np.arctan2(np.hypot(c, d), np.hypot(a, b))
+    near_zero, near_half = np.abs(middle) <= 1e-7, np.abs(middle - np.pi) <= 1e-7
+    regular = ~(near_zero | near_half)
+    first = np.where(regular, half_sum - half_diff,
+                     np.where(near_zero, 2 * half_sum, -2 * half_diff))
+    third = np.where(regular, half_sum + half_diff, 0.0) * sign
+    angles = np.stack([first, middle - np.pi / 2, third], axis=-1)
+    return (angles + np.pi) % (2 * np.pi) - np.pi
+
+
+def rotate(quat, vectors):
+    """``vectors`` (..., 3) turned by unit quaternions (..., 4), as scipy's ``apply``."""
+    return np.einsum("...ij,...j->...i", matrices(quat), vectors)
+
+
+def mean(quat):
+    """The mean rotation (4,) of quaternions (n, 4), as scipy's ``Rotation.mean``: the
+    eigenvector of the largest eigenvalue of their mean outer product (its sign is either)."""
+    quat = np.asarray(quat, dtype=np.float64)
+    quat = quat / np.linalg.norm(quat, axis=-1, keepdims=True)
+    return np.linalg.eigh(quat.T @ quat / len(quat))[1][:, -1]
+
+
+def from_matrices(matrix):
+    """Unit quaternions (..., 4) of rotation matrices (..., 3, 3), as scipy's
+    ``from_matrix``: a matrix not orthogonal to 1e-12 (float32 data, say) is first replaced
+    by the nearest orthogonal one."""
+    matrix = np.array(matrix, dtype=np.float64)
+    crooked = ~np.all(np.isclose(matrix @ np.swapaxes(matrix, -1, -2), np.eye(3), rtol=0,
+                                 atol=1e-12), axis=(-2, -1))
+    if np.any(crooked):
+        u, _, vt = np.linalg.svd(matrix[crooked])
+        matrix[crooked] = u @ vt
+    m = matrix
+    trace = m[..., 0, 0] + m[..., 1, 1] + m[..., 2, 2]
+    cases = np.stack([  # Shepperd's four ways, the one of the largest of its terms taken
+        [1 - trace + 2 * m[..., 0, 0], m[..., 1, 0] + m[..., 0, 1],
+         m[..., 2, 0] + m[..., 0, 2], m[..., 2, 1] - m[..., 1, 2]],
+        [m[..., 1, 0] + m[..., 0, 1], 1 - trace + 2 * m[..., 1, 1],
+         m[..., 2, 1] + m[..., 1, 2], m[..., 0, 2] - m[..., 2, 0]],
+        [m[..., 2, 0] + m[..., 0, 2], m[..., 2, 1] + m[..., 1, 2],
+         1 - trace + 2 * m[..., 2, 2], m[..., 1, 0] - m[..., 0, 1]],
+        [m[..., 2, 1] - m[..., 1, 2], m[..., 0, 2] - m[..., 2, 0],
+         m[..., 1, 0] - m[..., 0, 1], 1 + trace]])  # (case, component, ...)
+    choice = np.argmax(np.stack([m[..., 0, 0], m[..., 1, 1], m[..., 2, 2], trace]), axis=0)
+    quat = np.moveaxis(np.take_along_axis(cases, choice[None, None], axis=0)[0], 0, -1)
+    return quat / np.linalg.norm(quat, axis=-1, keepdims=True)
+
+
+def compose(a: "Rotation", b: "Rotation") -> "Rotation":
     """``a * b`` of scipy rotations (one or many each), by :func:`product`."""
+    from scipy.spatial.transform import Rotation
+
     return Rotation.from_quat(product(a.as_quat(), b.as_quat()))

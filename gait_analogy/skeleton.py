@@ -17,12 +17,13 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from . import quaternions
 from .errors import GaitAnalogyError
 
 if TYPE_CHECKING:
+    from scipy.spatial.transform import Rotation
+
     from .motion import Motion
 
 EULER_ORDER = "zxy"  # extrinsic Z, X, then Y == Blender's 'ZXY' mode; X (abduction) in the middle
@@ -32,8 +33,10 @@ SIDES = ("L", "R")
 PAWS = ("rear_paw_L", "front_paw_L", "rear_paw_R", "front_paw_R")
 
 
-def rotations_from_euler(angles: np.ndarray) -> Rotation:
+def rotations_from_euler(angles: np.ndarray) -> "Rotation":
     """Rotations from Euler angles (frames, 3) in degrees, columns rot_x, rot_y, rot_z."""
+    from scipy.spatial.transform import Rotation  # here: the synthesis needs no Rotation
+
     return Rotation.from_quat(quaternions_from_euler(angles))
 
 
@@ -44,9 +47,16 @@ def quaternions_from_euler(angles: np.ndarray) -> np.ndarray:
     return quaternions.from_euler(EULER_ORDER, radians)
 
 
-def euler_from_rotations(rotations: Rotation) -> np.ndarray:
+def euler_from_rotations(rotations: "Rotation") -> np.ndarray:
     """Continuous Euler angles (frames, 3) in degrees, columns rot_x, rot_y, rot_z."""
-    return unwrap_degrees(rotations.as_euler(EULER_ORDER, degrees=True)[:, _ORDER_TO_XYZ])
+    return euler_from_quaternions(rotations.as_quat())
+
+
+def euler_from_quaternions(quat: np.ndarray) -> np.ndarray:
+    """:func:`euler_from_rotations` of unit quaternions (frames, 4), scalar last (undoes
+    :func:`quaternions_from_euler`)."""
+    radians = quaternions.to_euler(EULER_ORDER, quat)
+    return unwrap_degrees(np.degrees(radians)[:, _ORDER_TO_XYZ])
 
 
 def unwrap_degrees(angles: np.ndarray) -> np.ndarray:

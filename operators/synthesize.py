@@ -53,7 +53,7 @@ class GAIT_OT_synthesize(bpy.types.Operator):
     @all_or_nothing
     def execute(self, context):
         from ..gait_analogy.analogy import Weights
-        from ..scene import synthesis
+        from ..scene import blas_threads, synthesis
 
         if self.from_panel:
             settings = context.scene.gait_analogy
@@ -65,14 +65,15 @@ class GAIT_OT_synthesize(bpy.types.Operator):
         window = context.window_manager
         window.progress_begin(0, 1)
         try:
-            results = synthesis.synthesize(
-                context, names,
-                ranges={role: tuple(getattr(settings, f"{role}_range")) for role in ROLES},
-                standards={"healthy": settings.standard_healthy,
-                           "affected": settings.standard_affected},
-                weights=Weights(settings.wa, settings.wb), max_slope=settings.max_slope,
-                paws=settings.paws, report=notes.append,
-                progress=lambda done, total: window.progress_update(done / total))
+            with blas_threads.one_thread():  # see scene/blas_threads.py
+                results = synthesis.synthesize(
+                    context, names,
+                    ranges={role: tuple(getattr(settings, f"{role}_range")) for role in ROLES},
+                    standards={"healthy": settings.standard_healthy,
+                               "affected": settings.standard_affected},
+                    weights=Weights(settings.wa, settings.wb), max_slope=settings.max_slope,
+                    paws=settings.paws, report=notes.append,
+                    progress=lambda done, total: window.progress_update(done / total))
         finally:
             window.progress_end()
         for note in dict.fromkeys(notes):

@@ -12,7 +12,6 @@ keys quaternions, which never flip or lock.
 import bpy
 import numpy as np
 from mathutils import Matrix, Vector
-from scipy.spatial.transform import Rotation
 
 from ..gait_analogy import quaternions
 from ..gait_analogy import skeleton as sk
@@ -172,9 +171,9 @@ def read_motion(obj, frame_start=None, frame_end=None, *, sampled=None):
     for bone_name, frame in bone_rest_frames(obj).items():
         basis = pose_arrays.basis_quaternions(obj.pose.bones[bone_name], curves, frames,
                                               sampled)
-        rest = Rotation.from_matrix(frame).as_quat()
+        rest = quaternions.from_matrices(frame)
         turned = quaternions.change_of_frame(rest, basis)  # R_j = B_j basis_j B_j^-1
-        columns.append(sk.euler_from_rotations(Rotation.from_quat(turned)))
+        columns.append(sk.euler_from_quaternions(turned))
         names += [f"{bone_name}.rot_{axis}" for axis in "xyz"]
     values = np.concatenate(columns, axis=1)
     return Motion(values, tuple(names), fps=frame_rate(obj), root=root.name,
@@ -196,10 +195,10 @@ def write_motion(obj, motion, action_name, first):
             continue
         pose_bone = obj.pose.bones[bone.name]
         pose_bone.rotation_mode = "QUATERNION"
-        rest = Rotation.from_matrix(frames_of[bone.name]).as_quat()
+        rest = quaternions.from_matrices(frames_of[bone.name])
         angles = np.stack([motion.curve(f"{bone.name}.rot_{a}") for a in "xyz"], axis=1)
         quat = quaternions.change_of_frame(quaternions.inverse(rest),
-                                           sk.rotations_from_euler(angles).as_quat())
+                                           sk.quaternions_from_euler(angles))
         quat = _continuous_quaternions(quat)[:, [3, 0, 1, 2]]
         path = pose_bone.path_from_id("rotation_quaternion")
         for index in range(4):

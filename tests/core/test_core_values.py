@@ -6,7 +6,10 @@ scale only where a scale explains it (``analogy.SCALE_SHARE``, issue 11), PRODUC
 began to start with B's first frame wherever A''s rhythm puts it (issue 11), and PRODUCT when
 the change began to be carried as what changes over strides and what repeats in every stride
 (``analogy.change_over_strides``, issue 11), again after the root's rotation change was moved
-to B's phase of the stride (``analogy.root_turns_at_phase``, issue 11)."""
+to B's phase of the stride (``analogy.root_turns_at_phase``, issue 11). The syntheses are
+compared at 1e-6 since the fit's banded systems are solved by cyclic reduction in numpy, not
+by LAPACK (their smoothness weights make them ill-conditioned enough that two exact solvers'
+roundings differ by up to 1e-7 here)."""
 
 import numpy as np
 import pytest
@@ -132,7 +135,7 @@ def _sampled(result):
 def _assert_same(found, expected):
     assert found["frames"] == expected["frames"]
     for key in ("motion", "a", "b", "timing"):
-        np.testing.assert_allclose(found[key], expected[key], rtol=0, atol=1e-9, err_msg=key)
+        np.testing.assert_allclose(found[key], expected[key], rtol=0, atol=1e-6, err_msg=key)
 
 
 def test_the_synthesis_by_pose_alignment_is_as_it_was(dogs):
@@ -172,8 +175,8 @@ def test_a_motion_in_its_own_pose_space_is_the_one_its_reference_gives(dogs):
     assert reference.joints == alone.joints
     for joint in reference.joints:
         for ours, theirs in ((reference.mean, alone.mean), (reference.body, alone.body)):
-            np.testing.assert_allclose(ours[joint].as_matrix(), theirs[joint].as_matrix(),
-                                       rtol=0, atol=1e-14)
+            np.testing.assert_allclose(quaternions.matrices(ours[joint]),
+                                       quaternions.matrices(theirs[joint]), rtol=0, atol=1e-14)
 
 
 def test_a_banded_alignment_is_as_it_was():

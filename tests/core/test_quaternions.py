@@ -57,3 +57,35 @@ def test_matrices_of_quaternions_of_any_length():
     rotations = Rotation.random(200, random_state=4)
     np.testing.assert_allclose(quaternions.matrices(3.0 * rotations.as_quat()),
                                rotations.as_matrix(), atol=1e-12)
+
+
+@pytest.mark.parametrize("order", ["zxy", "xyz", "zyx", "yzx", "xzy", "yxz"])
+def test_euler_angles_are_scipys_also_in_gimbal_lock(order):
+    rotations = Rotation.random(500, random_state=5)
+    np.testing.assert_allclose(quaternions.to_euler(order, rotations.as_quat()),
+                               rotations.as_euler(order), rtol=0, atol=1e-12)
+    locked = Rotation.from_euler(order, [[0.3, np.pi / 2, 0.2], [-1.0, -np.pi / 2, 0.4]])
+    with pytest.warns(UserWarning, match="Gimbal lock"):
+        expected = locked.as_euler(order)
+    np.testing.assert_allclose(quaternions.to_euler(order, locked.as_quat()), expected,
+                               rtol=0, atol=1e-12)
+    back = quaternions.from_euler(order, quaternions.to_euler(order, rotations.as_quat()))
+    np.testing.assert_allclose(_matrices(back), rotations.as_matrix(), atol=1e-12)
+
+
+def test_vectors_turned_mean_rotations_and_rotations_of_matrices_are_scipys():
+    rotations = Rotation.random(300, random_state=6)
+    vectors = RNG.normal(size=(300, 3))
+    np.testing.assert_allclose(quaternions.rotate(rotations.as_quat(), vectors),
+                               rotations.apply(vectors), atol=1e-12)
+    np.testing.assert_allclose(quaternions.rotate(rotations[0].as_quat(), vectors),
+                               rotations[0].apply(vectors), atol=1e-12)
+    near = Rotation.from_rotvec(0.3 * RNG.normal(size=(300, 3))) * rotations[0]
+    np.testing.assert_allclose(_matrices(quaternions.mean(near.as_quat())),
+                               near.mean().as_matrix(), atol=1e-12)
+    float32 = rotations.as_matrix().astype(np.float32)  # not orthogonal to 1e-12
+    np.testing.assert_allclose(quaternions.from_matrices(float32),
+                               Rotation.from_matrix(float32).as_quat(), atol=1e-12)
+    one = rotations[1].as_matrix()
+    np.testing.assert_allclose(quaternions.from_matrices(one),
+                               Rotation.from_matrix(one).as_quat(), atol=1e-12)
