@@ -116,6 +116,9 @@ def solve_tridiagonal(below, diagonal, above, rhs):
     return solved if blocks else solved.reshape(rhs.shape)
 
 
+_UNCOUPLED = 1e-20  # couplings times the inverse diagonal below this are left out
+
+
 def _inverse_blocks(blocks):
     """The inverses of 2 x 2 blocks (..., 2, 2), written out (``np.linalg.inv`` calls LAPACK
     once per block: ten times slower)."""
@@ -132,7 +135,10 @@ def _reduced(lower, diagonal, upper, rhs, times, inverted):
     ``upper[-1]`` zero, ``times`` their product with each other and with ``rhs`` and
     ``inverted`` their inverse."""
     n = diagonal.shape[0]
-    if n == 1:
+    coupling = max(float(np.abs(lower).max()), float(np.abs(upper).max()))
+    if n == 1 or coupling * float(np.abs(inverted(diagonal)).max()) < _UNCOUPLED:
+        # each level squares the couplings of a dominant diagonal: once they are below
+        # rounding the rows are apart (and going on would make them subnormal, and slow)
         return times(inverted(diagonal), rhs)
     evens, odds = (n + 1) // 2, n // 2
     inverse = inverted(diagonal[1::2])
