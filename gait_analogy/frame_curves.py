@@ -135,8 +135,8 @@ def _reduced(lower, diagonal, upper, rhs, times, inverted):
     ``upper[-1]`` zero, ``times`` their product with each other and with ``rhs`` and
     ``inverted`` their inverse."""
     n = diagonal.shape[0]
-    coupling = max(float(np.abs(lower).max()), float(np.abs(upper).max()))
-    if n == 1 or coupling * float(np.abs(inverted(diagonal)).max()) < _UNCOUPLED:
+    coupling = max(np.max(np.abs(lower), initial=0.0), np.max(np.abs(upper), initial=0.0))
+    if n == 1 or coupling * np.max(np.abs(inverted(diagonal)), initial=0.0) < _UNCOUPLED:
         # each level squares the couplings of a dominant diagonal: once they are below
         # rounding the rows are apart (and going on would make them subnormal, and slow)
         return times(inverted(diagonal), rhs)

@@ -88,3 +88,5 @@ def test_block_tridiagonal_systems_of_pairs_side_by_side():
                 dense[2 * i - 2:2 * i, 2 * i:2 * i + 2] = above[i - 1, s]
         expected = np.linalg.solve(dense, rhs[:, s].reshape(-1))
         np.testing.assert_allclose(found[:, s].reshape(-1), expected, rtol=0, atol=1e-12)
+    none = fc.solve_tridiagonal(below[:, :0], diagonal[:, :0], above[:, :0], rhs[:, :0])
+    assert none.shape == (frames, 0, 2, 1)  # no systems (a fit where no DOF keeps a(t))
