@@ -296,16 +296,17 @@ def _body_length(tips):
 
 
 def _hysteresis(height, speed, h_on, h_off, v_on, v_off):
-    """Coarse stance (frames,) bool: enter when low and slow, leave when high or fast."""
-    contact = np.zeros(height.shape, dtype=bool)
+    """Coarse stance (frames,) bool: enter when low and slow, leave when high or fast.
+
+    With ``h_on <= h_off`` and ``v_on <= v_off`` a frame cannot be both, so each frame is in
+    the state of the last frame up to it that was either (the first frame's own before any).
+    """
+    enter = (height < h_on) & (speed < v_on)
+    leave = (height > h_off) | (speed > v_off)
+    frames = np.arange(height.shape[0])
+    last = np.maximum.accumulate(np.where(enter | leave, frames, -1))
     state = height[0] < 0.5 * (h_on + h_off) and speed[0] < 0.5 * (v_on + v_off)
-    for i, (h, v) in enumerate(zip(height, speed, strict=True)):
-        if state and (h > h_off or v > v_off):
-            state = False
-        elif not state and h < h_on and v < v_on:
-            state = True
-        contact[i] = state
-    return contact
+    return np.where(last >= 0, enter[np.maximum(last, 0)], state)
 
 
 def _runs(mask):
@@ -317,7 +318,7 @@ def _runs(mask):
 
 def _refine(coarse, position, speed, tolerance, min_frames, still):
     """Stances whose ends are where the paw leaves its planted position by the tolerance
-    (``tolerance``: see :func:`_reach`).
+    (``tolerance``: see :func:`_stance_ends`).
 
     The planted position at each end of a coarse stance is where the paw was at its slowest
     frame in that third of the stance; a paw that slides while planted may drift from it at
@@ -326,49 +327,42 @@ def _refine(coarse, position, speed, tolerance, min_frames, still):
     stance and swing, in frames. Speeds within ``still`` (m/s) of a third's slowest count as
     equally slow, and the lowest of those frames is taken: a paw held still does not have its
     plant placed by differences of a micrometre.
+
+    Each stance is looked for from the previous one's lift-off (its floor) to the next coarse
+    touchdown. All stances are found at once for guessed floors, the floors then taken from
+    the lift-offs found, until they no longer change: each round makes one more stance's
+    floor right, so this ends with the floors one stance after another would give, most
+    often in the second round.
     """
     frames = coarse.shape[0]
-    refined = np.zeros(frames, dtype=bool)
-    runs = _runs(coarse)
-    floor = 0
-    for k, (start, stop) in enumerate(runs):
-        ceiling = runs[k + 1][0] if k + 1 < len(runs) else frames
-        start = max(start, floor)
-        if stop <= start:
-            continue
-        third = max(1, (stop - start) // 3)
-        first = _slowest(position, speed, start, start + third, still)
-        last = _slowest(position, speed, stop - third, stop, still)
-        drift = _length(position[last] - position[first]) / max(last - first, 1)
-        window = (position[floor:ceiling], np.arange(floor, ceiling), drift, speed[floor:ceiling])
-        # The plant: the median over a few frames from the slowest one inwards (less noisy).
-        stance, swing = min_frames
-        plant = _median_rows(position[first: min(first + stance, stop)])
-        touchdown = first - _reach(window, plant, first, -1, swing, tolerance)
-        plant = _median_rows(position[max(last + 1 - stance, start): last + 1])
-        liftoff = last + 1 + _reach(window, plant, last, 1, swing, tolerance)
-        refined[touchdown:liftoff] = True
-        floor = liftoff
-    return refined
+    runs = np.array(_runs(coarse), dtype=np.int64).reshape(-1, 2)
+    if not runs.size:
+        return np.zeros(frames, dtype=bool)
+    starts, stops = runs[:, 0], runs[:, 1]
+    ceilings = np.r_[starts[1:], frames]
+    floors = np.r_[0, np.minimum(stops[:-1], starts[1:])]  # first guess: the coarse lift-offs
+    for _ in range(len(runs)):
+        touchdowns, liftoffs, found = _stance_ends(starts, stops, ceilings, floors, position,
+                                                   speed, tolerance, min_frames, still)
+        reached = np.maximum.accumulate(np.where(found, liftoffs, 0))
+        next_floors = np.r_[0, reached[:-1]]
+        if np.array_equal(next_floors, floors):
+            break
+        floors = next_floors
+    edges = np.bincount(touchdowns[found], minlength=frames + 1) - \
+        np.bincount(liftoffs[found], minlength=frames + 1)
+    return np.cumsum(edges[:-1]) > 0
 
 
-def _length(vectors):
-    """Euclidean length over the last axis, as ``np.linalg.norm`` gives it."""
-    return np.sqrt(np.add.reduce(vectors * vectors, axis=-1))
+def _stance_ends(starts, stops, ceilings, floors, position, speed, tolerance, min_frames,
+                 still):
+    """(touchdowns, lift-offs, found) (stances,) of the coarse stances ``starts``-``stops``
+    searched between their ``floors`` and ``ceilings`` (see :func:`_refine`); found is False
+    for a stance that ends before its floor.
 
-
-def _median_rows(rows):
-    """``np.median(rows, axis=0)`` of a few rows (rows, 3), without its overhead."""
-    ordered = np.sort(rows, axis=0)
-    count = ordered.shape[0]
-    return (ordered[(count - 1) // 2] + ordered[count // 2]) / 2
-
-
-def _reach(window, plant, frame, direction, min_frames, tolerance):
-    """Frames of stance from ``frame`` outwards (``direction`` -1: earlier, 1: later) up to
-    the first where the paw is off ``plant`` by more than the tolerance.
-
-    ``tolerance`` (base m, wobble m, brisk m/s): where the tip wobbles on its plant by more
+    ``tolerance`` (base m, wobble m, brisk m/s): an end is the first frame outwards, before a
+    run of frames off the plant by more than the base tolerance as long as the shortest
+    swing (or a run touching the window's ends). Where the tip wobbles on its plant by more
     than the base tolerance (soft-tissue movement), the edge is found at the wobble and then
     moved to the nearest frame outwards where the paw's speed passes ``brisk`` (about where a
     steady tip leaves its plant by the base tolerance; a paw only leaves its plant fast): a
@@ -376,48 +370,145 @@ def _reach(window, plant, frame, direction, min_frames, tolerance):
     as the wobble takes the tip.
     """
     base, wobble, brisk = tolerance
-    i = frame - window[1][0]
-    edge = _frames_to_away(_away(window, plant, frame, max(base, wobble)), i, direction,
-                           min_frames)
-    if wobble <= base:
-        return edge
-    speeds = window[3]
-    fast = (speeds[:i][::-1] if direction < 0 else speeds[i + 1:]) > brisk
-    if edge < fast.size and fast[edge]:
-        while edge > 0 and fast[edge - 1]:
-            edge -= 1
-    else:  # a paw only leaves its plant fast
-        while edge < fast.size and not fast[edge]:
-            edge += 1
-    return edge
+    stance_frames, swing_frames = min_frames
+    begins = np.maximum(starts, floors)
+    found = stops > begins
+    begins, stops = begins[found], stops[found]
+    floors, ceilings = floors[found], ceilings[found]
+    third = np.maximum(1, (stops - begins) // 3)
+    first = _slowest(position, speed, begins, begins + third, still)
+    last = _slowest(position, speed, stops - third, stops, still)
+    drift = _length(position[last] - position[first]) / np.maximum(last - first, 1)
+    # The plant: the median over a few frames from the slowest one inwards (less noisy).
+    landed = _median_rows(position, first, np.minimum(first + stance_frames, stops))
+    lifted = _median_rows(position, np.maximum(last + 1 - stance_frames, begins), last + 1)
+    frame, window = _ranges(floors, ceilings)
+    limit = max(base, wobble)
+    before = _kept_away(_off(position, frame, window, landed, first, drift, limit), window,
+                        floors, ceilings, swing_frames)
+    after = _kept_away(_off(position, frame, window, lifted, last, drift, limit), window,
+                       floors, ceilings, swing_frames)
+    # the frame outwards where the paw is off its plant: the last before ``first``, the
+    # first after ``last`` (a window's end where there is none)
+    away_before = _last_where(before & (frame < first[window]), frame, window, floors - 1)
+    away_after = _first_where(after & (frame > last[window]), frame, window, ceilings)
+    if wobble > base:
+        fast = speed > brisk
+        away_before = _brisk_before(fast, away_before, first, floors)
+        away_after = _brisk_after(fast, away_after, last, ceilings)
+    touchdowns = np.zeros(found.size, dtype=np.int64)
+    liftoffs = np.zeros(found.size, dtype=np.int64)
+    touchdowns[found], liftoffs[found] = away_before + 1, away_after
+    return touchdowns, liftoffs, found
 
 
-def _frames_to_away(away, i, direction, min_frames):
-    """Frames from frame ``i`` of a window outwards (``direction`` -1 or 1) before the first
-    frame of a run of ``away`` (frames,) bool as long as ``min_frames``, or touching an end of
-    the window; all the frames to that end if there is none."""
-    edges = np.flatnonzero(np.diff(np.concatenate(([False], away, [False])).view(np.int8)))
-    starts, stops = edges[::2], edges[1::2]
-    kept = (stops - starts >= min_frames) | (starts == 0) | (stops == away.size)
-    if direction > 0:
-        hits = np.flatnonzero(kept & (stops > i + 1))
-        return int(max(starts[hits[0]], i + 1) - (i + 1)) if hits.size else away.size - i - 1
-    hits = np.flatnonzero(kept & (starts < i))
-    return int(i - min(stops[hits[-1]], i)) if hits.size else i
+def _ranges(begins, ends):
+    """The frames of ranges ``begins``-``ends`` (ranges,) end to end, and which range each is
+    of: (frames (total,), range index (total,))."""
+    lengths = ends - begins
+    which = np.repeat(np.arange(begins.size), lengths)
+    return begins[which] + np.arange(lengths.sum()) - np.repeat(np.cumsum(lengths) - lengths,
+                                                                lengths), which
 
 
-def _slowest(position, speed, begin, end, still):
-    """The lowest frame of ``begin:end`` among those within ``still`` of its slowest speed."""
-    window = speed[begin:end]
-    candidates = np.flatnonzero(window <= window.min() + still)
-    return begin + int(candidates[np.argmin(position[begin + candidates, 2])])
+def _slowest(position, speed, begins, ends, still):
+    """Per range ``begins``-``ends`` (ranges,): its lowest frame among those within ``still``
+    of its slowest speed (the first of them where several are as low)."""
+    frame, which = _ranges(begins, ends)
+    offsets = np.cumsum(ends - begins) - (ends - begins)
+    slowest = np.minimum.reduceat(speed[frame], offsets)
+    height = np.where(speed[frame] <= slowest[which] + still, position[frame, 2], np.inf)
+    lowest = np.minimum.reduceat(height, offsets)
+    return _first_where(height == lowest[which], frame, which, ends)
 
 
-def _away(window, plant, frame, tolerance):
-    """Frames of ``window`` where the paw is off ``plant`` (placed at ``frame``) by more than
-    ``tolerance`` (m), (frames,) bool."""
-    positions, numbers, drift, _ = window
-    return _length(positions - plant) > tolerance + drift * np.abs(numbers - frame)
+def _median_rows(position, begins, ends):
+    """Per range ``begins``-``ends`` (ranges,) of a few frames, the median (ranges, 3) of
+    ``position``'s rows over it, as ``np.median(axis=0)`` gives it."""
+    counts = ends - begins
+    rows = begins[:, None] + np.arange(counts.max())
+    inside = rows < ends[:, None]
+    ordered = np.sort(np.where(inside[..., None], position[np.minimum(rows, ends[:, None] - 1)],
+                               np.inf), axis=1)
+    take = lambda index: np.take_along_axis(ordered, index[:, None, None], axis=1)[:, 0]  # noqa: E731
+    return (take((counts - 1) // 2) + take(counts // 2)) / 2
+
+
+def _off(position, frame, window, plant, at, drift, tolerance):
+    """Frames (total,) of the windows (``frame``, ``window`` as :func:`_ranges` gives them)
+    where the paw is off its window's ``plant`` (windows, 3), placed at frame ``at``
+    (windows,), by more than ``tolerance`` (m) and its ``drift`` (m per frame) from ``at``."""
+    return _length(position[frame] - plant[window]) > \
+        tolerance + drift[window] * np.abs(frame - at[window])
+
+
+def _kept_away(away, window, begins, ends, min_frames):
+    """``away`` (total,) bool over the windows (see :func:`_off`) where its runs count: as
+    long as ``min_frames``, or touching their window's first or last frame."""
+    opening = away.copy()
+    opening[1:] &= ~away[:-1] | (window[1:] != window[:-1])
+    run = np.cumsum(opening) - 1
+    first_frame = np.flatnonzero(opening)
+    if not first_frame.size:
+        return away
+    length = np.bincount(run[away], minlength=first_frame.size)
+    run_window = window[first_frame]
+    starts_window = first_frame == np.searchsorted(window, run_window)
+    ends_window = first_frame + length == np.searchsorted(window, run_window, side="right")
+    kept = (length >= min_frames) | starts_window | ends_window
+    return away & kept[np.maximum(run, 0)]
+
+
+def _last_where(mask, frame, window, none):
+    """Per window, the last of its ``frame`` where ``mask`` (total,) holds, else ``none``
+    (windows,); the windows' frames in order, as :func:`_ranges` gives them."""
+    hit = np.flatnonzero(mask)
+    last = hit[np.r_[window[hit][1:] != window[hit][:-1], True]] if hit.size else hit
+    out = none.copy()
+    out[window[last]] = frame[last]
+    return out
+
+
+def _first_where(mask, frame, window, none):
+    """Per window, the first of its ``frame`` where ``mask`` (total,) holds, else ``none``."""
+    hit = np.flatnonzero(mask)
+    first = hit[np.r_[True, window[hit][1:] != window[hit][:-1]]] if hit.size else hit
+    out = none.copy()
+    out[window[first]] = frame[first]
+    return out
+
+
+def _brisk_before(fast, edge, first, floors):
+    """The touchdown edges (the last frame off the plant before ``first``) moved to where the
+    speed passes brisk: within a fast run, to its frame nearest the plant (never past
+    ``first`` - 1); else outwards to the nearest fast frame, down to ``floors`` - 1."""
+    frames = np.arange(fast.size)
+    next_slow = np.minimum.accumulate(np.where(fast, fast.size, frames)[::-1])[::-1]
+    last_fast = np.maximum.accumulate(np.where(fast, frames, -1))  # at or before each frame
+    at = np.maximum(edge, 0)
+    inside = edge >= floors
+    inward = np.minimum(next_slow[at], first) - 1
+    outward = np.where(inside, last_fast[at], -1)
+    outward = np.where(outward >= floors, outward, floors - 1)
+    return np.where(inside & fast[at], inward, outward)
+
+
+def _brisk_after(fast, edge, last, ceilings):
+    """The lift-off edges (the first frame off the plant after ``last``) moved as
+    :func:`_brisk_before` moves the touchdown edges, the other way."""
+    frames = np.arange(fast.size)
+    last_slow = np.maximum.accumulate(np.where(fast, -1, frames))  # at or before each frame
+    next_fast = np.minimum.accumulate(np.where(fast, frames, fast.size)[::-1])[::-1]
+    at = np.minimum(edge, fast.size - 1)
+    inside = edge < ceilings
+    inward = np.maximum(last_slow[at] + 1, last + 1)
+    outward = np.minimum(np.where(inside, next_fast[at], fast.size), ceilings)
+    return np.where(inside & fast[at], inward, outward)
+
+
+def _length(vectors):
+    """Euclidean length over the last axis, as ``np.linalg.norm`` gives it."""
+    return np.sqrt(np.add.reduce(vectors * vectors, axis=-1))
 
 
 def _drop_short(mask, min_frames, *, ends=False):
