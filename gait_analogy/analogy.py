@@ -656,18 +656,27 @@ def _cycle_lag(source, target, phase):
         spread = np.where(spread > _SPREAD_FLOOR, spread, 1.0)
         return _repeating(values / spread, phase)
 
-    source_cycle = _stride_waves(_CYCLE, _HARMONICS) @ cycle(source)
-    lagged = _lagged_cycle_waves() @ cycle(target)  # (lags, cycle phases, k)
-    cost = np.sum((lagged - source_cycle) ** 2, axis=(1, 2))
+    # the squared distance of the cycles over the phases compared, |W_lag t - W s|^2 with W
+    # the harmonics at those phases, t and s the amplitudes, less |W s|^2 (the same for every
+    # lag): products of the harmonics' 2 h x 2 h sums (:func:`_lagged_wave_products`), not
+    # the cycles themselves (lags x phases x curves)
+    target_amplitudes, source_amplitudes = cycle(target), cycle(source)
+    squares, products = _lagged_wave_products()
+    cost = (np.einsum("lab,ab->l", squares, target_amplitudes @ target_amplitudes.T)
+            - 2 * np.einsum("lab,ab->l", products, target_amplitudes @ source_amplitudes.T))
     return float(_LAGS[int(np.argmin(cost))])
 
 
 @functools.cache
-def _lagged_cycle_waves():
-    """The stride's harmonics over a cycle at every lag :func:`_cycle_lag` tries,
-    (lags, cycle phases, 2 * harmonics), made once."""
+def _lagged_wave_products():
+    """For every lag :func:`_cycle_lag` tries, the stride's harmonics over a cycle at that
+    lag (W_lag, (cycle phases, 2 * harmonics)) times themselves and times the harmonics at no
+    lag: (W_lag^T W_lag, W_lag^T W_0), each (lags, 2 * harmonics, 2 * harmonics), made once."""
     phases = (_CYCLE[None, :] + _LAGS[:, None]).ravel()
-    return _stride_waves(phases, _HARMONICS).reshape(_LAGS.size, _CYCLE.size, -1)
+    lagged = _stride_waves(phases, _HARMONICS).reshape(_LAGS.size, _CYCLE.size, -1)
+    unlagged = _stride_waves(_CYCLE, _HARMONICS)
+    return (np.einsum("lpa,lpb->lab", lagged, lagged),
+            np.einsum("lpa,pb->lab", lagged, unlagged))
 
 
 def _repeating(values, phase):
