@@ -47,10 +47,9 @@ import functools
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.linalg import solveh_banded
 
 from ..errors import GaitAnalogyError
-from ..frame_curves import gaussian_smooth
+from ..frame_curves import gaussian_smooth, solve_tridiagonal
 from ..motion import Motion, analysed_together, from_analysis_space, moved, root_rotation_columns
 from . import body_turns, cut_ends, limb_rhythm, pose_space, timewarp
 
@@ -153,33 +152,30 @@ def scale_share(healthy: np.ndarray, affected: np.ndarray, /) -> np.ndarray:
 def _smooth(y, w):
     """argmin_b ||b - y||^2 + w ||D b||^2 for each column of y (frames, k)."""
     n = y.shape[0]
-    band = np.zeros((2, n))
-    band[1] = 1.0 + w * np.r_[1.0, np.full(n - 2, 2.0), 1.0]
-    band[0, 1:] = -w
-    return solveh_banded(band, y, check_finite=False) if y.shape[1] else y.copy()
+    if not y.shape[1]:
+        return y.copy()
+    diagonal = 1.0 + w * np.r_[1.0, np.full(n - 2, 2.0), 1.0]
+    return solve_tridiagonal(np.full(n - 1, -w), diagonal, np.full(n - 1, -w), y)
 
 
 def _solve(x, y, wa, wb):
-    """Banded solve of the normal equations for all DOFs; x, y (frames, dofs) -> a, b."""
+    """The normal equations of every DOF solved at once; x, y (frames, dofs) -> a, b.
+
+    Per frame i the unknowns (a_i, b_i) of each DOF are a block of two, coupled to the next
+    frame's by the smoothness weights: a block-tridiagonal system per DOF.
+    """
     n, dofs = x.shape
-    # Unknowns interleaved as (a0, b0, a1, b1, ...); upper band storage, bandwidth 2.
     second = np.ones(n)
     second[1:-1] = 2.0  # diagonal of D^T D
-    a_out, b_out = np.empty((n, dofs)), np.empty((n, dofs))
-    for d in range(dofs):
-        xd, yd = x[:, d], y[:, d]
-        band = np.zeros((3, 2 * n))
-        band[2, 0::2] = xd**2 + wa * second + _PRIOR_A
-        band[2, 1::2] = 1.0 + wb * second
-        band[1, 1::2] = xd  # a_i -- b_i
-        band[0, 2::2] = -wa  # a_i -- a_{i+1}
-        band[0, 3::2] = -wb  # b_i -- b_{i+1}
-        rhs = np.empty(2 * n)
-        rhs[0::2] = xd * yd + _PRIOR_A
-        rhs[1::2] = yd
-        solution = solveh_banded(band, rhs, check_finite=False)
-        a_out[:, d], b_out[:, d] = solution[0::2], solution[1::2]
-    return a_out, b_out
+    diagonal = np.empty((n, dofs, 2, 2))
+    diagonal[..., 0, 0] = x**2 + (wa * second + _PRIOR_A)[:, None]
+    diagonal[..., 0, 1] = diagonal[..., 1, 0] = x
+    diagonal[..., 1, 1] = (1.0 + wb * second)[:, None]
+    beside = np.zeros((n - 1, dofs, 2, 2))  # a_i -- a_{i+1} and b_i -- b_{i+1}
+    beside[..., 0, 0], beside[..., 1, 1] = -wa, -wb
+    rhs = np.stack([x * y + _PRIOR_A, y], axis=-1)[..., None]
+    solution = solve_tridiagonal(beside, diagonal, beside, rhs)[..., 0]
+    return solution[..., 0], solution[..., 1]
 
 
 @dataclass(frozen=True)
@@ -660,18 +656,27 @@ def _cycle_lag(source, target, phase):
         spread = np.where(spread > _SPREAD_FLOOR, spread, 1.0)
         return _repeating(values / spread, phase)
 
-    source_cycle = _stride_waves(_CYCLE, _HARMONICS) @ cycle(source)
-    lagged = _lagged_cycle_waves() @ cycle(target)  # (lags, cycle phases, k)
-    cost = np.sum((lagged - source_cycle) ** 2, axis=(1, 2))
+    # the squared distance of the cycles over the phases compared, |W_lag t - W s|^2 with W
+    # the harmonics at those phases, t and s the amplitudes, less |W s|^2 (the same for every
+    # lag): products of the harmonics' 2 h x 2 h sums (:func:`_lagged_wave_products`), not
+    # the cycles themselves (lags x phases x curves)
+    target_amplitudes, source_amplitudes = cycle(target), cycle(source)
+    squares, products = _lagged_wave_products()
+    cost = (np.einsum("lab,ab->l", squares, target_amplitudes @ target_amplitudes.T)
+            - 2 * np.einsum("lab,ab->l", products, target_amplitudes @ source_amplitudes.T))
     return float(_LAGS[int(np.argmin(cost))])
 
 
 @functools.cache
-def _lagged_cycle_waves():
-    """The stride's harmonics over a cycle at every lag :func:`_cycle_lag` tries,
-    (lags, cycle phases, 2 * harmonics), made once."""
+def _lagged_wave_products():
+    """For every lag :func:`_cycle_lag` tries, the stride's harmonics over a cycle at that
+    lag (W_lag, (cycle phases, 2 * harmonics)) times themselves and times the harmonics at no
+    lag: (W_lag^T W_lag, W_lag^T W_0), each (lags, 2 * harmonics, 2 * harmonics), made once."""
     phases = (_CYCLE[None, :] + _LAGS[:, None]).ravel()
-    return _stride_waves(phases, _HARMONICS).reshape(_LAGS.size, _CYCLE.size, -1)
+    lagged = _stride_waves(phases, _HARMONICS).reshape(_LAGS.size, _CYCLE.size, -1)
+    unlagged = _stride_waves(_CYCLE, _HARMONICS)
+    return (np.einsum("lpa,lpb->lab", lagged, lagged),
+            np.einsum("lpa,pb->lab", lagged, unlagged))
 
 
 def _repeating(values, phase):
