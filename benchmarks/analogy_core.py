@@ -41,7 +41,7 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from gait_analogy import skeleton as sk  # noqa: E402
-from gait_analogy.analogy import timewarp  # noqa: E402
+from gait_analogy.analogy import fit, timewarp  # noqa: E402
 from gait_analogy.analogy import transfer as analogy  # noqa: E402
 from gait_analogy.gait import paws as pw  # noqa: E402
 from gait_analogy.gait import stride_phase, strides  # noqa: E402
@@ -117,7 +117,7 @@ def main(sizes):
             partial(timewarp.align, pose_features(healthy), pose_features(target))
         )
         _, fit_s, fit_mb = measure(
-            partial(analogy.fit, result.warped_healthy, result.warped_affected, fps=FPS)
+            partial(fit.fit, result.warped_healthy, result.warped_affected, fps=FPS)
         )
         growth = f"{total[1] / previous:>5.2f}x" if previous else f"{'':>6}"
         product_growth = (f"{product[1] / previous_product:>5.2f}x" if previous_product
@@ -139,8 +139,8 @@ STAGES = (  # (label, module file, functions) of the product's synthesis
     ("pose space there (pose_space._to_pose_space)", "pose_space.py", ("_to_pose_space",)),
     ("pose space references (pose_space._reference)", "pose_space.py", ("_reference",)),
     ("pose space back (pose_space.from_pose_space)", "pose_space.py", ("from_pose_space",)),
-    ("a(t), b(t) fits (transfer.fit)", "analogy/transfer.py", ("fit",)),
-    ("pose change over strides (change_over_strides)", "analogy/transfer.py",
+    ("a(t), b(t) fits (fit.fit)", "analogy/fit.py", ("fit",)),
+    ("pose change over strides (change_over_strides)", "analogy/over_strides.py",
      ("change_over_strides",)),
     ("analysis space (motion.analysed_together)", "motion.py", ("analysed_together",)),
 )

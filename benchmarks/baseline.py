@@ -1,7 +1,7 @@
 """The plain thesis method on BVH files, as the baseline for every accuracy figure.
 
 Playle (2014) sec. 3 as printed, with only the corrections the thesis itself needs to work
-(the fit in the direction A -> A', unit-free weights; ``gait_analogy.analogy.transfer.fit``):
+(the fit in the direction A -> A', unit-free weights; ``gait_analogy.analogy.fit.fit``):
 
 - curves are the file's channels as it has them: the root's position channels (file units,
   scaled by the ratio of the skeletons' sizes, sec. 3.2) and every joint's Euler channels in
@@ -23,11 +23,14 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from gait_analogy.analogy import timewarp
-from gait_analogy.analogy import transfer as analogy  # noqa: E402
+from gait_analogy.analogy import (
+    fit,  # noqa: E402
+    timewarp,
+)
+from gait_analogy.analogy import timing as analogy_timing  # noqa: E402
 from tools import bvh_arrays as ba  # noqa: E402
 
-THESIS_WEIGHTS = analogy.Weights()
+THESIS_WEIGHTS = fit.Weights()
 
 
 def _size(bvh: ba.Bvh) -> float:
@@ -48,7 +51,7 @@ def _curves(bvh: ba.Bvh, scale: float) -> np.ndarray:
 
 
 def plain_analogy(healthy: ba.Bvh, affected: ba.Bvh, target: ba.Bvh, /, *,
-                  weights: analogy.Weights = THESIS_WEIGHTS, max_slope: int = 2) -> ba.Bvh:
+                  weights: fit.Weights = THESIS_WEIGHTS, max_slope: int = 2) -> ba.Bvh:
     """B' from A, A', B (same hierarchy and channels) by the plain method; B's hierarchy."""
     scale = _size(target) / _size(healthy)
     a, a2, b = _curves(healthy, scale), _curves(affected, scale), _curves(target, 1.0)
@@ -56,10 +59,10 @@ def plain_analogy(healthy: ba.Bvh, affected: ba.Bvh, target: ba.Bvh, /, *,
     to_a = timewarp.align(a[:, rotation], b[:, rotation], max_slope=max_slope)
     to_a2 = timewarp.align(a2[:, rotation], b[:, rotation], max_slope=max_slope)
     fps = target.fps
-    fitted = analogy.fit(timewarp.warp(a, to_a), timewarp.warp(a2, to_a2), weights=weights,
+    fitted = fit.fit(timewarp.warp(a, to_a), timewarp.warp(a2, to_a2), weights=weights,
                          fps=fps)
     aligned = fitted.apply(b)
-    timing = analogy.retime(to_a.source_time / healthy.fps, to_a2.source_time / affected.fps,
+    timing = analogy_timing.retime(to_a.source_time / healthy.fps, to_a2.source_time / affected.fps,
                             fps=fps, weights=weights, max_slope=max_slope)
     return replace(target, data=timewarp.resample(aligned, timewarp.invert(timing)))
 

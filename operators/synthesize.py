@@ -52,7 +52,7 @@ class GAIT_OT_synthesize(bpy.types.Operator):
 
     @all_or_nothing
     def execute(self, context):
-        from ..gait_analogy.analogy.transfer import Weights
+        from ..gait_analogy.analogy.fit import Weights
         from ..scene import blas_threads, synthesis
 
         if self.from_panel:

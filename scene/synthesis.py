@@ -30,7 +30,7 @@ def synthesize(context, names, *, ranges, standards, weights, max_slope=2, paws=
 
     ``names``: per role of :data:`ROLES`, a list of armature names; ``ranges``: per role,
     (first, last) frame or (0, 0) for all; ``standards``: per role "healthy" and "affected",
-    whether several motions are averaged into one; ``weights``: :class:`analogy.Weights`;
+    whether several motions are averaged into one; ``weights``: :class:`fit.Weights`;
     ``paws``: "LH=bone,..." or empty. Each note on what was cut or repeated goes to
     ``report`` (one line; the same note may come again); ``progress(done, total)`` is called as
     results are made.

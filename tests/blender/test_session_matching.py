@@ -8,7 +8,7 @@ import re
 import bpy
 import numpy as np
 import pytest
-from gait_analogy_extension.gait_analogy.analogy.transfer import Weights
+from gait_analogy_extension.gait_analogy.analogy.fit import Weights
 from gait_analogy_extension.scene import synthesis
 
 from tests.blender.real_dogs import FEET, capture, import_centimetre_bvh

@@ -7,8 +7,8 @@ import bpy
 import numpy as np
 import pytest
 from gait_analogy_extension.gait_analogy import skeleton
+from gait_analogy_extension.gait_analogy.analogy.fit import Weights
 from gait_analogy_extension.gait_analogy.analogy.timewarp import resample
-from gait_analogy_extension.gait_analogy.analogy.transfer import Weights
 from gait_analogy_extension.operators.synthesize import GAIT_OT_synthesize
 from gait_analogy_extension.scene import animation, armature, synthesis
 from gait_analogy_extension.scene.keys import RESULT_KEY

@@ -7,7 +7,16 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from gait_analogy import skeleton
-from gait_analogy.analogy import limb_rhythm, pose_space, timewarp
+from gait_analogy.analogy import fit as analogy_fit
+from gait_analogy.analogy import (
+    limb_change,
+    limb_rhythm,
+    over_strides,
+    pose_space,
+    root_change,
+    timewarp,
+    timing,
+)
 from gait_analogy.analogy import transfer as analogy
 from gait_analogy.analogy.timewarp import resample
 from gait_analogy.gait import paws as pw
@@ -25,7 +34,7 @@ def rotation_rms(result, truth):
 def test_fit_recovers_a_constant_scale_and_offset():
     t = np.linspace(0, 6 * np.pi, 360)[:, None]
     healthy = 20 * np.sin(t) + 5
-    fit = analogy.fit(healthy, 0.6 * (healthy - healthy.mean()) + healthy.mean() + 4.0)
+    fit = analogy_fit.fit(healthy, 0.6 * (healthy - healthy.mean()) + healthy.mean() + 4.0)
     assert np.allclose(fit.a, 0.6, atol=1e-3)
     assert np.allclose(fit.b, 4.0, atol=1e-2)
 
@@ -49,7 +58,7 @@ def test_a_change_at_some_phases_is_carried_as_it_is_not_as_a_scale():
     healthy, affected, window = mid_swing_change()
     target = 1.4 * healthy
     for share, elsewhere in ((analogy.SCALE_SHARE, 1.0), (0.0, 2.0)):
-        change = analogy.fit(healthy, affected, min_scale_share=share).apply(target) - target
+        change = analogy_fit.fit(healthy, affected, min_scale_share=share).apply(target) - target
         outside = np.abs(change[window == 0]).max()
         if share:
             assert outside < elsewhere, outside
@@ -62,7 +71,7 @@ def test_a_change_of_range_is_still_carried_as_a_scale():
     """A swing cut by a third (with capture noise) is a scale: a = 0.65 within 0.02."""
     healthy, _, _ = mid_swing_change()
     noise = np.random.default_rng(3).normal(0.0, 0.3, healthy.shape)
-    fit = analogy.fit(healthy, 0.65 * healthy + noise, min_scale_share=analogy.SCALE_SHARE)
+    fit = analogy_fit.fit(healthy, 0.65 * healthy + noise, min_scale_share=analogy.SCALE_SHARE)
     assert np.allclose(fit.a, 0.65, atol=0.02)
 
 
@@ -79,8 +88,8 @@ def test_the_travel_keeps_what_repeats_in_every_stride_not_what_differs(labrador
     wobble = 0.005 * np.sin(2 * np.pi * 2.5 * phase)
     b[:, travel[0]] = kept_part + wobble
     b[:, travel[1]] = wobble
-    spatial = analogy.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
-    kept = analogy.travel_over_strides(spatial, labrador, phase)
+    spatial = analogy_fit.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
+    kept = over_strides.travel_over_strides(spatial, labrador, phase)
 
     def rms(values):
         return float(np.sqrt(np.mean(values**2)))
@@ -103,12 +112,12 @@ def test_the_trunks_roll_with_the_stride_moves_to_bs_phase(labrador):
     roll = labrador.index(f"{labrador.root}.rot_x")
     b = np.random.default_rng(5).normal(size=labrador.values.shape)
     steady = phase - phase.mean()
-    spatial = analogy.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
+    spatial = analogy_fit.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
     wandering = 0.2 + 0.1 * np.sqrt(2) * np.sin(2 * np.pi * frames / frames[-1])
     for lead, expected in ((0.2, 3 * np.sin(2 * np.pi * phase)),
                            (wandering, 3 * np.sin(2 * np.pi * phase)), (0.03, None)):
         b[:, roll] = 3 * np.sin(2 * np.pi * (phase + lead)) + steady
-        moved = analogy.root_turns_at_phase(spatial, labrador, phase + lead, phase)
+        moved = root_change.root_turns_at_phase(spatial, labrador, phase + lead, phase)
         if expected is None:
             np.testing.assert_array_equal(moved.b, b)
             continue
@@ -146,8 +155,8 @@ def test_a_limbs_change_is_made_by_bs_own_swing(labrador):
                 healthy[:, column] = swing(30, lag, k)
                 affected[:, column] = 0.7 * swing(30, lag + 0.05, k) + 2
         b = np.random.default_rng(7).normal(size=values.shape)
-        spatial = analogy.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
-        return b, values, analogy.limbs_at_their_phase(
+        spatial = analogy_fit.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
+        return b, values, limb_change.limbs_at_their_phase(
             spatial, labrador.with_values(values), healthy, affected, phase, (hind, fore))
 
     b, values, result = made((0.2, 0.03))
@@ -190,8 +199,8 @@ def test_the_limbs_are_judged_by_their_lag_together(labrador):
                 healthy[:, column] = 30 * np.sin(2 * np.pi * (phase + lag) + k)
                 affected[:, column] = 0.7 * healthy[:, column] + 2
         b = np.random.default_rng(3).normal(size=values.shape)
-        spatial = analogy.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
-        result = analogy.limbs_at_their_phase(spatial, labrador.with_values(values), healthy,
+        spatial = analogy_fit.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
+        result = limb_change.limbs_at_their_phase(spatial, labrador.with_values(values), healthy,
                                               affected, phase, limbs)
         return not np.array_equal(result.b, b)
 
@@ -199,8 +208,8 @@ def test_the_limbs_are_judged_by_their_lag_together(labrador):
     assert changed((0.095, 0.095, 0.09, 0.095))
     assert not changed((-0.04, 0.01, -0.03, 0.01))
     assert not changed((0.05, 0.05, 0.05, 0.05))
-    assert changed((analogy.LIMB_LAG + 0.02,) * 4)
-    assert not changed((analogy.LIMB_LAG - 0.02,) * 4)
+    assert changed((limb_change.LIMB_LAG + 0.02,) * 4)
+    assert not changed((limb_change.LIMB_LAG - 0.02,) * 4)
 
 
 def test_a_still_dof_gets_the_constant_change(labrador):
@@ -209,7 +218,7 @@ def test_a_still_dof_gets_the_constant_change(labrador):
     frames = np.arange(100, dtype=np.float64)
     healthy = np.full((100, 1), 4.0)
     target = 10 * np.sin(frames / 8)[:, None]
-    change = analogy.change_by_own_motion(healthy, healthy + 3, target)
+    change = limb_change.change_by_own_motion(healthy, healthy + 3, target)
     np.testing.assert_allclose(change, 3.0, atol=1e-9)
 
 
@@ -235,11 +244,11 @@ def test_a_planted_stance_and_a_stiffer_swing_land_on_bs_longer_stance():
     affected, _ = _knee(128, 50, 0.6, rise=0.08, swing=0.3)
     target, b_stance = _knee(128, 64, 0.75)
     truth, _ = _knee(128, 64, 0.75, rise=0.08, swing=0.3)
-    weights = [analogy.stance_weights(np.column_stack([stance] * 4), 60.0)[:, 0]
+    weights = [limb_change.stance_weights(np.column_stack([stance] * 4), 60.0)[:, 0]
                for stance in (a_stance, b_stance)]
-    change = analogy.change_by_stance_and_swing(healthy[:, None], affected[:, None],
+    change = limb_change.change_by_stance_and_swing(healthy[:, None], affected[:, None],
                                                 target[:, None], *weights)[:, 0]
-    single = analogy.change_by_own_motion(healthy[:, None], affected[:, None],
+    single = limb_change.change_by_own_motion(healthy[:, None], affected[:, None],
                                           target[:, None])[:, 0]
 
     def rms(values):
@@ -281,15 +290,15 @@ def test_with_the_paws_contacts_the_hind_limbs_change_lands_on_bs_stance(labrado
             healthy[:, column] = 30 * np.sin(2 * np.pi * (phase + 0.2) + k)
             affected[:, column] = affected_by(healthy[:, column], a_held)
             truth[:, column] = affected_by(values[:, column], b_held)
-    stances = [analogy.stance_weights(np.column_stack([stance] * 4), labrador.fps)
+    stances = [limb_change.stance_weights(np.column_stack([stance] * 4), labrador.fps)
                for stance in (a_stance, b_stance)]
-    spatial = analogy.Fit(a=np.ones_like(values), b=np.zeros_like(values),
+    spatial = analogy_fit.Fit(a=np.ones_like(values), b=np.zeros_like(values),
                           source_mean=np.zeros(values.shape[1]))
-    result = analogy.limbs_at_their_phase(spatial, labrador.with_values(values), healthy,
+    result = limb_change.limbs_at_their_phase(spatial, labrador.with_values(values), healthy,
                                           affected, phase, limbs, stances=stances)
     for paw, limb in enumerate(limbs):
         columns = [labrador.index(f"{joint}.rot_{axis}") for joint in limb for axis in "xyz"]
-        single = analogy.change_by_own_motion(healthy[:, columns], affected[:, columns],
+        single = limb_change.change_by_own_motion(healthy[:, columns], affected[:, columns],
                                               values[:, columns])
         if paw in (0, 2):
             true = truth[:, columns] - values[:, columns]
@@ -306,11 +315,11 @@ def test_a_change_alike_in_stance_and_swing_keeps_the_single_fit():
     healthy, a_stance = _knee(128, 50, 0.6)
     target, b_stance = _knee(128, 64, 0.75)
     affected = 0.7 * (healthy - healthy.mean()) + healthy.mean() + rng.normal(0, 0.5, 128)
-    weights = [analogy.stance_weights(np.column_stack([stance] * 4), 60.0)[:, 0]
+    weights = [limb_change.stance_weights(np.column_stack([stance] * 4), 60.0)[:, 0]
                for stance in (a_stance, b_stance)]
     curves = healthy[:, None], affected[:, None], target[:, None]
-    np.testing.assert_array_equal(analogy.change_by_stance_and_swing(*curves, *weights),
-                                  analogy.change_by_own_motion(*curves))
+    np.testing.assert_array_equal(limb_change.change_by_stance_and_swing(*curves, *weights),
+                                  limb_change.change_by_own_motion(*curves))
 
 
 def test_stance_weights_blend_at_touchdown_and_liftoff():
@@ -318,9 +327,9 @@ def test_stance_weights_blend_at_touchdown_and_liftoff():
     8 frames into the swing, a half between the last swing frame and touchdown."""
     contact = np.zeros((60, 4), dtype=bool)
     contact[10:50] = True
-    weights = analogy.stance_weights(contact, 60.0)
+    weights = limb_change.stance_weights(contact, 60.0)
     assert np.all(weights[18:42] > 0.99) and np.all(weights[:2] < 0.01)
-    np.testing.assert_allclose(analogy.stance_weights(contact, 60.0, np.array([9.5, 49.5])),
+    np.testing.assert_allclose(limb_change.stance_weights(contact, 60.0, np.array([9.5, 49.5])),
                                0.5, atol=1e-9)
 
 
@@ -342,8 +351,8 @@ def test_the_change_keeps_what_repeats_in_every_stride_not_the_skin_movement(lab
         return float(np.sqrt(np.mean(values**2)))
 
     def kept(b):
-        spatial = analogy.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
-        return analogy.change_over_strides(spatial, labrador, phase).b
+        spatial = analogy_fit.Fit(a=np.ones_like(b), b=b, source_mean=np.zeros(b.shape[1]))
+        return over_strides.change_over_strides(spatial, labrador, phase).b
 
     hip, stifle = labrador.index("thigh_L.rot_y"), labrador.index("shin_L.rot_y")
     travel = [labrador.index(f"{labrador.root}.loc_{axis}") for axis in "xy"]
@@ -364,7 +373,7 @@ def test_the_change_keeps_what_repeats_in_every_stride_not_the_skin_movement(lab
 def test_a_constant_dof_gives_a_one_and_the_offset():
     healthy = np.full((200, 1), 12.0)
     affected = np.full((200, 1), 15.0)
-    fit = analogy.fit(healthy, affected)
+    fit = analogy_fit.fit(healthy, affected)
     assert np.all(np.isfinite(fit.a)) and np.all(np.isfinite(fit.b))
     assert np.allclose(fit.a, 1.0, atol=1e-6)
     assert np.allclose(fit.b, 3.0, atol=1e-6)
@@ -376,7 +385,7 @@ def test_noisy_dofs_stay_finite_and_bounded():
     rng = np.random.default_rng(0)
     healthy = rng.normal(size=(500, 3)) * [1e-6, 1.0, 50.0]
     affected = healthy + rng.normal(size=(500, 3))
-    fit = analogy.fit(healthy, affected)
+    fit = analogy_fit.fit(healthy, affected)
     result = fit.apply(rng.normal(size=(500, 3)))
     assert np.all(np.isfinite(result))
     assert np.abs(result).max() < 1e3
@@ -388,8 +397,8 @@ def test_weights_are_unit_free():
     rng = np.random.default_rng(1)
     healthy = 30 * np.sin(t) + rng.normal(size=t.shape)
     affected = 18 * np.sin(t + 0.2) + 7 + rng.normal(size=t.shape)
-    degrees = analogy.fit(healthy, affected)
-    radians = analogy.fit(np.radians(healthy), np.radians(affected))
+    degrees = analogy_fit.fit(healthy, affected)
+    radians = analogy_fit.fit(np.radians(healthy), np.radians(affected))
     assert np.allclose(degrees.a, radians.a, atol=1e-9)
     assert np.allclose(np.radians(degrees.b), radians.b, atol=1e-9)
 
@@ -577,9 +586,9 @@ def test_a_rhythm_locked_to_the_stride_is_carried_to_the_same_phase_of_another_d
         return -4 * np.sin(2 * np.pi * phase)
 
     affected_on_healthy = 1.1 * a_frames + rhythm(a_phase)
-    clock, affected = analogy.phase_timing(a_phase, b_phase, affected_on_healthy,
+    clock, affected = timing.phase_timing(a_phase, b_phase, affected_on_healthy,
                                            fps=(100.0, 100.0))
-    stretch, _ = analogy.stride_rhythm(a_phase, affected_on_healthy)
+    stretch, _ = timing.stride_rhythm(a_phase, affected_on_healthy)
     assert stretch == pytest.approx(1.1, abs=1e-6)
     np.testing.assert_allclose(clock, b_frames / 100)
     np.testing.assert_allclose(affected * 100, 1.1 * b_frames + 0.6 * rhythm(b_phase), atol=0.05)

@@ -5,8 +5,8 @@ and PRODUCT were printed again by the code when the spatial fit began to carry a
 scale only where a scale explains it (``analogy.SCALE_SHARE``, issue 11), PRODUCT when B'
 began to start with B's first frame wherever A''s rhythm puts it (issue 11), and PRODUCT when
 the change began to be carried as what changes over strides and what repeats in every stride
-(``analogy.change_over_strides``, issue 11), again after the root's rotation change was moved
-to B's phase of the stride (``analogy.root_turns_at_phase``, issue 11). The syntheses are
+(``over_strides.change_over_strides``, issue 11), again after the root's rotation change was moved
+to B's phase of the stride (``root_change.root_turns_at_phase``, issue 11). The syntheses are
 compared at 1e-6 since the fit's banded systems are solved by cyclic reduction in numpy, not
 by LAPACK (their smoothness weights make them ill-conditioned enough that two exact solvers'
 roundings differ by up to 1e-7 here)."""

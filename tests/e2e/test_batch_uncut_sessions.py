@@ -47,7 +47,7 @@ def test_lame_b_prime_from_uncut_sessions_is_near_the_truth(tmp_path):
     # phases of A's cut and B's stretch from their own footfalls (B''s timing 0.93 frames
     # RMS off the condition's time map, up to 2.3, became 0.46, up to 0.9): 0.57 (0.97 cm);
     # each stride's condition made about that stride's own posture (tools/conditions.py)
-    # and the limbs' change made by B's own swing (analogy.change_by_own_motion): 0.65
+    # and the limbs' change made by B's own swing (limb_change.change_by_own_motion): 0.65
     # (0.80 cm)
     assert error_cm < 0.83 and recovered > 0.63, (recovered, error_cm)
     assert abs(duration) < 3
@@ -70,5 +70,5 @@ def test_the_trunks_roll_with_the_stride_comes_at_bs_phase(tmp_path):
     # (the hind limbs a fifth of a stride): 0.46 (1.44 cm); with the stride phases of A's
     # cut and B's stretch from their own footfalls: 0.49 (1.37 cm); each stride's condition
     # made about that stride's own posture (tools/conditions.py) and the limbs' change
-    # made by B's own swing (analogy.change_by_own_motion): 0.62 (1.04 cm)
+    # made by B's own swing (limb_change.change_by_own_motion): 0.62 (1.04 cm)
     assert recovered > 0.60, (recovered, error_cm)
