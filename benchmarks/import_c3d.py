@@ -1,4 +1,4 @@
-"""C3D import figures: 63 markers at 200 Hz, 300, 1,000, 3,000 and 10,000 frames of capture.
+"""C3D import figures: 63 markers at 200 Hz, 300, 1,000, 3,000, 10,000 and 20,000 frames.
 
 For each length (``--frames``, or ``--seconds`` for long captures: 1,000 s is 200,000 frames),
 a file is written with ``gait_analogy.c3d.write_c3d`` in a temporary folder, then each
@@ -15,24 +15,33 @@ measurement runs in a fresh process (so peak memory is its own):
   --frame-rate SET`` with ``--keys CAPTURE`` (a key per frame) and ``--keys SAMPLES``
   (sampled points), beside the io_anim_c3d add-on (Mattias Fredriksson's, its own defaults:
   an armature with a bone per marker, Bezier keys) run the same way in the same Python, from
-  the same empty scene (the factory startup file's datablocks removed), the three taking
-  turns. Two spans of the same processes: the whole process, from its start to
-  its end (Blender's own start, 0.45 s of processor time, is in both), and the import, from
-  just after ``import bpy`` (Blender up, no add-on or extension loaded yet) to the saved
-  .blend: what a user waits for in Blender, where Blender is already running. The span ends
-  in Blender's ``save_post`` handler for both.
+  the same empty scene (the factory startup file read again with ``use_empty``), the three
+  taking turns. Two spans of the same processes, each with the process's peak resident
+  memory: the whole process, from its start to its end (Blender's own start, 0.45 s of
+  processor time, is in both), and the import, from just after ``import bpy`` (Blender up, no
+  add-on or extension loaded yet) to the saved .blend: what a user waits for in Blender, where
+  Blender is already running. The span ends in Blender's ``save_post`` handler for both.
+
+``--memory`` measures the long capture instead (1,000 s, 200,000 frames, unless ``--seconds``
+says otherwise): ``batch.py import`` with each Keys choice, at ``--frame-rate SET`` (a 200 fps
+scene) and ``KEEP`` (the factory scene's 24 fps, where Scene Frames keys fewer frames), the
+peak resident memory of the whole process against the goal (2 GB), and the same import in
+Blender's window, where the window manager keeps an undo step of the import (the operator,
+then ``ed.undo_push`` as Blender pushes it after an operator that supports undo).
 
 The processes write Python's bytecode cache as a user's Blender does (in a temporary folder,
 ``PYTHONPYCACHEPREFIX``, whatever ``PYTHONDONTWRITEBYTECODE`` says): one run of each importer
-before the measured ones fills it.
+before the measured ones fills it. The machine's load (its 1-minute average) is printed at the
+start and the end: on a shared machine the figures move with it.
 
 io_anim_c3d is not part of this project: clone it beside the project (the default place,
 ``../io_anim_c3d``) or pass ``--io-anim-c3d FOLDER``; without it its columns are skipped.
 ``git clone https://github.com/MattiasFredriksson/io_anim_c3d ../io_anim_c3d``
 
-Peak memory is the largest resident set of the measuring process and of its children.
-Usage: ``python benchmarks/import_c3d.py [--frames 300 1000 3000 10000 | --seconds 1000]
-[--repeat 3]``.
+Peak memory is the largest resident set of the measuring process and of its children, in MB
+(10^6 bytes).
+Usage: ``python benchmarks/import_c3d.py [--frames 300 1000 3000 10000 20000 | --seconds 1000]
+[--repeat 3] [--memory]``.
 """
 
 import argparse
@@ -53,9 +62,11 @@ IO_ANIM_C3D = ROOT.parent / "io_anim_c3d"
 
 
 def peak_mb():
+    """The peak resident memory of this process or of one it waited for, in MB (10^6 bytes;
+    ``ru_maxrss`` counts kibibytes)."""
     own = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     child = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-    return max(own, child) / 1024.0
+    return max(own, child) * 1024 / 1e6
 
 
 def write_file(path, frames):
@@ -213,10 +224,11 @@ def measure(kind, path, io_anim_c3d=None):
     """Run one measurement in this process; returns a dict of figures."""
     if kind.startswith("stages-"):
         return stages(path, kind[len("stages-"):])
-    if kind.startswith("batch-"):
+    if kind.startswith("batch-"):  # batch-RATE-KEYS: batch.py import --frame-rate --keys
+        _, rate, keys = kind.split("-")
         return start_to_saved(lambda out, mark: [
             sys.executable, __file__, "--run-batch", str(mark), "import", str(path),
-            "--frame-rate", "SET", "--keys", kind[len("batch-"):], "--out", str(out)])
+            "--frame-rate", rate, "--keys", keys, "--out", str(out)])
     if kind == "io_anim_c3d":
         return start_to_saved(lambda out, mark: [
             sys.executable, __file__, "--run-io-anim-c3d", str(io_anim_c3d), str(path),
@@ -243,10 +255,18 @@ def measure(kind, path, io_anim_c3d=None):
     batch.load_extension()
     batch.empty_scene()
     scene = bpy.context.scene
-    scene.render.fps = int(RATE)
+    if not kind.startswith("window-"):
+        scene.render.fps = int(RATE)
     if kind == "operator":
         start = time.perf_counter()
         bpy.ops.gait.import_c3d(filepath=str(path), frame_rate="SET")
+        return {"seconds": time.perf_counter() - start, "peak_mb": peak_mb()}
+    if kind.startswith("window-"):  # window-RATE-KEYS: the operator and its undo step
+        _, rate, keys = kind.split("-")
+        bpy.ops.ed.undo_push(message="before the import")
+        start = time.perf_counter()
+        bpy.ops.gait.import_c3d(filepath=str(path), frame_rate=rate, keys=keys)
+        bpy.ops.ed.undo_push(message="Import C3D Markers")
         return {"seconds": time.perf_counter() - start, "peak_mb": peak_mb()}
     from gait_analogy_extension.gait_analogy.c3d import read_c3d
     from gait_analogy_extension.scene import markers
@@ -294,6 +314,118 @@ def ratio(ours, theirs, span=""):
             f"({ours[span + 'cpu_seconds'] / theirs[span + 'cpu_seconds']:.2f})")
 
 
+def load():
+    """The machine's 1-minute load average, as a sentence."""
+    return f"load {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores"
+
+
+def write_capture(folder, frames):
+    """Write the capture of ``frames`` frames into ``folder`` (in a child: a process's peak
+    memory passes on to the processes it starts); returns its path."""
+    path = Path(folder) / f"capture_{frames}.c3d"
+    subprocess.run([sys.executable, __file__, "--write", f"{frames}", str(path)], check=True)
+    return path
+
+
+def lengths_table(args, folder, has_io):
+    """Per length: the figures of each measurement, both spans of batch.py and io_anim_c3d,
+    and the stages."""
+    print(f"{MARKERS} markers at {RATE:g} Hz; seconds and peak resident memory (MB)")
+    header = ("capture", "frames", "file MB", "ezc3d s", "ezc3d MB", "read s", "reader",
+              "read MB", "build s", "keys", "scene MB", "operator s", "operator MB")
+    saved_header = ("capture", "span", "keys s (cpu)", "keys MB", "samples s (cpu)",
+                    "samples MB", "io_anim_c3d s (cpu)", "io_anim_c3d MB", "keys / io",
+                    "samples / io")
+    saved_rows, stage_rows = [], []
+    print(" | ".join(header))
+    lengths = [round(s * RATE) for s in args.seconds] if args.seconds else args.frames
+    for number, frames in enumerate(lengths):
+        seconds, size = frames / RATE, f"{frames:,} ({frames / RATE:g} s)"
+        path = write_capture(folder, frames)
+        has_io_here = has_io and seconds <= args.io_anim_c3d_up_to
+        if number == 0:  # fills the bytecode cache
+            run("batch-SET-CAPTURE", path, 1)
+            if has_io_here:
+                run("io_anim_c3d", path, 1, args.io_anim_c3d)
+        ezc3d_alone, read, scene, operator = (
+            run(kind, path, args.repeat) for kind in ("ezc3d", "read", "scene", "operator"))
+        # the spans of batch.py and of io_anim_c3d, taking turns
+        importers = ["batch-SET-CAPTURE", "batch-SET-SAMPLES",
+                     *(["io_anim_c3d"] * has_io_here)]
+        spans = run_in_turns(importers, path, args.repeat, args.io_anim_c3d)
+        keys, samples = spans["batch-SET-CAPTURE"], spans["batch-SET-SAMPLES"]
+        io = spans.get("io_anim_c3d")
+        row = (size, f"{read['frames']}", f"{path.stat().st_size / 1e6:.1f}",
+               f"{ezc3d_alone['seconds']:.2f} ({ezc3d_alone['frames']} frames)",
+               f"{ezc3d_alone['peak_mb']:.0f}", f"{read['seconds']:.2f}", read["reader"],
+               f"{read['peak_mb']:.0f}", f"{scene['build_seconds']:.2f}",
+               f"{scene['keys']}", f"{scene['peak_mb']:.0f}",
+               f"{operator['seconds']:.2f}", f"{operator['peak_mb']:.0f}")
+        print(" | ".join(row), flush=True)
+        for keys_kind in ("SAMPLES", "CAPTURE"):
+            staged = run(f"stages-{keys_kind}", path, args.repeat)
+            stage_rows.append([size, keys_kind.lower()] + [
+                f"{staged[stage]:.3f}" for stage in (*STAGES, "total")])
+        for span, title in (("", "process"), ("import_", "import")):
+            saved = [size, title, timed(keys, span), f"{keys['peak_mb']:.0f}",
+                     timed(samples, span), f"{samples['peak_mb']:.0f}"]
+            if io is not None:
+                saved += [timed(io, span), f"{io['peak_mb']:.0f}", ratio(keys, io, span),
+                          ratio(samples, io, span)]
+            else:
+                saved += ["-"] * 4
+            saved_rows.append(saved)
+        path.unlink()
+    print("\nbatch.py import --frame-rate SET, and io_anim_c3d with its defaults: the whole "
+          "process (process) and from just after `import bpy` to the saved .blend (import), "
+          "with the process's peak resident memory (MB)")
+    print(" | ".join(saved_header))
+    for saved in saved_rows:
+        print(" | ".join(saved))
+    print("\nwhere the import's processor seconds go (the same work as batch.py import, in "
+          "stages; least of the runs)")
+    print(" | ".join(("capture", "keys", *STAGES, "total")))
+    for row in stage_rows:
+        print(" | ".join(row))
+
+
+MEMORY_GOAL_MB = 2000.0  # 2 GB
+
+
+def memory_table(args, folder, has_io):
+    """The long capture through batch.py import with each Keys choice and frame rate, and in
+    Blender's window (an undo step kept): peak resident memory against the goal, seconds."""
+    lengths = [round(s * RATE) for s in (args.seconds or [1000.0])]
+    keys_choices = ("SAMPLES", "CAPTURE", "SCENE")
+    for frames in lengths:
+        size = f"{frames:,} frames ({frames / RATE:g} s) of {MARKERS} markers at {RATE:g} Hz"
+        path = write_capture(folder, frames)
+        run("batch-SET-SAMPLES", path, 1)  # fills the bytecode cache
+        kinds = [f"{where}-{rate}-{keys}" for where in ("batch", "window")
+                 for rate in ("SET", "KEEP") for keys in keys_choices]
+        if has_io and frames / RATE <= args.io_anim_c3d_up_to:
+            kinds.append("io_anim_c3d")
+        figures = run_in_turns(kinds, path, args.repeat, args.io_anim_c3d)
+        print(f"\n{size}: peak resident memory (MB, goal under {MEMORY_GOAL_MB:.0f}) and "
+              "seconds, wall (processor); least of the runs")
+        print(" | ".join(("import", "frame rate", "keys", "peak MB", "goal", "process s",
+                          "import s", ".blend MB")))
+        for kind in kinds:
+            made = figures[kind]
+            where, rate, keys = kind.split("-") if kind != "io_anim_c3d" else (kind, "", "")
+            title = {"batch": "batch.py import", "window": "operator and its undo step"}
+            scene_rate = {"SET": f"SET ({RATE:g} fps)", "KEEP": "KEEP (24 fps)", "": "-"}
+            row = [title.get(where, where), scene_rate[rate], keys.lower() or "its own",
+                   f"{made['peak_mb']:.0f}",
+                   "met" if made["peak_mb"] < MEMORY_GOAL_MB else "missed"]
+            if "import_seconds" in made:
+                row += [timed(made), timed(made, "import_"), f"{made['blend_mb']:.1f}"]
+            else:
+                row += ["-", f"{made['seconds']:.3f}", "-"]
+            print(" | ".join(row), flush=True)
+        path.unlink()
+
+
 def main():
     if sys.argv[1:2] == ["--run-batch"]:  # before argparse: the span starts at once
         run_batch(sys.argv[2], sys.argv[3:])
@@ -303,10 +435,15 @@ def main():
         return
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sizes = parser.add_mutually_exclusive_group()
-    sizes.add_argument("--frames", type=int, nargs="+", default=[300, 1000, 3000, 10000],
-                       help="capture lengths in frames at 200 Hz (default 300 1000 3000 10000)")
+    sizes.add_argument("--frames", type=int, nargs="+",
+                       default=[300, 1000, 3000, 10000, 20000],
+                       help="capture lengths in frames at 200 Hz (default 300 1000 3000 10000 "
+                       "20000)")
     sizes.add_argument("--seconds", type=float, nargs="+",
                        help="capture lengths in seconds instead (e.g. 1000: 200,000 frames)")
+    parser.add_argument("--memory", action="store_true",
+                        help="peak memory of the long capture (1,000 s unless --seconds) with "
+                        "each Keys choice, through batch.py and in Blender's window")
     parser.add_argument("--repeat", type=int, default=1,
                         help="runs of each measurement; the smallest figures are printed")
     parser.add_argument("--io-anim-c3d", type=Path, default=IO_ANIM_C3D, metavar="FOLDER",
@@ -326,68 +463,13 @@ def main():
     has_io = (args.io_anim_c3d / "__init__.py").is_file()
     if not has_io:
         print(f"io_anim_c3d is not at {args.io_anim_c3d}: its columns are skipped (see --help)")
-    print(f"{MARKERS} markers at {RATE:g} Hz; seconds and peak resident memory (MB)")
-    header = ("capture", "frames", "file MB", "ezc3d s", "ezc3d MB", "read s", "reader",
-              "read MB", "build s", "keys", "scene MB", "operator s", "operator MB")
-    saved_header = ("capture", "span", "keys s (cpu)", "keys MB", "samples s (cpu)",
-                    "samples MB", "io_anim_c3d s (cpu)", "io_anim_c3d MB", "keys / io",
-                    "samples / io")
-    saved_rows, stage_rows = [], []
+    print(f"start: {load()}", flush=True)
     with tempfile.TemporaryDirectory(prefix="gait-bench-") as folder:
         # the bytecode cache a user's Blender keeps, shared by the processes started from here
         os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
         os.environ["PYTHONPYCACHEPREFIX"] = str(Path(folder) / "pycache")
-        print(" | ".join(header))
-        lengths = [round(s * RATE) for s in args.seconds] if args.seconds else args.frames
-        for number, frames in enumerate(lengths):
-            seconds, size = frames / RATE, f"{frames:,} ({frames / RATE:g} s)"
-            path = Path(folder) / f"capture_{frames}.c3d"
-            # written in a child: a process's peak memory passes on to the processes it starts
-            subprocess.run([sys.executable, __file__, "--write", f"{frames}", str(path)],
-                           check=True)
-            has_io_here = has_io and seconds <= args.io_anim_c3d_up_to
-            if number == 0:  # fills the bytecode cache
-                run("batch-CAPTURE", path, 1)
-                if has_io_here:
-                    run("io_anim_c3d", path, 1, args.io_anim_c3d)
-            ezc3d_alone, read, scene, operator = (
-                run(kind, path, args.repeat) for kind in ("ezc3d", "read", "scene", "operator"))
-            # the spans of batch.py and of io_anim_c3d, taking turns
-            importers = ["batch-CAPTURE", "batch-SAMPLES", *(["io_anim_c3d"] * has_io_here)]
-            spans = run_in_turns(importers, path, args.repeat, args.io_anim_c3d)
-            keys, samples = spans["batch-CAPTURE"], spans["batch-SAMPLES"]
-            io = spans.get("io_anim_c3d")
-            row = (size, f"{read['frames']}", f"{path.stat().st_size / 1e6:.1f}",
-                   f"{ezc3d_alone['seconds']:.2f} ({ezc3d_alone['frames']} frames)",
-                   f"{ezc3d_alone['peak_mb']:.0f}", f"{read['seconds']:.2f}", read["reader"],
-                   f"{read['peak_mb']:.0f}", f"{scene['build_seconds']:.2f}",
-                   f"{scene['keys']}", f"{scene['peak_mb']:.0f}",
-                   f"{operator['seconds']:.2f}", f"{operator['peak_mb']:.0f}")
-            print(" | ".join(row), flush=True)
-            for keys_kind in ("SAMPLES", "CAPTURE"):
-                staged = run(f"stages-{keys_kind}", path, args.repeat)
-                stage_rows.append([size, keys_kind.lower()] + [
-                    f"{staged[stage]:.3f}" for stage in (*STAGES, "total")])
-            for span, title in (("", "process"), ("import_", "import")):
-                saved = [size, title, timed(keys, span), f"{keys['peak_mb']:.0f}",
-                         timed(samples, span), f"{samples['peak_mb']:.0f}"]
-                if io is not None:
-                    saved += [timed(io, span), f"{io['peak_mb']:.0f}", ratio(keys, io, span),
-                              ratio(samples, io, span)]
-                else:
-                    saved += ["-"] * 4
-                saved_rows.append(saved)
-            path.unlink()
-    print("\nbatch.py import --frame-rate SET, and io_anim_c3d with its defaults: the whole "
-          "process (process) and from just after `import bpy` to the saved .blend (import)")
-    print(" | ".join(saved_header))
-    for saved in saved_rows:
-        print(" | ".join(saved))
-    print("\nwhere the import's processor seconds go (the same work as batch.py import, in "
-          "stages; least of the runs)")
-    print(" | ".join(("capture", "keys", *STAGES, "total")))
-    for row in stage_rows:
-        print(" | ".join(row))
+        (memory_table if args.memory else lengths_table)(args, folder, has_io)
+    print(f"end: {load()}")
 
 
 if __name__ == "__main__":
