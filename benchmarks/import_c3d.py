@@ -11,6 +11,9 @@ measurement runs in a fresh process (so peak memory is its own):
 - stages: the processor seconds of each stage of ``batch.py import``, sampled points and keys
   (batch.py's imports, extension load, empty scene, reading with the reader child's own
   share (none where ezc3d is not needed), empties and curves, the scene's evaluation, save);
+- Blender's own calls: the same scene (the same empties, actions, curves and values) made by
+  bare ``bpy`` calls from arrays computed before, then evaluated and saved: the floor under
+  the stages, what no change of the product's code can take away;
 - start to saved file, as a user runs it: ``batch.py import FILE --out FILE.blend
   --frame-rate SET`` with ``--keys CAPTURE`` (a key per frame) and ``--keys SAMPLES``
   (sampled points), beside the io_anim_c3d add-on (Mattias Fredriksson's, its own defaults:
@@ -168,6 +171,33 @@ def start_to_saved(command):
                 "peak_mb": peak_mb(), "blend_mb": out.stat().st_size / 1e6}
 
 
+def stage_timer(figures):
+    """A function ``done(stage)`` that puts into ``figures`` the processor seconds since its
+    last call (or since now) under ``stage``, the reader child's included."""
+    everything = (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)
+    last = cpu_seconds(*everything)
+
+    def done(stage):
+        nonlocal last
+        now = cpu_seconds(*everything)
+        figures[stage], last = now - last, now
+
+    return done
+
+
+def evaluate_and_save(done):
+    """The scene's evaluation (what ``bpy.ops`` runs after an operator) and a save to a
+    temporary .blend, timed by ``done`` as "depsgraph" and "save"."""
+    import bpy
+
+    bpy.context.view_layer.update()
+    done("depsgraph")
+    with tempfile.TemporaryDirectory(prefix="gait-bench-out-") as folder:
+        bpy.ops.wm.save_as_mainfile(filepath=str(Path(folder) / "capture.blend"),
+                                    check_existing=False)
+    done("save")
+
+
 STAGES = ("batch.py", "extension", "empty scene", "read", "reader child",
           "empties and curves", "depsgraph", "save")
 
@@ -181,14 +211,8 @@ def stages(path, keys):
     evaluation that ``bpy.ops`` runs after an operator, and the save."""
     import bpy
 
-    everything = (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)
-    figures, last = {}, cpu_seconds(*everything)
-
-    def done(stage):
-        nonlocal last
-        now = cpu_seconds(*everything)
-        figures[stage], last = now - last, now
-
+    figures = {}
+    done = stage_timer(figures)
     import batch
 
     done("batch.py")
@@ -210,13 +234,92 @@ def stages(path, keys):
     markers.build_markers(scene, capture, "bench", frames=markers.scene_frames(capture, RATE),
                           keys=keys)
     done("empties and curves")
-    bpy.context.view_layer.update()
-    done("depsgraph")
-    with tempfile.TemporaryDirectory(prefix="gait-bench-out-") as folder:
-        bpy.ops.wm.save_as_mainfile(filepath=str(Path(folder) / "capture.blend"),
-                                    check_existing=False)
-    done("save")
+    evaluate_and_save(done)
     figures["total"] = sum(figures[stage] for stage in STAGES if stage != "reader child")
+    return figures
+
+
+FLOOR_STAGES = ("empty scene", "empties and curves", "depsgraph", "save")
+
+
+def marker_curves(capture, keys):
+    """Per marker of ``capture`` (at --frame-rate SET: capture frame n at scene frame n): its
+    label, first seen position, its three ``location`` curves as (n, 2) float32 (frame, value)
+    in ``co`` order (keys where it is seen, or sampled points from its first to its last
+    sight, a gap a line between its ends) and its visibility keys, or None if never hidden."""
+    import numpy as np
+
+    frames = np.arange(capture.frame_count, dtype=np.float64) + capture.first_frame
+    for index, label in enumerate(capture.labels):
+        xyz, seen = capture.positions[:, index], capture.valid[:, index]
+        where = np.flatnonzero(seen)
+        if not len(where):
+            continue
+        if keys == "SAMPLES":
+            at = frames[where[0]: where[-1] + 1]
+            values = [np.interp(at, frames[where], xyz[where, axis]) for axis in range(3)]
+        else:
+            at, values = frames[where], [xyz[where, axis] for axis in range(3)]
+        curves = [np.stack([at, value], axis=1).astype(np.float32) for value in values]
+        hidden = ~seen
+        changes = np.concatenate(([0], np.flatnonzero(hidden[1:] != hidden[:-1]) + 1))
+        visibility = None if seen.all() else np.stack(
+            [frames[changes], hidden[changes]], axis=1).astype(np.float32)
+        yield label, xyz[where[0]], curves, visibility
+
+
+def floor(path, keys):
+    """Blender's own share of ``batch.py import --frame-rate SET --keys KEYS``: the same scene
+    (the empty scene, a collection, an empty per marker with its two properties, one action
+    with a slot per empty, the ``location`` curves as keys or sampled points, the visibility
+    keys) made by bare ``bpy`` calls from arrays computed before (with the product's reader),
+    then the evaluation and the save; processor seconds of each."""
+    from gait_analogy.c3d import read_c3d
+
+    made = list(marker_curves(read_c3d(path), keys))
+    import bpy
+
+    interpolation = {item.identifier: item.value for item in
+                     bpy.types.Keyframe.bl_rna.properties["interpolation"].enum_items}
+    figures = {}
+    done = stage_timer(figures)
+    bpy.ops.wm.read_homefile(use_factory_startup=True, use_empty=True)
+    done("empty scene")
+    scene = bpy.context.scene
+    scene.render.fps = int(RATE)
+    collection = bpy.data.collections.new("capture")
+    scene.collection.children.link(collection)
+    action = bpy.data.actions.new("capture")
+    strip = action.layers.new("Layer").strips.new(type="KEYFRAME")
+    for label, first, curves, visibility in made:
+        empty = bpy.data.objects.new(label, None)
+        empty.empty_display_type, empty.empty_display_size = "SPHERE", 0.01
+        empty["gait_analogy_c3d_label"], empty["gait_analogy_c3d_file"] = label, str(path)
+        collection.objects.link(empty)
+        empty.location = first
+        animation = empty.animation_data_create()
+        animation.action = action
+        animation.action_slot = action.slots.new(id_type="OBJECT", name=label)
+        bag = strip.channelbag(animation.action_slot, ensure=True)
+        group = bag.groups.new(label)
+        channels = [("location", axis, co, "LINEAR") for axis, co in enumerate(curves)]
+        if visibility is not None:
+            channels += [(name, 0, visibility, "CONSTANT")
+                         for name in ("hide_viewport", "hide_render")]
+        for data_path, axis, co, mode in channels:
+            fcurve = bag.fcurves.new(data_path, index=axis)
+            fcurve.group = group
+            if keys == "SAMPLES" and data_path == "location":
+                fcurve.keyframe_points.add(1)
+                fcurve.convert_to_samples(int(co[0, 0]), int(co[-1, 0]) + 1)
+                fcurve.sampled_points.foreach_set("co", co.ravel())
+                continue
+            fcurve.keyframe_points.add(len(co))
+            fcurve.keyframe_points.foreach_set("co_ui", co.ravel())
+            fcurve.keyframe_points.foreach_set("interpolation", [interpolation[mode]] * len(co))
+    done("empties and curves")
+    evaluate_and_save(done)
+    figures["total"] = sum(figures[stage] for stage in FLOOR_STAGES)
     return figures
 
 
@@ -224,6 +327,8 @@ def measure(kind, path, io_anim_c3d=None):
     """Run one measurement in this process; returns a dict of figures."""
     if kind.startswith("stages-"):
         return stages(path, kind[len("stages-"):])
+    if kind.startswith("floor-"):
+        return floor(path, kind[len("floor-"):])
     if kind.startswith("batch-"):  # batch-RATE-KEYS: batch.py import --frame-rate --keys
         _, rate, keys = kind.split("-")
         return start_to_saved(lambda out, mark: [
@@ -366,6 +471,9 @@ def lengths_table(args, folder, has_io):
             staged = run(f"stages-{keys_kind}", path, args.repeat)
             stage_rows.append([size, keys_kind.lower()] + [
                 f"{staged[stage]:.3f}" for stage in (*STAGES, "total")])
+            bare = run(f"floor-{keys_kind}", path, args.repeat)
+            stage_rows.append([size, f"{keys_kind.lower()}, Blender's own calls"] + [
+                f"{bare[stage]:.3f}" if stage in bare else "-" for stage in (*STAGES, "total")])
         for span, title in (("", "process"), ("import_", "import")):
             saved = [size, title, timed(keys, span), f"{keys['peak_mb']:.0f}",
                      timed(samples, span), f"{samples['peak_mb']:.0f}"]
@@ -383,7 +491,8 @@ def lengths_table(args, folder, has_io):
     for saved in saved_rows:
         print(" | ".join(saved))
     print("\nwhere the import's processor seconds go (the same work as batch.py import, in "
-          "stages; least of the runs)")
+          "stages; least of the runs), and Blender's own calls for the same scene made from "
+          "arrays computed before (its floor)")
     print(" | ".join(("capture", "keys", *STAGES, "total")))
     for row in stage_rows:
         print(" | ".join(row))
