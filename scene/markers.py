@@ -126,6 +126,9 @@ def build_markers(scene, capture, name, *, frames, rotation=None, scale=1.0, key
         raise ValueError(f"keys must be one of {', '.join(KEYS)}; got {keys!r}")
     rotation = np.eye(3) if rotation is None else np.asarray(rotation, dtype=np.float64)
     transform = (rotation.T * scale).astype(np.float32)
+    # Z up at scale 1, the usual case, changes nothing: the capture's own positions are used
+    # (63 products of a strided (frames, 3) column took 23 ms at 20,000 frames)
+    unchanged = np.array_equal(transform, np.eye(3))
     frames = np.asarray(frames, dtype=np.float64)
     grid = whole_frames(frames) if keys != "CAPTURE" and len(frames) else None
     seen = capture.valid
@@ -148,7 +151,9 @@ def build_markers(scene, capture, name, *, frames, rotation=None, scale=1.0, key
         if not seen_at_all[index]:
             empty.hide_viewport = empty.hide_render = True
         else:
-            positions = capture.positions[:, index] @ transform  # (frames, 3) float32
+            positions = capture.positions[:, index]  # (frames, 3) float32, never written
+            if not unchanged:
+                positions = positions @ transform
             empty.location = positions[first_seen[index]]
             title = name if action is None else f"{name}: {label}"
             action = animation.new_action(empty, title, share=action)
