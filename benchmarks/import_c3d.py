@@ -289,8 +289,9 @@ def floor(path, keys):
     scene.render.fps = int(RATE)
     collection = bpy.data.collections.new("capture")
     scene.collection.children.link(collection)
+    layered = bpy.app.version >= (4, 4, 0)  # one action, a slot per empty; 4.2: one each
     action = bpy.data.actions.new("capture")
-    strip = action.layers.new("Layer").strips.new(type="KEYFRAME")
+    strip = action.layers.new("Layer").strips.new(type="KEYFRAME") if layered else None
     for label, first, curves, visibility in made:
         empty = bpy.data.objects.new(label, None)
         empty.empty_display_type, empty.empty_display_size = "SPHERE", 0.01
@@ -298,16 +299,20 @@ def floor(path, keys):
         collection.objects.link(empty)
         empty.location = first
         animation = empty.animation_data_create()
-        animation.action = action
-        animation.action_slot = action.slots.new(id_type="OBJECT", name=label)
-        bag = strip.channelbag(animation.action_slot, ensure=True)
-        group = bag.groups.new(label)
+        if layered:
+            animation.action = action
+            animation.action_slot = action.slots.new(id_type="OBJECT", name=label)
+            bag = strip.channelbag(animation.action_slot, ensure=True)
+            group, fcurves = bag.groups.new(label), bag.fcurves
+        else:
+            animation.action = bpy.data.actions.new(label)
+            group, fcurves = animation.action.groups.new(label), animation.action.fcurves
         channels = [("location", axis, co, "LINEAR") for axis, co in enumerate(curves)]
         if visibility is not None:
             channels += [(name, 0, visibility, "CONSTANT")
                          for name in ("hide_viewport", "hide_render")]
         for data_path, axis, co, mode in channels:
-            fcurve = bag.fcurves.new(data_path, index=axis)
+            fcurve = fcurves.new(data_path, index=axis)
             fcurve.group = group
             if keys == "SAMPLES" and data_path == "location":
                 fcurve.keyframe_points.add(1)
