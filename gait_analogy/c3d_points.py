@@ -2,11 +2,15 @@
 
 :func:`c3d_parameters.data_layout` checks the header and parameters and says where the points
 are (offset, frames, markers, words per frame, word size, scale, processor); this module
-reads those bytes in one call and decodes them in one pass. A layout that does not fit the file
-(it changed since the child read it) is an error, never a crash.
+reads those bytes a block of frames at a time into one buffer and decodes each block into the
+points (the block stays in the processor's cache, and no copy of the whole data section is
+made). A layout that does not fit the file (it changed since the child read it) is an error,
+never a crash.
 """
 
 import numpy as np
+
+BLOCK_BYTES = 1 << 20  # the bytes of whole frames read and decoded at a time
 
 
 def all_finite(points):
@@ -29,16 +33,27 @@ def decode_points(path, layout):
     than the layout."""
     frames, markers = int(layout["frames"]), int(layout["markers"])
     frame_words, word = int(layout["frame_words"]), int(layout["word"])
-    count = frames * frame_words * word
-    raw = np.fromfile(path, dtype=np.uint8, count=count, offset=int(layout["offset"]))
-    if len(raw) != count:
-        raise ValueError(f"the data section holds {len(raw)} bytes, not the {count} read before")
-    with np.errstate(all="ignore"):  # any bytes may stand where a float is read
-        return _decode(raw, layout["processor"], frames, markers, frame_words, word,
-                       layout["scale"])
+    frame_bytes = frame_words * word
+    points = np.empty((frames, markers, 3), dtype=np.float32)
+    step = max(BLOCK_BYTES // max(frame_bytes, 1), 1)
+    block = np.empty(min(step, frames) * frame_bytes, dtype=np.uint8)
+    with open(path, "rb") as file, np.errstate(all="ignore"):  # any bytes may stand anywhere
+        file.seek(int(layout["offset"]))
+        for start in range(0, frames, step):
+            count = min(step, frames - start)
+            raw = block[: count * frame_bytes]
+            read = file.readinto(raw)
+            if read != len(raw):
+                raise ValueError(f"the data section holds {start * frame_bytes + read} bytes, "
+                                 f"not the {frames * frame_bytes} read before")
+            _decode(points[start: start + count], raw, layout["processor"], markers,
+                    frame_words, word, layout["scale"])
+    return points
 
 
-def _decode(raw, processor, frames, markers, frame_words, word, scale):
+def _decode(points, raw, processor, markers, frame_words, word, scale):
+    """Decode the frames held in ``raw`` into ``points`` (frames, markers, 3)."""
+    frames = len(points)
     if word == 4:
         if processor == "dec":
             values = _dec_float(raw)
@@ -46,13 +61,12 @@ def _decode(raw, processor, frames, markers, frame_words, word, scale):
             values = raw.view(">f4" if processor == "mips" else "<f4")
         table = values.reshape(frames, frame_words)[:, : 4 * markers].reshape(frames, markers, 4)
         invalid = ~np.isfinite(table[..., 3]) | (table[..., 3] <= -1)
-        points = table[..., :3].astype(np.float32)
+        points[...] = table[..., :3]
     else:
         values = raw.view(">i2" if processor == "mips" else "<i2")
         table = values.reshape(frames, frame_words)[:, : 4 * markers].reshape(frames, markers, 4)
         invalid = table[..., 3] < 0
         # int16 times a float32 scale, rounded once: as exact as float64 then float32
-        points = table[..., :3].astype(np.float32)
+        points[...] = table[..., :3]
         points *= np.float32(abs(scale))
     points[invalid | ~all_finite(points)] = np.nan
-    return points
