@@ -1,7 +1,7 @@
 """C3D import figures: 63 markers at 200 Hz, 300, 1,000, 3,000, 10,000 and 20,000 frames.
 
 For each length (``--frames``, or ``--seconds`` for long captures: 1,000 s is 200,000 frames),
-a file is written with ``gait_analogy.c3d.write_c3d`` in a temporary folder, then each
+a file is written with ``gait_analogy.capture.c3d_file.write_c3d`` in a temporary folder, then each
 measurement runs in a fresh process (so peak memory is its own):
 
 - ezc3d alone: ``ezc3d.c3d(path)`` in-process, as a plain script would;
@@ -75,7 +75,7 @@ def peak_mb():
 def write_file(path, frames):
     import numpy as np
 
-    from gait_analogy.c3d import write_c3d
+    from gait_analogy.capture.c3d_file import write_c3d
 
     rng = np.random.default_rng(0)
     t = np.arange(frames)[:, None] / RATE
@@ -222,8 +222,8 @@ def stages(path, keys):
     batch._factory_startup_as_loaded = bpy.app.factory_startup and not bpy.data.filepath
     batch.empty_scene()
     done("empty scene")
-    from gait_analogy_extension.gait_analogy.c3d import read_c3d
-    from gait_analogy_extension.scene import markers
+    from gait_analogy_extension.gait_analogy.capture.c3d_file import read_c3d
+    from gait_analogy_extension.scene import marker_empties
 
     child = cpu_seconds(resource.RUSAGE_CHILDREN)
     capture = read_c3d(path)
@@ -231,8 +231,8 @@ def stages(path, keys):
     done("read")
     scene = bpy.context.scene
     scene.render.fps = int(RATE)
-    markers.build_markers(scene, capture, "bench", frames=markers.scene_frames(capture, RATE),
-                          keys=keys)
+    marker_empties.build_markers(scene, capture, "bench",
+                                 frames=marker_empties.scene_frames(capture, RATE), keys=keys)
     done("empties and curves")
     evaluate_and_save(done)
     figures["total"] = sum(figures[stage] for stage in STAGES if stage != "reader child")
@@ -274,7 +274,7 @@ def floor(path, keys):
     with a slot per empty, the ``location`` curves as keys or sampled points, the visibility
     keys) made by bare ``bpy`` calls from arrays computed before (with the product's reader),
     then the evaluation and the save; processor seconds of each."""
-    from gait_analogy.c3d import read_c3d
+    from gait_analogy.capture.c3d_file import read_c3d
 
     made = list(marker_curves(read_c3d(path), keys))
     import bpy
@@ -352,7 +352,7 @@ def measure(kind, path, io_anim_c3d=None):
         return {"seconds": seconds, "frames": int(capture["data"]["points"].shape[2]),
                 "peak_mb": peak_mb()}
     if kind == "read":
-        from gait_analogy.c3d import read_c3d
+        from gait_analogy.capture.c3d_file import read_c3d
 
         start = time.perf_counter()
         capture = read_c3d(path)
@@ -378,15 +378,15 @@ def measure(kind, path, io_anim_c3d=None):
         bpy.ops.gait.import_c3d(filepath=str(path), frame_rate=rate, keys=keys)
         bpy.ops.ed.undo_push(message="Import C3D Markers")
         return {"seconds": time.perf_counter() - start, "peak_mb": peak_mb()}
-    from gait_analogy_extension.gait_analogy.c3d import read_c3d
-    from gait_analogy_extension.scene import markers
+    from gait_analogy_extension.gait_analogy.capture.c3d_file import read_c3d
+    from gait_analogy_extension.scene import marker_empties
 
     start = time.perf_counter()
     capture = read_c3d(path)
     read_seconds = time.perf_counter() - start
     start = time.perf_counter()
-    frames = markers.scene_frames(capture, RATE)
-    markers.build_markers(scene, capture, "bench", frames=frames)
+    frames = marker_empties.scene_frames(capture, RATE)
+    marker_empties.build_markers(scene, capture, "bench", frames=frames)
     return {"read_seconds": read_seconds, "build_seconds": time.perf_counter() - start,
             "keys": int(capture.valid.sum()) * 3, "peak_mb": peak_mb()}
 

@@ -21,7 +21,6 @@ Conventions used throughout the core:
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from . import quaternions
 from . import skeleton as sk
@@ -188,6 +187,21 @@ def root_rotation_columns(motion: Motion) -> list | None:
     return [motion.index(n) for n in names] if names[0] in motion.dof_names else None
 
 
+def heading_of(travel: np.ndarray, /):
+    """The heading of horizontal travel: radians from +X towards +Y, in (-pi, pi].
+
+    ``travel``: displacements (x, y first) as a (2,) or (3,) vector, or (n, 2 or more) rows;
+    gives a float, or an (n,) array. 0 for no travel. The one heading of the extension: of a
+    motion (:func:`heading`), a stride, a frame's step, a placement in the compare layout.
+
+    >>> round(np.degrees(heading_of(np.array([0.0, 2.0, 0.0]))), 1)
+    90.0
+    """
+    travel = np.asarray(travel, dtype=np.float64)
+    angles = np.arctan2(travel[..., 1], travel[..., 0])
+    return float(angles) if angles.ndim == 0 else angles
+
+
 def heading(motion: Motion) -> float:
     """The direction the dog travelled, radians from +X towards +Y, taken from the root.
 
@@ -201,15 +215,15 @@ def heading(motion: Motion) -> float:
     path = float(np.sum(np.hypot(steps[:, 0], steps[:, 1])))
     displacement = xy[-1] - xy[0]
     if path > 0 and np.hypot(*displacement) >= _STRAIGHT * path:
-        return float(np.arctan2(displacement[1], displacement[0]))
+        return heading_of(displacement)
     columns = root_rotation_columns(motion)
     if path == 0 or columns is None:
         return 0.0
-    root = sk.rotations_from_euler(motion.values[:, columns])
+    root = sk.quaternions_from_euler(motion.values[:, columns])
     velocity = np.column_stack([steps, np.zeros(len(steps))])
-    forward_in_root = root[:-1].inv().apply(velocity).sum(axis=0)
-    facing = root.apply(forward_in_root).sum(axis=0)
-    return float(np.arctan2(facing[1], facing[0]))
+    forward_in_root = quaternions.rotate(quaternions.inverse(root[:-1]), velocity).sum(axis=0)
+    facing = quaternions.rotate(root, forward_in_root).sum(axis=0)
+    return heading_of(facing)
 
 
 def _turned_root(motion: Motion, values: np.ndarray, angle: float) -> None:
@@ -217,9 +231,9 @@ def _turned_root(motion: Motion, values: np.ndarray, angle: float) -> None:
     columns = root_rotation_columns(motion)
     if columns is None or angle == 0.0:
         return
-    turn = Rotation.from_rotvec([0.0, 0.0, angle])
-    values[:, columns] = sk.euler_from_rotations(
-        quaternions.compose(turn, sk.rotations_from_euler(values[:, columns])))
+    turn = quaternions.about_axis("z", [angle])
+    values[:, columns] = sk.euler_from_quaternions(
+        quaternions.product(turn, sk.quaternions_from_euler(values[:, columns])))
 
 
 def to_analysis_space(motion: Motion) -> tuple:

@@ -1,12 +1,12 @@
 """Footskate cleanup with Blender's own IK constraints (Kovar, Schreiner and Gleicher 2002).
 
 For an armature's action: the paws are found by structure and motion
-(:func:`gait_analogy.paws.find_paws`), their plants are their stances as the one contact
-detector finds them (:func:`gait_analogy.footfalls.find_footfalls`, with the frames the paw
+(:func:`gait_analogy.gait.paws.find_paws`), their plants are their stances as the one contact
+detector finds them (:func:`gait_analogy.gait.footfalls.find_footfalls`, with the frames the paw
 touches down and rolls off on, and those it is swept along at its ground level), cut where
 the leg cannot reach them, each with its target, the tip's mean position over the plant.
 Each limb chain (thigh to paw, upper arm to paw) gets one IK constraint on its paw bone,
-aimed at a target empty keyed where the paw is held (:func:`gait_analogy.footplant.held_path`:
+aimed at a target empty keyed where the paw is held (:func:`gait_analogy.gait.footplant.held_path`:
 on each plant, and around it the animated tip shifted by the offset it was held by, eased out;
 raised a little where the leg would otherwise bend or stretch faster than the animated one,
 :func:`footplant.paced_stretch`);
@@ -28,11 +28,10 @@ import bpy
 import numpy as np
 from mathutils import Vector
 
-from ..gait_analogy import footfalls, footplant
-from ..gait_analogy import paws as pw
 from ..gait_analogy.errors import GaitAnalogyError
-from ..gait_analogy.paws import PAW_LABELS
-from . import animation, armature, keys, visual_bake
+from ..gait_analogy.gait import footfalls, footplant
+from ..gait_analogy.gait.paws import PAW_LABELS
+from . import animation, armature, gaits, keys, visual_bake
 from .keys import HELPER_KEY
 
 CONSTRAINT_NAME = "Footplant"  # the IK; "Footplant 1", ... pull its target onto plants
@@ -230,13 +229,11 @@ def limbs(obj, names, heads, tails, paws=None):
     paw) of armature ``obj`` from its bones' world positions (frames, bones, 3) over its action
     (``names`` as :func:`armature.joint_positions` gives); ``paws`` names them, else they are
     found (:func:`paws.find_paws`)."""
-    parents = [names.index(obj.data.bones[n].parent.name) if obj.data.bones[n].parent else -1
-               for n in names]
-    points, point_parents, positions = pw.with_tails(names, parents, heads, tails)
     try:
-        found = pw.find_paws(points, point_parents, positions, override=paws)
-        bones = {label: points[j].removesuffix(".tail") for label, j in found.items()}
-        return bones, footplant.limb_chains(names, parents, [bones[p] for p in PAW_LABELS])
+        found = gaits.paw_points(obj, names, heads, tails, paws)
+        bones = {label: names[j] for label, j in found.paw_bones().items()}
+        return bones, footplant.ik_chains(names, found.parents[:found.bones],
+                                          [bones[p] for p in PAW_LABELS])
     except GaitAnalogyError as error:
         raise GaitAnalogyError(f"armature {obj.name!r}: {error}") from None
 

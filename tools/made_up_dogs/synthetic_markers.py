@@ -1,6 +1,6 @@
 """Sample captures of the made-up dogs: the appendix-B markers on their skin, as C3D + JSON.
 
-Each marker moves with its segment (``markers.skin_layout``), plus soft-tissue movement over
+Each marker moves with its segment (``protocol.skin_layout``), plus soft-tissue movement over
 the bone (``soft_tissue``: driven by the joints' angles, a ringing after each footfall, a part
 that repeats in no stride and where the marker was stuck this session; larger on muscle
 bellies than on bony landmarks), plus Gaussian measurement noise, with a few short gaps where
@@ -13,9 +13,9 @@ from pathlib import Path
 
 import numpy as np
 
-from gait_analogy import markers as mk
 from gait_analogy import skeleton as sk
-from gait_analogy.c3d import write_c3d
+from gait_analogy.capture import protocol as mk
+from gait_analogy.capture.c3d_file import write_c3d
 from gait_analogy.errors import GaitAnalogyError
 from gait_analogy.motion import Motion
 
