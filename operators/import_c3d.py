@@ -7,7 +7,6 @@ never a crash) and builds one collection per file with one animated empty per ma
 declared and found, markers never seen, missing units) are reported, not hidden.
 """
 
-import math
 from pathlib import Path
 
 import bpy
@@ -107,8 +106,8 @@ class GAIT_OT_import_c3d(bpy.types.Operator, ImportHelper):
     @all_or_nothing
     def execute(self, context):
         from ..gait_analogy.capture.c3d_file import read_c3d  # numpy: imported when first used
+        from ..scene import marker_empties
 
-        scene = context.scene
         paths = self.paths()
         wm = context.window_manager
         captures, failures = [], []
@@ -126,44 +125,19 @@ class GAIT_OT_import_c3d(bpy.types.Operator, ImportHelper):
             return {"CANCELLED"}
         for failure in failures:  # the other files are imported
             self.report({"WARNING"}, f"Not imported: {failure}")
-        if self.frame_rate == "SET":
-            rate = captures[0].rate
-            scene.render.fps = max(int(round(rate)), 1)
-            scene.render.fps_base = scene.render.fps / rate
-        fps = scene.render.fps / scene.render.fps_base
-        spans, done = [], 0
         wm.progress_begin(0, max(sum(len(c.labels) for c in captures), 1))
         try:
-            for capture in captures:
-                spans.append(self.build(scene, capture, fps,
-                                        lambda n, base=done: wm.progress_update(base + n)))
-                done += len(capture.labels)
+            marker_empties.import_captures(
+                context, captures, up_axis=self.up_axis, scale=self.scale, keys=self.keys,
+                set_rate=self.frame_rate == "SET", from_scene_start=self.frame_start == "SCENE",
+                set_frame_range=self.set_frame_range, progress=wm.progress_update)
         finally:
             wm.progress_end()
-        spans = [s for s in spans if s is not None]
-        if self.set_frame_range and spans:
-            scene.frame_start = math.floor(min(s[0] for s in spans))
-            scene.frame_end = max(math.ceil(max(s[1] for s in spans)), scene.frame_start)
         for capture in captures:
             self.report({"INFO"}, f"{Path(capture.source).name}: {len(capture.labels)} markers, "
                         f"{capture.frame_count} frames at {capture.rate:g} Hz, "
                         f"{len(capture.events)} events")
         return {"FINISHED"}
-
-    def build(self, scene, capture, fps, progress):
-        """Build one file's collection and events; returns its (first, last) scene frame."""
-        from ..gait_analogy.capture.c3d_file import up_axis_rotation
-        from ..scene import marker_empties
-
-        up = (capture.up_axis or "+Z") if self.up_axis == "AUTO" else self.up_axis
-        start = scene.frame_start if self.frame_start == "SCENE" else None
-        frames = marker_empties.scene_frames(capture, fps, start=start)
-        marker_empties.build_markers(scene, capture, Path(capture.source).stem, frames=frames,
-                                     rotation=up_axis_rotation(up), scale=self.scale,
-                                     keys=self.keys, progress=progress)
-        marker_empties.add_events(
-            scene, capture, lambda t: marker_empties.time_to_frame(capture, t, fps, start=start))
-        return (frames[0], frames[-1]) if len(frames) else None
 
     def draw(self, context):
         layout = self.layout

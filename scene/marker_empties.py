@@ -16,6 +16,9 @@ never seen gets an empty that is hidden and has no keys. Positions stay float32 
 hold) and are converted one marker at a time, so memory follows the capture's own size.
 """
 
+import math
+from pathlib import Path
+
 import bpy
 import numpy as np
 
@@ -177,3 +180,46 @@ def add_events(scene, capture, frame_of):
         frame = int(round(float(frame_of(event.time))))
         markers.append(scene.timeline_markers.new(title, frame=frame))
     return markers
+
+
+def import_captures(context, captures, *, up_axis="AUTO", scale=1.0, keys="SAMPLES",
+                    set_rate=False, from_scene_start=False, set_frame_range=True,
+                    progress=None):
+    """Build each of ``captures`` (``MarkerCapture``, read before) in ``context.scene``: one
+    collection of animated empties per file (:func:`build_markers`) and its events as timeline
+    markers (:func:`add_events`). Returns the collections, in the order of ``captures``.
+
+    ``up_axis``: the file's axis that becomes Blender's Z ("+Z", "-Y", ...), or "AUTO" for the
+    one the file declares (Z when it declares none); ``scale``: scene units per metre;
+    ``set_rate``: the scene's frame rate becomes the first capture's, else the keys fall at the
+    scene frames of the capture's times; ``from_scene_start``: a capture's first frame at the
+    scene's start frame, else capture frame n at (n - 1) / rate seconds from scene frame 1;
+    ``set_frame_range``: the scene's start and end frames span what was imported;
+    ``progress(markers)``: called with the count of markers built so far, over all captures.
+    """
+    from ..gait_analogy.capture.c3d_file import up_axis_rotation
+
+    scene = context.scene
+    if set_rate:
+        rate = captures[0].rate
+        scene.render.fps = max(int(round(rate)), 1)
+        scene.render.fps_base = scene.render.fps / rate
+    fps = scene.render.fps / scene.render.fps_base
+    start = scene.frame_start if from_scene_start else None
+    collections, spans, done = [], [], 0
+    for capture in captures:
+        up = (capture.up_axis or "+Z") if up_axis == "AUTO" else up_axis
+        frames = scene_frames(capture, fps, start=start)
+        collections.append(build_markers(
+            scene, capture, Path(capture.source).stem, frames=frames,
+            rotation=up_axis_rotation(up), scale=scale, keys=keys,
+            progress=None if progress is None else lambda n, base=done: progress(base + n)))
+        add_events(scene, capture,
+                   lambda t, capture=capture: time_to_frame(capture, t, fps, start=start))
+        if len(frames):
+            spans.append((frames[0], frames[-1]))
+        done += len(capture.labels)
+    if set_frame_range and spans:
+        scene.frame_start = math.floor(min(first for first, _ in spans))
+        scene.frame_end = max(math.ceil(max(last for _, last in spans)), scene.frame_start)
+    return collections
